@@ -1,0 +1,1 @@
+"""QGIS Processing algorithms of DirectGeo: thin shells over ``core``."""

@@ -1,0 +1,112 @@
+"""directgeo:photometadata — one point per photo at the camera position."""
+
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsFeature,
+    QgsFeatureSink,
+    QgsGeometry,
+    QgsPointXY,
+    QgsProcessing,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFile,
+    QgsWkbTypes,
+)
+from qgis.PyQt.QtCore import QDateTime, Qt
+
+from ..core.camera import intrinsics_from_metadata
+from .base import DirectGeoAlgorithm, make_fields
+
+FIELDS = (
+    ("photo", "string"), ("path", "string"), ("time", "datetime"),
+    ("lat", "double"), ("lon", "double"), ("abs_alt", "double"), ("rel_alt", "double"),
+    ("yaw", "double"), ("pitch", "double"), ("roll", "double"),
+    ("flight_yaw", "double"), ("flight_pitch", "double"), ("flight_roll", "double"),
+    ("focal_mm", "double"), ("focal35_mm", "double"), ("width", "int"), ("height", "int"),
+    ("make", "string"), ("model", "string"),
+    ("utm_x", "double"), ("utm_y", "double"), ("utm_epsg", "int"),
+    ("fx", "double"), ("fy", "double"), ("cx", "double"), ("cy", "double"),
+    ("intrinsics", "string"),
+    ("rtk", "int"), ("rtk_std_lat", "double"), ("rtk_std_lon", "double"),
+    ("rtk_std_hgt", "double"),
+    ("warnings", "string"),
+)
+
+
+def metadata_attributes(meta):
+    """The attribute values of a photo's feature, in FIELDS order (None = NULL)."""
+    intr = intrinsics_from_metadata(meta)
+    time = QDateTime.fromString(meta.time, Qt.DateFormat.ISODateWithMs) if meta.time else None
+    return [
+        meta.photo, meta.path, time if time is not None and time.isValid() else None,
+        meta.lat, meta.lon, meta.abs_alt, meta.rel_alt,
+        meta.yaw, meta.pitch, meta.roll,
+        meta.flight_yaw, meta.flight_pitch, meta.flight_roll,
+        meta.focal_mm, meta.focal35_mm, meta.width, meta.height,
+        meta.make, meta.model,
+        meta.utm_x, meta.utm_y, meta.utm_epsg,
+        intr.fx if intr else None, intr.fy if intr else None,
+        intr.cx if intr else None, intr.cy if intr else None,
+        intr.source if intr else None,
+        meta.rtk_flag, meta.rtk_std_lat, meta.rtk_std_lon, meta.rtk_std_hgt,
+        "; ".join(meta.warnings) or None,
+    ]
+
+
+class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
+    INPUT = "INPUT"
+    RECURSIVE = "RECURSIVE"
+    OUTPUT = "OUTPUT"
+    COUNT = "COUNT"
+    SKIPPED = "SKIPPED"
+
+    NAME = "photometadata"
+    DISPLAY_NAME = "Read photo metadata"
+    GROUP = "Photos"
+    GROUP_ID = "photos"
+    ICON = "photometadata.svg"
+    HELP = ("Reads the EXIF and DJI XMP metadata of drone photos (the file headers only, "
+            "never the pixels) into a point layer at the camera positions (EPSG:4326): "
+            "position, absolute and relative altitude, gimbal and flight angles (degrees, "
+            "DJI's conventions), focal lengths, image size, camera model, the camera's UTM "
+            "position and the interior orientation DirectGeo will use (fx, fy, cx, cy in "
+            "pixels, and its source). A photo that cannot be read is reported by name and "
+            "skipped; missing values are NULL and explained in the 'warnings' field.")
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.add(QgsProcessingParameterFile(
+            self.INPUT, self.tr("Photos (folder or one photo)"),
+            behavior=QgsProcessingParameterFile.Behavior.Folder),
+            "A folder of JPEG photos, or the path of one photo.")
+        self.add(QgsProcessingParameterBoolean(
+            self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
+            "Also read the photos of every sub-folder.")
+        self.add(QgsProcessingParameterFeatureSink(
+            self.OUTPUT, self.tr("Photo metadata"), QgsProcessing.SourceType.TypeVectorPoint),
+            "Point layer, one feature per readable photo (photos without a GPS "
+            "position get an empty geometry).")
+        self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Photos read")))
+        self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        folder = self.parameterAsFile(parameters, self.INPUT, context)
+        recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
+        paths = self.list_photos(folder, recursive)
+        fields = make_fields(FIELDS)
+        sink, dest_id = self.parameterAsSink(
+            parameters, self.OUTPUT, context, fields, QgsWkbTypes.Type.Point,
+            QgsCoordinateReferenceSystem("EPSG:4326"))
+        feedback.pushInfo(self.tr("Reading {0} photos").format(len(paths)))
+        count = 0
+        for meta in self.read_photos(paths, feedback):
+            feature = QgsFeature(fields)
+            if meta.lat is not None and meta.lon is not None:
+                feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon, meta.lat)))
+            feature.setAttributes(metadata_attributes(meta))
+            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
+            count += 1
+            if meta.warnings:
+                feedback.pushWarning("{0}: {1}".format(meta.photo, "; ".join(meta.warnings)))
+        feedback.pushInfo(self.tr("{0} photos read, {1} skipped").format(count, self.skipped))
+        return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: self.skipped}

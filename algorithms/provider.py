@@ -1,0 +1,34 @@
+"""The DirectGeo Processing provider."""
+
+from qgis.core import QgsProcessingProvider
+from qgis.PyQt.QtCore import QCoreApplication
+
+from .base import icon, icon_path
+from .photometadata import PhotoMetadataAlgorithm
+
+
+class DirectGeoProvider(QgsProcessingProvider):
+    """Provider ``directgeo``: algorithms are ``directgeo:<name>``."""
+
+    ID = "directgeo"
+    ALGORITHMS = (PhotoMetadataAlgorithm,)
+
+    def id(self):
+        return self.ID
+
+    def name(self):
+        return "DirectGeo"
+
+    def longName(self):  # noqa: N802
+        return QCoreApplication.translate(
+            "DirectGeo", "DirectGeo — drone photos to ground coordinates")
+
+    def icon(self):
+        return icon("directgeo.svg")
+
+    def svgIconPath(self):  # noqa: N802
+        return icon_path("directgeo.svg")
+
+    def loadAlgorithms(self):  # noqa: N802
+        for cls in self.ALGORITHMS:
+            self.addAlgorithm(cls())

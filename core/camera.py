@@ -1,0 +1,197 @@
+"""Camera interior model: pinhole with square-ish pixels and Brown distortion.
+
+Conventions (used everywhere in DirectGeo):
+
+- Pixel coordinates ``(col, row)``: col to the right, row down, in pixels of
+  the image as stored in the file, origin at the top-left *corner* of the
+  image, so the centre of the top-left pixel is (0.5, 0.5) and the image
+  centre is exactly (W/2, H/2).
+- Camera frame: x right, y down, z forward along the optical axis (the
+  OpenCV / photogrammetric "computer vision" frame).
+- Normalised image coordinates ``x = (col − cx)/fx``, ``y = (row − cy)/fy``
+  of the *undistorted* ray (x, y, 1).
+- Brown distortion as OpenCV and DJI's DewarpData define it, mapping
+  undistorted normalised coordinates to distorted ones:
+  ``xd = x·(1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2x²)``,
+  ``yd = y·(1 + k1 r² + k2 r⁴ + k3 r⁶) + p1 (r² + 2y²) + 2 p2 x y``.
+"""
+
+from dataclasses import dataclass, replace
+import math
+from typing import Optional
+
+import numpy as np
+
+# Diagonal of the 36 × 24 mm "full frame" the 35 mm equivalent focal refers to.
+FULL_FRAME_DIAGONAL_MM = math.hypot(36.0, 24.0)  # 43.27 mm
+
+# Where the interior orientation came from, best first.
+SOURCE_DEWARP = "dewarp"            # DJI DewarpData: focal, centre and lens
+SOURCE_CALIBRATED = "calibrated"    # DJI CalibratedFocalLength/OpticalCenter
+SOURCE_FOCAL_PLANE = "focal_plane"  # EXIF focal × focal-plane resolution
+SOURCE_FOCAL35 = "focal35"          # 35 mm equivalent through the diagonal
+SOURCE_PAPER = "paper"              # not a physical model; see core.paper
+
+
+@dataclass(frozen=True)
+class Intrinsics:
+    """Interior orientation of one image size.
+
+    ``width``/``height`` are the pixel dimensions these numbers apply to;
+    ``fx``, ``fy`` focal lengths in pixels; ``cx``, ``cy`` the principal point
+    in pixel coordinates (see the module docstring); k1, k2, k3 radial and
+    p1, p2 tangential distortion; ``source`` one of the ``SOURCE_*`` names.
+    """
+
+    width: int
+    height: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    k1: float = 0.0
+    k2: float = 0.0
+    k3: float = 0.0
+    p1: float = 0.0
+    p2: float = 0.0
+    source: str = ""
+
+    @property
+    def has_distortion(self) -> bool:
+        return any((self.k1, self.k2, self.k3, self.p1, self.p2))
+
+    def scaled(self, width: int, height: int) -> "Intrinsics":
+        """The same lens for a resized copy of ``width`` × ``height`` pixels.
+
+        Pixel coordinates measure from the image corner, so a resize scales
+        focal and principal point by the same factor per axis; distortion is
+        in normalised units and does not change.
+        """
+        if (width, height) == (self.width, self.height):
+            return self
+        sx = width / self.width
+        sy = height / self.height
+        return replace(self, width=width, height=height, fx=self.fx * sx, fy=self.fy * sy,
+                       cx=self.cx * sx, cy=self.cy * sy)
+
+    def with_changes(self, **changes) -> "Intrinsics":
+        return replace(self, **changes)
+
+
+def intrinsics_from_metadata(meta) -> Optional[Intrinsics]:
+    """Interior orientation of a photo from its metadata, best source first:
+    DewarpData > CalibratedFocalLength/OpticalCenter > EXIF focal with the
+    focal-plane resolution > 35 mm equivalent (``f_px = f35 · diag_px / 43.27``).
+
+    The numbers refer to the size the metadata describes (``width``/``height``)
+    and are scaled to the file's pixels when a resized copy differs from it.
+    ``None`` when nothing gives a focal length or the size is unknown.
+    """
+    width, height = meta.width, meta.height
+    if not width or not height:
+        width, height = meta.frame_width, meta.frame_height
+    if not width or not height:
+        return None
+    intr = _reference_intrinsics(meta, width, height)
+    if intr is None:
+        return None
+    frame_w, frame_h = meta.frame_width or width, meta.frame_height or height
+    return intr.scaled(frame_w, frame_h)
+
+
+def _reference_intrinsics(meta, width: int, height: int) -> Optional[Intrinsics]:
+    if meta.dewarp is not None:
+        fx, fy, dcx, dcy, k1, k2, p1, p2, k3 = meta.dewarp
+        return Intrinsics(width, height, fx, fy, width / 2.0 + dcx, height / 2.0 + dcy,
+                          k1=k1, k2=k2, k3=k3, p1=p1, p2=p2, source=SOURCE_DEWARP)
+    if meta.calibrated_focal_px is not None:
+        cx = meta.calibrated_cx if meta.calibrated_cx is not None else width / 2.0
+        cy = meta.calibrated_cy if meta.calibrated_cy is not None else height / 2.0
+        f = meta.calibrated_focal_px
+        return Intrinsics(width, height, f, f, cx, cy, source=SOURCE_CALIBRATED)
+    if meta.focal_mm is not None and meta.focal_plane_px_per_mm is not None:
+        f = meta.focal_mm * meta.focal_plane_px_per_mm
+        return Intrinsics(width, height, f, f, width / 2.0, height / 2.0,
+                          source=SOURCE_FOCAL_PLANE)
+    if meta.focal35_mm is not None:
+        f = meta.focal35_mm * math.hypot(width, height) / FULL_FRAME_DIAGONAL_MM
+        return Intrinsics(width, height, f, f, width / 2.0, height / 2.0, source=SOURCE_FOCAL35)
+    return None
+
+
+def distort(intr: Intrinsics, x, y):
+    """Undistorted normalised (x, y) → distorted normalised (xd, yd)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    r2 = x * x + y * y
+    radial = 1.0 + r2 * (intr.k1 + r2 * (intr.k2 + r2 * intr.k3))
+    xd = x * radial + 2.0 * intr.p1 * x * y + intr.p2 * (r2 + 2.0 * x * x)
+    yd = y * radial + intr.p1 * (r2 + 2.0 * y * y) + 2.0 * intr.p2 * x * y
+    return xd, yd
+
+
+def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12):
+    """Distorted normalised (xd, yd) → undistorted (x, y) by Newton's method.
+
+    Newton on the 2 × 2 Jacobian of ``distort`` converges in a few steps over
+    the whole frame even for the strong barrel of small drone lenses, where
+    the usual fixed-point iteration is slow at the corners.
+    """
+    xd = np.asarray(xd, dtype=float)
+    yd = np.asarray(yd, dtype=float)
+    if not intr.has_distortion:
+        return xd.copy(), yd.copy()
+    x, y = xd.copy(), yd.copy()
+    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
+    for _ in range(iterations):
+        r2 = x * x + y * y
+        radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+        dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)  # d radial / d r²
+        fx = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) - xd
+        fy = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y - yd
+        j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
+        j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
+        j21 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
+        j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
+        det = j11 * j22 - j12 * j21
+        dx = (fx * j22 - fy * j12) / det
+        dy = (fy * j11 - fx * j21) / det
+        x -= dx
+        y -= dy
+        if np.all(np.abs(dx) + np.abs(dy) < tol):
+            break
+    return x, y
+
+
+def pixel_to_ray(intr: Intrinsics, col, row):
+    """Pixels → unit ray directions in the camera frame, shape (..., 3)."""
+    xd = (np.asarray(col, dtype=float) - intr.cx) / intr.fx
+    yd = (np.asarray(row, dtype=float) - intr.cy) / intr.fy
+    x, y = undistort(intr, xd, yd)
+    ray = np.stack((x, y, np.ones_like(x)), axis=-1)
+    return ray / np.linalg.norm(ray, axis=-1, keepdims=True)
+
+
+def ray_to_pixel(intr: Intrinsics, ray):
+    """Camera-frame directions (..., 3) → (col, row, in_front).
+
+    ``in_front`` is False for directions at or behind the image plane, whose
+    pixel coordinates are then NaN (never a mirrored point).
+    """
+    ray = np.asarray(ray, dtype=float)
+    z = ray[..., 2]
+    in_front = z > 1e-12
+    safe_z = np.where(in_front, z, 1.0)
+    x = ray[..., 0] / safe_z
+    y = ray[..., 1] / safe_z
+    xd, yd = distort(intr, x, y)
+    col = np.where(in_front, intr.cx + intr.fx * xd, np.nan)
+    row = np.where(in_front, intr.cy + intr.fy * yd, np.nan)
+    return col, row, in_front
+
+
+def inside_image(intr: Intrinsics, col, row):
+    """True where a pixel coordinate lies on the image (edges included)."""
+    col = np.asarray(col, dtype=float)
+    row = np.asarray(row, dtype=float)
+    return (col >= 0.0) & (col <= intr.width) & (row >= 0.0) & (row <= intr.height)

@@ -1,0 +1,76 @@
+"""Geodesy: UTM zones, WGS 84 <-> UTM, meridian convergence.
+
+All functions take and return numpy arrays (or scalars) in degrees and metres,
+longitude before latitude (x, y order, as pyproj's ``always_xy``).  Ground
+work happens in the WGS 84 / UTM zone of the photos (EPSG 326zz north,
+327zz south): a conformal grid in metres where "north" means grid north.
+"""
+
+from functools import lru_cache
+
+import numpy as np
+from pyproj import CRS, Transformer
+
+WGS84_EPSG = 4326
+
+
+def utm_zone(lon_deg, lat_deg):
+    """UTM zone number (1..60) of a position, with the Norway and Svalbard
+    exceptions of the zone grid.  Vectorised; returns an int array (or int)."""
+    lon = np.asarray(lon_deg, dtype=float)
+    lat = np.asarray(lat_deg, dtype=float)
+    lon = (lon + 180.0) % 360.0 - 180.0  # the antimeridian belongs to zone 1
+    zone = (np.floor((lon + 180.0) / 6.0).astype(int) % 60) + 1
+    norway = (lat >= 56.0) & (lat < 64.0) & (lon >= 3.0) & (lon < 12.0)
+    zone = np.where(norway, 32, zone)
+    svalbard = (lat >= 72.0) & (lat <= 84.0)
+    for lo, hi, z in ((0.0, 9.0, 31), (9.0, 21.0, 33), (21.0, 33.0, 35), (33.0, 42.0, 37)):
+        zone = np.where(svalbard & (lon >= lo) & (lon < hi), z, zone)
+    return zone if zone.ndim else int(zone)
+
+
+def utm_epsg(lon_deg, lat_deg):
+    """EPSG code of the WGS 84 / UTM zone of a position (326zz north of the
+    equator, 327zz south).  Vectorised like ``utm_zone``."""
+    zone = np.asarray(utm_zone(lon_deg, lat_deg))
+    south = np.asarray(lat_deg, dtype=float) < 0.0
+    epsg = np.where(south, 32700, 32600) + zone
+    return epsg if epsg.ndim else int(epsg)
+
+
+@lru_cache(maxsize=64)
+def transformer(src_epsg: int, dst_epsg: int) -> Transformer:
+    """A cached x/y-ordered pyproj transformer (building one costs milliseconds,
+    using one costs microseconds)."""
+    return Transformer.from_crs(CRS.from_epsg(src_epsg), CRS.from_epsg(dst_epsg), always_xy=True)
+
+
+def lonlat_to_utm(lon_deg, lat_deg, epsg: int):
+    """WGS 84 longitude/latitude (degrees) to easting/northing (m) in ``epsg``."""
+    return transformer(WGS84_EPSG, epsg).transform(lon_deg, lat_deg)
+
+
+def utm_to_lonlat(x_m, y_m, epsg: int):
+    """Easting/northing (m) in ``epsg`` to WGS 84 longitude/latitude (degrees)."""
+    return transformer(epsg, WGS84_EPSG).transform(x_m, y_m)
+
+
+def meridian_convergence_deg(lon_deg, lat_deg, epsg: int):
+    """Meridian convergence (degrees): the grid azimuth of *true* north is
+    ``-convergence``, so a true azimuth A has grid azimuth ``A - convergence``.
+
+    Positive east of the central meridian in the northern hemisphere (there
+    the meridians lean toward the pole, west of grid north).  Computed from
+    the projection itself by a short step north, so it holds in any zone and
+    either hemisphere without a series formula.
+    """
+    lon = np.asarray(lon_deg, dtype=float)
+    lat = np.asarray(lat_deg, dtype=float)
+    step = 1e-4
+    # Step away from the pole so the second point stays on the globe.
+    sign = np.where(lat > 0.0, -1.0, 1.0)
+    x0, y0 = lonlat_to_utm(lon, lat, epsg)
+    x1, y1 = lonlat_to_utm(lon, lat + sign * step, epsg)
+    dx = (np.asarray(x1) - np.asarray(x0)) * sign
+    dy = (np.asarray(y1) - np.asarray(y0)) * sign
+    return -np.degrees(np.arctan2(dx, dy))

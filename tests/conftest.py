@@ -1,0 +1,116 @@
+"""Shared fixtures.  pytest-qgis starts a headless QgsApplication for the
+session; the plugin is imported as the package ``directgeo`` from
+``.build/plugins`` (a link to the repository root), as QGIS imports it."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import pytest
+from qgis.core import QgsProcessingFeedback
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PLUGINS = os.path.join(ROOT, ".build", "plugins")
+SHARED_DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data"))
+
+os.makedirs(PLUGINS, exist_ok=True)
+if not os.path.exists(os.path.join(PLUGINS, "directgeo")):
+    os.symlink(os.path.join("..", ".."), os.path.join(PLUGINS, "directgeo"))
+if PLUGINS not in sys.path:
+    sys.path.insert(0, PLUGINS)
+os.environ.setdefault("PROJ_DATA", "/usr/share/proj")
+
+
+def shared_path(*parts):
+    """A path under ../shared/data, or skip the test when it is absent."""
+    path = os.path.join(SHARED_DATA, *parts)
+    if not os.path.exists(path):
+        pytest.skip("shared test data not present: %s" % path)
+    return path
+
+
+@pytest.fixture(scope="session")
+def provider(qgis_processing):
+    """The DirectGeo provider registered through the plugin's own
+    initProcessing, as qgis_process does (no iface)."""
+    import directgeo
+    from qgis.core import QgsApplication
+
+    plugin = directgeo.classFactory(None)
+    plugin.initProcessing()
+    yield QgsApplication.processingRegistry().providerById("directgeo")
+    plugin.unload()
+
+
+@pytest.fixture
+def run_alg(provider):
+    """Run ``directgeo:<name>`` in-process; returns the results dict."""
+    import processing
+    from qgis.core import QgsProcessingContext, QgsProcessingFeedback
+
+    def run(name, params, feedback=None):
+        context = QgsProcessingContext()
+        feedback = feedback or QgsProcessingFeedback()
+        return processing.run("directgeo:" + name, params, context=context, feedback=feedback)
+
+    return run
+
+
+class RecordingFeedback(QgsProcessingFeedback):
+    """A processing feedback that keeps what it was told."""
+
+    def __init__(self):
+        super().__init__()
+        self.errors, self.warnings, self.infos = [], [], []
+
+    def reportError(self, error, fatalError=False):  # noqa: N802,N803 (QGIS's names)
+        self.errors.append(error)
+
+    def pushWarning(self, warning):  # noqa: N802
+        self.warnings.append(warning)
+
+    def pushInfo(self, info):  # noqa: N802
+        self.infos.append(info)
+
+
+@pytest.fixture
+def feedback():
+    return RecordingFeedback()
+
+
+def qgis_process_executable():
+    """Debian's /usr/bin/qgis_process wrapper of QGIS 3.22 passes an option
+    the binary rejects; call the binary when it is there."""
+    for name in ("qgis_process.bin", "qgis_process"):
+        exe = shutil.which(name) or ("/usr/bin/" + name if os.path.exists("/usr/bin/" + name)
+                                     else None)
+        if exe:
+            return exe
+    pytest.skip("qgis_process is not installed")
+
+
+def qgis_process(*args, timeout=300):
+    """Run qgis_process headless with the plugin enabled; returns the
+    CompletedProcess (stdout, stderr as text)."""
+    exe = qgis_process_executable()
+    env = dict(os.environ)
+    env.update(QGIS_PLUGINPATH=PLUGINS, QT_QPA_PLATFORM="offscreen",
+               PROJ_DATA="/usr/share/proj",
+               QGIS_CUSTOM_CONFIG_PATH=tempfile.mkdtemp(prefix="directgeo-qp-"))
+    env.setdefault("XDG_RUNTIME_DIR", tempfile.mkdtemp(prefix="directgeo-xdg-"))
+    enable = subprocess.run([exe, "plugins", "enable", "directgeo"], env=env,
+                            capture_output=True, text=True, timeout=timeout)
+    assert enable.returncode == 0, enable.stdout + enable.stderr
+    return subprocess.run([exe, *args], env=env, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def qgis_process_json(*args, timeout=300):
+    """``qgis_process --json run …``: the parsed JSON document."""
+    proc = qgis_process("--json", *args, timeout=timeout)
+    assert proc.returncode == 0, "qgis_process failed:\n%s\n%s" % (proc.stdout, proc.stderr)
+    start = proc.stdout.find("{")
+    return json.loads(proc.stdout[start:])

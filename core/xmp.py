@@ -85,11 +85,7 @@ def parse_xmp(packet: bytes) -> Dict[str, str]:
 
 
 def _packet_body(packet: bytes) -> bytes:
-    """The ``x:xmpmeta`` element of a packet, without the ``<?xpacket?>`` wrapper
-    and the padding writers leave after it."""
-    start = packet.find(b"<x:xmpmeta")
-    end = packet.rfind(b"</x:xmpmeta>")
-    if start >= 0 and end > start:
-        return packet[start:end + len(b"</x:xmpmeta>")]
-    # Some writers omit x:xmpmeta and put rdf:RDF at the top.
-    return packet.strip(b"\x00 \r\n\t")
+    """The packet from its first tag on, without the NUL or blank padding
+    some writers leave around it (expat rejects a NUL)."""
+    start = packet.find(b"<")
+    return packet[max(start, 0):].rstrip(b"\x00 \r\n\t")

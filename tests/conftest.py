@@ -32,17 +32,23 @@ def shared_path(*parts):
     return path
 
 
-@pytest.fixture(scope="session")
+_LOADED_PLUGINS = []
+
+
+@pytest.fixture
 def provider(qgis_processing):
-    """The DirectGeo provider registered through the plugin's own
-    initProcessing, as qgis_process does (no iface)."""
+    """The DirectGeo provider, registered through the plugin's own
+    initProcessing as qgis_process does (no iface) when it is not already."""
     import directgeo
     from qgis.core import QgsApplication
 
-    plugin = directgeo.classFactory(None)
-    plugin.initProcessing()
-    yield QgsApplication.processingRegistry().providerById("directgeo")
-    plugin.unload()
+    registry = QgsApplication.processingRegistry()
+    if registry.providerById("directgeo") is None:
+        plugin = directgeo.classFactory(None)
+        plugin.initProcessing()
+        # As QGIS does, keep the plugin (and so the provider's Python half) alive.
+        _LOADED_PLUGINS.append(plugin)
+    return registry.providerById("directgeo")
 
 
 @pytest.fixture

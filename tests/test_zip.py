@@ -1,0 +1,48 @@
+"""The installable ZIP: plugin files only, and a working bundled exifread."""
+
+import os
+import subprocess
+import sys
+import zipfile
+
+from conftest import ROOT
+
+HIDE_SYSTEM_EXIFREAD = """
+import importlib.abc, importlib.machinery, sys
+class HideSystemExifread(importlib.abc.MetaPathFinder):
+    # Find 'exifread' only outside the system site-packages, as on a QGIS without it.
+    def find_spec(self, name, path=None, target=None):
+        if name != "exifread":
+            return None
+        dirs = [p for p in sys.path if "-packages" not in p]
+        return importlib.machinery.PathFinder.find_spec(name, dirs) or _missing(name)
+def _missing(name):
+    raise ModuleNotFoundError("No module named %r" % name)
+sys.meta_path.insert(0, HideSystemExifread())
+"""
+
+
+def test_zip_contents_and_bundled_exifread(tmp_path):
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "make_zip.py"),
+                          "--output", str(tmp_path)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    target = out.stdout.strip()
+    names = zipfile.ZipFile(target).namelist()
+    assert "directgeo/metadata.txt" in names
+    assert "directgeo/__init__.py" in names
+    assert "directgeo/core/metadata.py" in names
+    assert "directgeo/ext-libs/exifread/__init__.py" in names
+    assert not [n for n in names if n.startswith(("directgeo/tests", "directgeo/.", "directgeo/tools"))]
+    assert not [n for n in names if "__pycache__" in n]
+
+    zipfile.ZipFile(target).extractall(tmp_path / "plugins")
+    code = HIDE_SYSTEM_EXIFREAD + (
+        "sys.path.insert(0, %r)\n"
+        "import directgeo\n"
+        "from directgeo.core.metadata import read_photo\n"
+        "import exifread\n"
+        "print(exifread.__file__)\n" % str(tmp_path / "plugins"))
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=dict(os.environ, PROJ_DATA="/usr/share/proj"))
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip().startswith(str(tmp_path / "plugins" / "directgeo" / "ext-libs"))

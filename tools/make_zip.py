@@ -1,0 +1,58 @@
+"""Build the installable plugin ZIP: dist/directgeo-<version>.zip.
+
+Contains the plugin as QGIS installs it (a top-level ``directgeo/`` folder)
+without tests, tools or development files, and bundles exifread (pure
+Python) under ``directgeo/ext-libs`` for QGIS installations that lack it.
+"""
+
+import argparse
+import configparser
+import os
+import zipfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+INCLUDE = ("__init__.py", "plugin.py", "metadata.txt", "README.md", "LICENSE",
+           "algorithms", "core", "gui", "icons")
+
+
+def plugin_files():
+    for name in INCLUDE:
+        path = os.path.join(ROOT, name)
+        if os.path.isfile(path):
+            yield path, name
+        elif os.path.isdir(path):
+            for folder, dirs, files in os.walk(path):
+                dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+                for f in sorted(files):
+                    if not f.endswith((".pyc", ".pyo")):
+                        full = os.path.join(folder, f)
+                        yield full, os.path.relpath(full, ROOT)
+
+
+def exifread_files():
+    import exifread
+    base = os.path.dirname(exifread.__file__)
+    for folder, dirs, files in os.walk(base):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        for f in sorted(files):
+            if f.endswith(".py"):
+                full = os.path.join(folder, f)
+                yield full, os.path.join("ext-libs", "exifread", os.path.relpath(full, base))
+
+
+def build(output_dir: str) -> str:
+    meta = configparser.ConfigParser()
+    meta.read(os.path.join(ROOT, "metadata.txt"))
+    version = meta["general"]["version"]
+    os.makedirs(output_dir, exist_ok=True)
+    target = os.path.join(output_dir, "directgeo-%s.zip" % version)
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as zf:
+        for full, rel in list(plugin_files()) + list(exifread_files()):
+            zf.write(full, os.path.join("directgeo", rel))
+    return target
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--output", default=os.path.join(ROOT, "dist"))
+    print(build(parser.parse_args().output))

@@ -172,26 +172,47 @@ def pixel_to_ray(intr: Intrinsics, col, row):
     return ray / np.linalg.norm(ray, axis=-1, keepdims=True)
 
 
-def ray_to_pixel(intr: Intrinsics, ray):
-    """Camera-frame directions (..., 3) → (col, row, in_front).
+def fold_radius(intr: Intrinsics) -> float:
+    """Largest undistorted radius (normalised) up to which the radial model is
+    monotonic.  Beyond it a polynomial lens model folds back and would put a
+    direction far outside the field of view onto the image, so such
+    directions have no pixel.  Infinite for a lens without radial terms."""
+    if not (intr.k1 or intr.k2 or intr.k3):
+        return math.inf
+    r = np.linspace(0.0, 4.0, 4001)[1:]
+    r2 = r * r
+    slope = 1.0 + r2 * (3.0 * intr.k1 + r2 * (5.0 * intr.k2 + r2 * 7.0 * intr.k3))
+    bad = np.nonzero(slope <= 0.0)[0]
+    return float(r[bad[0] - 1]) if bad.size else math.inf
 
-    ``in_front`` is False for directions at or behind the image plane, whose
-    pixel coordinates are then NaN (never a mirrored point).
+
+def ray_to_pixel(intr: Intrinsics, ray):
+    """Camera-frame directions (..., 3) → (col, row, valid).
+
+    ``valid`` is False for directions at or behind the image plane and beyond
+    the lens model's fold radius; their pixel coordinates are NaN (never a
+    mirrored or folded point).
     """
     ray = np.asarray(ray, dtype=float)
     z = ray[..., 2]
-    in_front = z > 1e-12
-    safe_z = np.where(in_front, z, 1.0)
+    valid = z > 1e-12
+    safe_z = np.where(valid, z, 1.0)
     x = ray[..., 0] / safe_z
     y = ray[..., 1] / safe_z
+    r_fold = fold_radius(intr)
+    if math.isfinite(r_fold):
+        valid &= x * x + y * y < r_fold * r_fold
     xd, yd = distort(intr, x, y)
-    col = np.where(in_front, intr.cx + intr.fx * xd, np.nan)
-    row = np.where(in_front, intr.cy + intr.fy * yd, np.nan)
-    return col, row, in_front
+    col = np.where(valid, intr.cx + intr.fx * xd, np.nan)
+    row = np.where(valid, intr.cy + intr.fy * yd, np.nan)
+    return col, row, valid
 
 
-def inside_image(intr: Intrinsics, col, row):
-    """True where a pixel coordinate lies on the image (edges included)."""
+def inside_image(intr: Intrinsics, col, row, tol_px: float = 1e-6):
+    """True where a pixel coordinate lies on the image, edges included (with
+    a rounding tolerance: a corner ray cast and projected back lands within
+    1e-9 px of the corner, on either side)."""
     col = np.asarray(col, dtype=float)
     row = np.asarray(row, dtype=float)
-    return (col >= 0.0) & (col <= intr.width) & (row >= 0.0) & (row <= intr.height)
+    return ((col >= -tol_px) & (col <= intr.width + tol_px)
+            & (row >= -tol_px) & (row <= intr.height + tol_px))

@@ -1,0 +1,206 @@
+"""The rigorous photo model: where a photo's camera was, how it looked, and
+pixels ↔ ground through it.
+
+A ``PhotoModel`` is the camera centre in a UTM grid (x east, y north, z up,
+metres), the rotation ``R_enu_from_cam`` (``core.rotation``) and the interior
+orientation (``core.camera``, pixel convention there).  It is built from a
+photo's metadata and, optionally, the ``Correction`` a calibration fitted.
+"""
+
+from dataclasses import dataclass, field
+import math
+from typing import Optional, Tuple
+
+import numpy as np
+
+from . import camera, geodesy, rotation, terrain
+
+YAW_SOURCES = ("gimbal", "flight")
+
+
+class ModelError(ValueError):
+    """The metadata cannot give a camera model; the message says what lacks."""
+
+
+@dataclass(frozen=True)
+class Correction:
+    """What a rigorous calibration changes in the metadata's camera model.
+
+    - ``mounting``: index into ``rotation.mountings()`` (0 = DJI's standard);
+    - ``yaw_source``: ``"gimbal"`` (GimbalYawDegree) or ``"flight"``;
+    - ``boresight_rad``: rotation vector (camera frame) of the camera relative
+      to what the gimbal angles say: ``R = R_metadata · exp([ω]×)``;
+    - ``focal_scale``: factor on fx and fy;
+    - ``principal_offset_px``: (dcol, drow) added to the principal point, in
+      pixels of the calibrated camera's size, scaled for resized copies;
+    - ``k1_delta``: added to the metadata's k1;
+    - ``position_offset_m``: (east, north, up) added to the camera position —
+      a GPS or altitude bias.
+    """
+
+    mounting: int = 0
+    yaw_source: str = "gimbal"
+    boresight_rad: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    focal_scale: float = 1.0
+    principal_offset_px: Tuple[float, float] = (0.0, 0.0)
+    k1_delta: float = 0.0
+    position_offset_m: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    reference_size: Optional[Tuple[int, int]] = None  # (width, height) of principal_offset_px
+
+
+@dataclass(frozen=True, eq=False)
+class PhotoModel:
+    """A photo's camera: centre (3,) in ``epsg``, rotation, interior."""
+
+    photo: str
+    epsg: int
+    position: np.ndarray
+    R_enu_from_cam: np.ndarray
+    intrinsics: camera.Intrinsics
+    convergence_deg: float = 0.0
+    flags: Tuple[str, ...] = field(default_factory=tuple)
+
+
+def attitude_deg(meta, yaw_source: str = "gimbal"):
+    """(yaw, pitch, roll) in degrees used for the model, or ModelError."""
+    if yaw_source not in YAW_SOURCES:
+        raise ValueError("yaw source must be one of %s" % (YAW_SOURCES,))
+    yaw = meta.yaw if yaw_source == "gimbal" else meta.flight_yaw
+    missing = [name for name, value in (("%s yaw" % yaw_source, yaw), ("gimbal pitch", meta.pitch),
+                                        ("gimbal roll", meta.roll)) if value is None]
+    if missing:
+        raise ModelError("no %s in the metadata" % " / ".join(missing))
+    return yaw, meta.pitch, meta.roll
+
+
+def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int] = None,
+                takeoff_z: Optional[float] = None) -> PhotoModel:
+    """The rigorous model of a photo.
+
+    ``epsg`` is the UTM grid to work in (default: the photo's own zone; a
+    neighbouring zone works too).  The camera height is the absolute altitude,
+    or ``takeoff_z + rel_alt`` when ``takeoff_z`` (the ground height at the
+    take-off point, in the vertical reference wanted) is given.
+    Raises ``ModelError`` when the metadata lacks what the model needs.
+    """
+    if meta.lat is None or meta.lon is None:
+        raise ModelError("no GPS position in the metadata")
+    if takeoff_z is None:
+        if meta.abs_alt is None:
+            raise ModelError("no absolute altitude in the metadata")
+        z = meta.abs_alt
+    else:
+        if meta.rel_alt is None:
+            raise ModelError("no relative altitude in the metadata")
+        z = takeoff_z + meta.rel_alt
+    yaw, pitch, roll = attitude_deg(meta, correction.yaw_source)
+    intr = camera.intrinsics_from_metadata(meta)
+    if intr is None:
+        raise ModelError("no focal length or image size in the metadata")
+    epsg = epsg or meta.utm_epsg or geodesy.utm_epsg(meta.lon, meta.lat)
+    x, y = geodesy.lonlat_to_utm(meta.lon, meta.lat, epsg)
+    gamma = float(geodesy.meridian_convergence_deg(meta.lon, meta.lat, epsg))
+    position = np.array([x, y, z], dtype=float) + np.asarray(correction.position_offset_m)
+    mount = rotation.mountings()[correction.mounting]
+    r = rotation.enu_from_cam(yaw, pitch, roll, gamma, mount)
+    if any(correction.boresight_rad):
+        r = r @ rotation.small_rotation(np.asarray(correction.boresight_rad))
+    return PhotoModel(photo=meta.photo, epsg=int(epsg), position=position, R_enu_from_cam=r,
+                      intrinsics=corrected_intrinsics(intr, correction),
+                      convergence_deg=gamma)
+
+
+def corrected_intrinsics(intr: camera.Intrinsics, correction: Correction) -> camera.Intrinsics:
+    """The metadata's interior orientation with a calibration's changes."""
+    dcol, drow = correction.principal_offset_px
+    if correction.reference_size is not None:
+        dcol *= intr.width / correction.reference_size[0]
+        drow *= intr.height / correction.reference_size[1]
+    return intr.with_changes(fx=intr.fx * correction.focal_scale,
+                             fy=intr.fy * correction.focal_scale,
+                             cx=intr.cx + dcol, cy=intr.cy + drow,
+                             k1=intr.k1 + correction.k1_delta)
+
+
+def pixel_rays(model: PhotoModel, col, row):
+    """Unit ray directions (N, 3) in the grid frame through pixels."""
+    rays_cam = camera.pixel_to_ray(model.intrinsics, np.ravel(col), np.ravel(row))
+    return rays_cam @ model.R_enu_from_cam.T
+
+
+def pixel_to_ground(model: PhotoModel, col, row, ground,
+                    max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
+    """Ground points of pixels: ``(points (N, 3), ok (N,), range_m (N,))``.
+
+    ``ok`` is False (and the point NaN) for pixels whose ray misses the
+    ground within ``max_range_m`` — above the horizon, off the DEM, no-data.
+    """
+    return terrain.intersect(ground, model.position, pixel_rays(model, col, row), max_range_m)
+
+
+def ground_to_pixel(model: PhotoModel, points):
+    """Pixels of ground points (N, 3): ``(col, row, in_front, inside, range_m)``.
+
+    ``in_front``: the point is in front of the camera where the lens model
+    holds; ``inside``: and it falls on the image.
+    """
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    offset = points - model.position
+    rays_cam = offset @ model.R_enu_from_cam
+    col, row, in_front = camera.ray_to_pixel(model.intrinsics, rays_cam)
+    inside = in_front & camera.inside_image(model.intrinsics, col, row)
+    return col, row, in_front, inside, np.linalg.norm(offset, axis=1)
+
+
+def image_outline(intr: camera.Intrinsics, per_edge: int = 8):
+    """Pixel coordinates around the image border, clockwise on the image from
+    the top-left corner: top edge, right edge, bottom edge, left edge;
+    ``4·per_edge`` points, each corner once."""
+    w, h = float(intr.width), float(intr.height)
+    s = np.linspace(0.0, 1.0, per_edge, endpoint=False)
+    col = np.concatenate([s * w, np.full(per_edge, w), w - s * w, np.zeros(per_edge)])
+    row = np.concatenate([np.zeros(per_edge), s * h, np.full(per_edge, h), h - s * h])
+    return col, row
+
+
+def footprint(model: PhotoModel, ground, per_edge: int = 8,
+              max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
+    """The ground outline of the photo: ``(vertices (K, 3), clipped)``.
+
+    Border rays that miss the ground within ``max_range_m`` (oblique photos
+    seeing the horizon) are replaced by the point at ``max_range_m``
+    horizontally in their direction, at the ground height below the camera,
+    and ``clipped`` is True: a footprint is bounded, never a sliver to
+    infinity.  Vertices follow the image border clockwise from the top-left
+    corner (``image_outline``); a camera looking down sees the ground
+    unmirrored, so they run clockwise on the map too.
+    """
+    col, row = image_outline(model.intrinsics, per_edge)
+    rays = pixel_rays(model, col, row)
+    points, ok, _ = terrain.intersect(ground, model.position, rays, max_range_m)
+    clipped = not ok.all()
+    if clipped:
+        horizontal = rays[:, :2]
+        norm = np.linalg.norm(horizontal, axis=1)
+        norm = np.where(norm > 1e-12, norm, 1.0)
+        far_xy = model.position[:2] + max_range_m * horizontal / norm[:, None]
+        base_z = ground.height(model.position[0], model.position[1])
+        if not np.isfinite(base_z):
+            base_z = np.nanmin(points[:, 2]) if ok.any() else model.position[2]
+        far = np.column_stack([far_xy, np.full(len(far_xy), float(base_z))])
+        points = np.where(ok[:, None], points, far)
+    return points, clipped
+
+
+def ground_sample_distance_m(model: PhotoModel, ground) -> float:
+    """Ground size of one pixel at the image centre (m), NaN when the centre
+    ray misses the ground: range / focal, divided by the cosine of the
+    incidence along the look direction (the geometric mean of the two axes)."""
+    intr = model.intrinsics
+    points, ok, rng = pixel_to_ground(model, [intr.width / 2.0], [intr.height / 2.0], ground)
+    if not ok[0]:
+        return math.nan
+    ray = pixel_rays(model, [intr.width / 2.0], [intr.height / 2.0])[0]
+    f = 0.5 * (intr.fx + intr.fy)
+    cos_incidence = max(abs(ray[2]), 1e-6)
+    return float(rng[0] / f / math.sqrt(cos_incidence))

@@ -1,0 +1,112 @@
+"""Rotations in DJI's convention, from the camera frame to the map grid.
+
+Frames:
+
+- camera: x right, y down, z forward (optical axis) — see ``core.camera``;
+- gimbal: x forward (optical axis), y right, z down, at zero angles level and
+  pointing north;
+- NED: north, east, down, at the camera;
+- ENU: east, north, up — here the *grid* axes of the UTM output, so the
+  north-based yaw is turned by the meridian convergence.
+
+DJI defines the gimbal attitude in NED by yaw, pitch, roll applied in ZYX
+order (yaw about down, then pitch about the new right axis, then roll about
+the optical axis), degrees, yaw clockwise from north, pitch up positive
+(−90° = nadir).  The full chain is
+
+    R_enu_from_cam = N · Rz(yaw − convergence) · Ry(pitch) · Rx(roll) · M
+
+with N the NED → ENU axis swap and M the camera → gimbal axis map.  Unlike an
+Euler sequence about fixed vertical axes it has no degeneracy at nadir, and
+roll ±180° turns the image about the optical axis without moving the view.
+All functions are vectorised over leading axes: angles (...,) → (..., 3, 3).
+"""
+
+import itertools
+
+import numpy as np
+
+# NED -> ENU: east = NED y, north = NED x, up = -NED z.
+R_ENU_FROM_NED = np.array([[0.0, 1.0, 0.0],
+                           [1.0, 0.0, 0.0],
+                           [0.0, 0.0, -1.0]])
+
+# Camera (x right, y down, z forward) -> gimbal (x forward, y right, z down):
+# the columns are the camera axes seen in the gimbal frame.
+R_GIMBAL_FROM_CAM = np.array([[0.0, 0.0, 1.0],
+                              [1.0, 0.0, 0.0],
+                              [0.0, 1.0, 0.0]])
+
+
+def rot_x(angle_rad):
+    """Active rotation about x by ``angle_rad`` (right-handed)."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    o, z = np.ones_like(c), np.zeros_like(c)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1),
+                     np.stack([z, s, c], -1)], -2)
+
+
+def rot_y(angle_rad):
+    """Active rotation about y by ``angle_rad`` (right-handed)."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    o, z = np.ones_like(c), np.zeros_like(c)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1),
+                     np.stack([-s, z, c], -1)], -2)
+
+
+def rot_z(angle_rad):
+    """Active rotation about z by ``angle_rad`` (right-handed)."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    o, z = np.ones_like(c), np.zeros_like(c)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1),
+                     np.stack([z, z, o], -1)], -2)
+
+
+def ned_from_gimbal(yaw_deg, pitch_deg, roll_deg):
+    """DJI's attitude: Rz(yaw) · Ry(pitch) · Rx(roll), gimbal → NED."""
+    return (rot_z(np.radians(yaw_deg)) @ rot_y(np.radians(pitch_deg))
+            @ rot_x(np.radians(roll_deg)))
+
+
+def enu_from_cam(yaw_deg, pitch_deg, roll_deg, convergence_deg=0.0,
+                 mounting=R_GIMBAL_FROM_CAM):
+    """R_enu_from_cam of the module docstring.
+
+    ``convergence_deg`` is the meridian convergence at the camera
+    (``core.geodesy.meridian_convergence_deg``) so that ENU is the UTM grid;
+    ``mounting`` replaces the standard camera → gimbal map M (see
+    ``mountings``) for cameras mounted or labelled differently.
+    """
+    yaw_grid = np.asarray(yaw_deg, dtype=float) - convergence_deg
+    return R_ENU_FROM_NED @ ned_from_gimbal(yaw_grid, pitch_deg, roll_deg) @ mounting
+
+
+def small_rotation(omega_rad):
+    """The rotation exp([ω]×) of a rotation vector ω (..., 3), by Rodrigues'
+    formula; used for the boresight misalignment in the camera frame."""
+    omega = np.asarray(omega_rad, dtype=float)
+    theta = np.linalg.norm(omega, axis=-1)[..., None, None]
+    k = np.zeros(omega.shape[:-1] + (3, 3))
+    k[..., 0, 1], k[..., 0, 2] = -omega[..., 2], omega[..., 1]
+    k[..., 1, 0], k[..., 1, 2] = omega[..., 2], -omega[..., 0]
+    k[..., 2, 0], k[..., 2, 1] = -omega[..., 1], omega[..., 0]
+    eye = np.broadcast_to(np.eye(3), k.shape)
+    safe = np.where(theta > 1e-12, theta, 1.0)
+    a = np.where(theta > 1e-12, np.sin(theta) / safe, 1.0)
+    b = np.where(theta > 1e-12, (1.0 - np.cos(theta)) / (safe * safe), 0.5)
+    return eye + a * k + b * (k @ k)
+
+
+def mountings():
+    """The 24 axis-aligned rotations (signed permutation matrices with
+    determinant +1), the standard camera → gimbal map ``R_GIMBAL_FROM_CAM``
+    first.  Trying each finds cameras mounted reversed or rotated, and makers
+    whose angle conventions differ from DJI's by axis swaps."""
+    found = [R_GIMBAL_FROM_CAM]
+    for perm in itertools.permutations(range(3)):
+        for signs in itertools.product((1.0, -1.0), repeat=3):
+            m = np.zeros((3, 3))
+            m[perm, range(3)] = signs
+            if np.linalg.det(m) > 0 and not any(np.array_equal(m, f) for f in found):
+                found.append(m)
+    return np.array(found)

@@ -26,6 +26,15 @@ class Plane:
         return np.full(np.broadcast(np.asarray(x), np.asarray(y)).shape, float(self.z_m))
 
 
+@dataclass(frozen=True)
+class VerticalPlane:
+    """The vertical plane ``x = value_m`` (axis 0) or ``y = value_m`` (axis 1):
+    the paper's formulas (7) and (8) know X or Y instead of Z."""
+
+    axis: int
+    value_m: float
+
+
 @dataclass(frozen=True, eq=False)
 class Dem:
     """Heights on a north-up grid.
@@ -89,6 +98,8 @@ def intersect(ground, origin, direction, max_range_m=DEFAULT_MAX_RANGE_M):
     origin = np.broadcast_to(np.asarray(origin, dtype=float), direction.shape)
     if isinstance(ground, Plane):
         t, ok = _intersect_plane(ground.z_m, origin, direction, max_range_m)
+    elif isinstance(ground, VerticalPlane):
+        t, ok = _intersect_vertical(ground, origin, direction, max_range_m)
     else:
         t, ok = _intersect_dem(ground, origin, direction, max_range_m)
     t = np.where(ok, t, np.nan)
@@ -101,6 +112,15 @@ def _intersect_plane(z_m, origin, direction, max_range_m):
     going_down = dz < -1e-12
     t = np.where(going_down, (z_m - origin[:, 2]) / np.where(going_down, dz, -1.0), np.nan)
     ok = going_down & (t >= 0.0) & (t <= max_range_m)
+    return t, ok
+
+
+def _intersect_vertical(plane, origin, direction, max_range_m):
+    d = direction[:, plane.axis]
+    moving = np.abs(d) > 1e-12
+    t = np.where(moving, (plane.value_m - origin[:, plane.axis]) / np.where(moving, d, 1.0),
+                 np.nan)
+    ok = moving & (t >= 0.0) & (t <= max_range_m)
     return t, ok
 
 

@@ -1,0 +1,147 @@
+"""The calibration file: a self-describing, versioned JSON document.
+
+Top level (version 1)::
+
+    {"format": "directgeo-calibration", "version": 1,
+     "method": "rigorous" | "paper",
+     "software": "DirectGeo x.y.z", "created": "<UTC ISO 8601>",
+     "camera": {"make": ..., "model": ..., "width": px, "height": px},
+     "rmse_m": <float>,
+     "photos": [{"photo": <name>, "residuals_m": [...], ...}, ...],
+     ... method-specific keys (see core.paper and core.calibration)}
+
+Files are written atomically (a temporary file in the same folder, then an
+atomic rename), so a crash or a cancelled run never leaves half a file; on
+reading, everything is validated and refused with a message naming the file
+and the reason.
+"""
+
+import json
+import math
+import os
+import tempfile
+from typing import Optional
+
+FORMAT = "directgeo-calibration"
+VERSION = 1
+METHODS = ("rigorous", "paper")
+
+# Keys each method must carry, checked on reading.
+_REQUIRED = {
+    "paper": ("view", "tx_rad", "ty_rad"),
+    "rigorous": ("parameters",),
+}
+
+
+class CalibrationFileError(ValueError):
+    """A calibration file that cannot be used; ``str()`` names file and reason."""
+
+
+def write_calibration(path: str, doc: dict) -> None:
+    """Validate ``doc`` and write it to ``path`` atomically."""
+    doc = dict(doc)
+    doc.setdefault("format", FORMAT)
+    doc.setdefault("version", VERSION)
+    validate(doc, path)
+    try:
+        text = json.dumps(doc, indent=1, allow_nan=False)
+    except ValueError:
+        raise CalibrationFileError("%s: refusing to write a non-finite number" % path)
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".directgeo-", suffix=".json.tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def read_calibration(path: str) -> dict:
+    """The validated document of the calibration file at ``path``."""
+    try:
+        with open(path, "r", encoding="utf-8") as fh:
+            text = fh.read(16 * 1024 * 1024 + 1)
+    except OSError as err:
+        raise CalibrationFileError("%s: cannot read the calibration file (%s)"
+                                   % (path, err.strerror or err))
+    except UnicodeDecodeError:
+        raise CalibrationFileError("%s: not a calibration file (not UTF-8 text)" % path)
+    if len(text) > 16 * 1024 * 1024:
+        raise CalibrationFileError("%s: too large to be a calibration file" % path)
+    try:
+        doc = json.loads(text, parse_constant=_refuse_constant)
+    except ValueError as err:
+        raise CalibrationFileError("%s: not a valid calibration file (%s)" % (path, err))
+    validate(doc, path)
+    return doc
+
+
+def _refuse_constant(name):
+    raise ValueError("non-finite number %s" % name)
+
+
+def validate(doc, path: str = "calibration") -> None:
+    """Raise CalibrationFileError unless ``doc`` is a usable calibration."""
+    def fail(reason):
+        raise CalibrationFileError("%s: %s" % (path, reason))
+
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        fail("not a DirectGeo calibration file (no \"format\": \"%s\")" % FORMAT)
+    version = doc.get("version")
+    if not isinstance(version, int) or isinstance(version, bool) or version < 1:
+        fail("invalid version %r" % (version,))
+    if version > VERSION:
+        fail("written by a newer DirectGeo (file version %d, this version reads up to %d); "
+             "update the plugin" % (version, VERSION))
+    method = doc.get("method")
+    if method not in METHODS:
+        fail("unknown method %r (expected one of %s)" % (method, ", ".join(METHODS)))
+    cam = doc.get("camera")
+    if not isinstance(cam, dict):
+        fail("no camera description")
+    for key in ("width", "height"):
+        if not _positive_int(cam.get(key)):
+            fail("camera %s must be a positive integer" % key)
+    missing = [key for key in _REQUIRED[method] if key not in doc]
+    if missing:
+        fail("the %s calibration lacks %s" % (method, ", ".join(missing)))
+    if not isinstance(doc.get("photos", []), list):
+        fail("\"photos\" must be a list")
+    rmse = doc.get("rmse_m")
+    if rmse is not None and not (_number(rmse) and math.isfinite(rmse)):
+        fail("rmse_m must be a finite number")
+
+
+def _positive_int(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value > 0
+
+
+def _number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def camera_of(meta) -> dict:
+    """The camera description of a photo, as the file stores it."""
+    return {"make": meta.make, "model": meta.model, "width": meta.width, "height": meta.height}
+
+
+def camera_mismatch(doc: dict, meta) -> Optional[str]:
+    """A warning text when a photo is from another camera model than the
+    calibration's (it is still used: the user may know better), else None."""
+    cam = doc["camera"]
+    theirs = (cam.get("make"), cam.get("model"))
+    mine = (meta.make, meta.model)
+    if all(theirs) and all(mine) and tuple(s.lower() for s in theirs) != \
+            tuple(s.lower() for s in mine):
+        return ("%s is from a %s %s, the calibration from a %s %s"
+                % (meta.photo, mine[0], mine[1], theirs[0], theirs[1]))
+    if meta.width and meta.height and (meta.width, meta.height) != (cam["width"], cam["height"]) \
+            and meta.width * cam["height"] != meta.height * cam["width"]:
+        return ("%s is %d × %d, the calibration's camera %d × %d"
+                % (meta.photo, meta.width, meta.height, cam["width"], cam["height"]))
+    return None

@@ -1,0 +1,216 @@
+"""A virtual drone: true cameras over a true ground, and the metadata a real
+drone would write about them — with realistic errors.
+
+The truth: camera centres (UTM), attitudes, a lens (focal, principal point,
+distortion) and a boresight misalignment between what the gimbal reports and
+where the camera looks; a ground that is flat or hilly (a DEM).  The
+metadata: GPS with noise and bias, barometric altitude bias, angle noise, a
+35 mm focal equivalent a few per cent off, optionally DJI's DewarpData.
+Photos are written as real JPEGs (photofactory); reference footprints and
+ground control points come from the true cameras; ``evaluate`` measures
+ground errors of any model against the truth on pixels of other photos.
+"""
+
+from dataclasses import dataclass, field, replace
+import math
+from typing import List, Optional, Sequence
+
+import numpy as np
+
+from directgeo.core import camera, geodesy, projection, rotation, terrain
+from photofactory import PhotoSpec, write_photo
+
+
+@dataclass
+class Flight:
+    width: int = 4000
+    height: int = 3000
+    focal35_mm: int = 24                    # what EXIF says (an integer, as drones write it)
+    true_pp: tuple = (0.0, 0.0)            # principal point offset from the centre, px
+    true_lens: tuple = (0.0, 0.0, 0.0, 0.0, 0.0)   # k1, k2, p1, p2, k3
+    dewarp: bool = False                    # write the true lens as DewarpData
+    focal_error: float = 0.05               # the focal35 estimate is f·(1 + focal_error)
+    boresight_deg: tuple = (0.0, 0.0, 0.0)  # hidden misalignment (camera frame)
+    gps_noise_m: float = 0.0                # per photo, per horizontal axis
+    gps_bias_m: tuple = (0.0, 0.0)
+    alt_bias_m: float = 0.0                 # added to abs and rel altitude
+    alt_noise_m: float = 0.0
+    angle_noise_deg: float = 0.0            # per photo on yaw, pitch, roll
+    rtk: bool = True
+    origin_lonlat: tuple = (120.95, 24.68)
+    ground_z: float = 50.0                  # take-off ground height (flat part)
+    seed: int = 1
+
+    @property
+    def true_f_px(self) -> float:
+        """The true focal length: the 35 mm estimate is ``focal_error`` off."""
+        estimate = self.focal35_mm * math.hypot(self.width, self.height) \
+            / camera.FULL_FRAME_DIAGONAL_MM
+        return estimate / (1.0 + self.focal_error)
+
+
+@dataclass
+class Shot:
+    name: str
+    position: np.ndarray          # true camera centre, UTM
+    yaw: float                    # true gimbal angles (deg, yaw from true north)
+    pitch: float
+    roll: float
+    meta_spec: Optional[PhotoSpec] = None
+
+
+@dataclass
+class VirtualDrone:
+    flight: Flight
+    ground: object                # terrain.Plane or terrain.Dem (the truth)
+    shots: List[Shot] = field(default_factory=list)
+    epsg: int = 0
+
+    # -- truth ---------------------------------------------------------------
+    @property
+    def true_intrinsics(self) -> camera.Intrinsics:
+        f = self.flight
+        k1, k2, p1, p2, k3 = f.true_lens
+        return camera.Intrinsics(f.width, f.height, f.true_f_px, f.true_f_px,
+                                 f.width / 2.0 + f.true_pp[0], f.height / 2.0 + f.true_pp[1],
+                                 k1=k1, k2=k2, k3=k3, p1=p1, p2=p2, source="truth")
+
+    def true_model(self, shot: Shot) -> projection.PhotoModel:
+        lon, lat = geodesy.utm_to_lonlat(shot.position[0], shot.position[1], self.epsg)
+        gamma = float(geodesy.meridian_convergence_deg(lon, lat, self.epsg))
+        r = rotation.enu_from_cam(shot.yaw, shot.pitch, shot.roll, gamma)
+        r = r @ rotation.small_rotation(np.radians(self.flight.boresight_deg))
+        return projection.PhotoModel(photo=shot.name, epsg=self.epsg, position=shot.position,
+                                     R_enu_from_cam=r, intrinsics=self.true_intrinsics)
+
+    def true_ground_points(self, shot: Shot, col, row):
+        return projection.pixel_to_ground(self.true_model(shot), col, row, self.ground)
+
+    # -- products ------------------------------------------------------------
+    def write_photos(self, folder) -> List[str]:
+        return [write_photo(folder / (s.name + ".JPG"), s.meta_spec) for s in self.shots]
+
+    def footprint_polygon(self, shot: Shot):
+        """True ground positions of the four image corners, TL, TR, BR, BL."""
+        f = self.flight
+        col = np.array([0.0, f.width, f.width, 0.0])
+        row = np.array([0.0, 0.0, f.height, f.height])
+        pts, ok, _ = self.true_ground_points(shot, col, row)
+        assert ok.all(), "a reference footprint corner misses the ground"
+        return pts
+
+    def gcps(self, shot: Shot, n: int, rng: np.random.Generator, margin=0.08):
+        """``n`` ground control points seen by ``shot``: (col, row, x, y, z)."""
+        f = self.flight
+        col = rng.uniform(margin * f.width, (1 - margin) * f.width, n)
+        row = rng.uniform(margin * f.height, (1 - margin) * f.height, n)
+        pts, ok, _ = self.true_ground_points(shot, col, row)
+        return np.column_stack([col, row, pts])[ok]
+
+    def evaluate(self, models: Sequence[projection.PhotoModel], shots: Sequence[Shot],
+                 ground, grid=7):
+        """Horizontal errors (m) of ``models`` against the truth on a grid of
+        pixels of each shot; pixels whose true or modelled ray misses are left
+        out."""
+        f = self.flight
+        col, row = np.meshgrid(np.linspace(0.05, 0.95, grid) * f.width,
+                               np.linspace(0.05, 0.95, grid) * f.height)
+        errors = []
+        for model, shot in zip(models, shots):
+            truth, ok_t, _ = self.true_ground_points(shot, col.ravel(), row.ravel())
+            pred, ok_p, _ = projection.pixel_to_ground(model, col.ravel(), row.ravel(), ground)
+            ok = ok_t & ok_p
+            errors.append(np.hypot(*(pred[ok, :2] - truth[ok, :2]).T))
+        return np.concatenate(errors)
+
+
+def hilly_dem(center_xy, size_m=1200.0, cell_m=2.0, relief_m=40.0, base_z=50.0, seed=3):
+    """A smooth hilly DEM (sum of Gaussian hills) around ``center_xy``."""
+    rng = np.random.default_rng(seed)
+    n = int(size_m / cell_m)
+    x0 = center_xy[0] - size_m / 2.0
+    y0 = center_xy[1] + size_m / 2.0
+    xs = x0 + (np.arange(n) + 0.5) * cell_m
+    ys = y0 - (np.arange(n) + 0.5) * cell_m
+    gx, gy = np.meshgrid(xs, ys)
+    z = np.full(gx.shape, base_z)
+    for _ in range(12):
+        cx, cy = center_xy[0] + rng.uniform(-450, 450), center_xy[1] + rng.uniform(-450, 450)
+        s = rng.uniform(60, 200)
+        z += rng.uniform(0.3, 1.0) * relief_m * np.exp(-((gx - cx) ** 2 + (gy - cy) ** 2)
+                                                      / (2 * s * s))
+    return terrain.Dem(heights=z, x0=x0, y0=y0, dx=cell_m, dy=cell_m)
+
+
+def make_flight(flight: Flight, *, height_agl=100.0, pitch=-90.0, lines=4, per_line=6,
+                spacing_m=60.0, hilly=False, prefix="DJI") -> VirtualDrone:
+    """A lawn-mower survey: ``lines`` back-and-forth lines of ``per_line``
+    shots, gimbal yaw along the line (alternating by 180°)."""
+    rng = np.random.default_rng(flight.seed)
+    epsg = geodesy.utm_epsg(*flight.origin_lonlat)
+    cx, cy = geodesy.lonlat_to_utm(*flight.origin_lonlat, epsg)
+    ground = hilly_dem((cx, cy), base_z=flight.ground_z) if hilly \
+        else terrain.Plane(flight.ground_z)
+    drone = VirtualDrone(flight=flight, ground=ground, epsg=epsg)
+    takeoff = np.array([cx - 200.0, cy - 200.0])
+    takeoff_z = float(ground.height(*takeoff))
+    k = 0
+    for line in range(lines):
+        heading = 0.0 if line % 2 == 0 else 180.0
+        for j in range(per_line):
+            along = (j - (per_line - 1) / 2.0) * spacing_m
+            if heading == 180.0:
+                along = -along
+            x = cx + (line - (lines - 1) / 2.0) * spacing_m
+            y = cy + along
+            # Oblique cameras look along the line; step back so they see it.
+            if pitch > -89.0:
+                back = height_agl / math.tan(math.radians(-pitch))
+                y -= back if heading == 0.0 else -back
+            z = takeoff_z + height_agl
+            pos = np.array([x, y, z])
+            lon, lat = geodesy.utm_to_lonlat(x, y, epsg)
+            gamma = float(geodesy.meridian_convergence_deg(lon, lat, epsg))
+            # Metadata yaw is from true north; the grid heading is `heading`.
+            yaw_true = heading + gamma
+            shot = Shot(name="%s_%04d" % (prefix, k + 1), position=pos,
+                        yaw=_wrap(yaw_true), pitch=pitch, roll=0.0)
+            shot.meta_spec = metadata_spec(drone, shot, rng, takeoff_z)
+            drone.shots.append(shot)
+            k += 1
+    return drone
+
+
+def _wrap(angle):
+    return (angle + 180.0) % 360.0 - 180.0
+
+
+def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
+    """What the drone writes about a shot, errors included."""
+    f = drone.flight
+    e = np.array(f.gps_bias_m) + rng.normal(0.0, f.gps_noise_m, 2) if f.gps_noise_m \
+        else np.array(f.gps_bias_m, dtype=float)
+    lon, lat = geodesy.utm_to_lonlat(shot.position[0] + e[0], shot.position[1] + e[1],
+                                     drone.epsg)
+    dz = f.alt_bias_m + (rng.normal(0.0, f.alt_noise_m) if f.alt_noise_m else 0.0)
+    abs_alt = shot.position[2] + dz
+    rel_alt = shot.position[2] - takeoff_z + dz
+    noise = rng.normal(0.0, f.angle_noise_deg, 3) if f.angle_noise_deg else np.zeros(3)
+    spec = PhotoSpec(width=f.width, height=f.height, model="FC-VIRTUAL", lat=lat, lon=lon,
+                     gps_seconds_denominator=100000,
+                     abs_alt=round(abs_alt, 3), rel_alt=round(rel_alt, 3),
+                     yaw=round(_wrap(shot.yaw + noise[0]), 2),
+                     pitch=round(shot.pitch + noise[1], 2),
+                     roll=round(shot.roll + noise[2], 2),
+                     flight_yaw=round(_wrap(shot.yaw + 3.0), 2), flight_pitch=0.0,
+                     flight_roll=0.0, focal_mm=None, focal35_mm=f.focal35_mm,
+                     rtk_flag=50 if f.rtk else 16,
+                     time="2024:05:01 10:%02d:%02d" % divmod(int(shot.name[-4:]), 60))
+    if f.dewarp:
+        k1, k2, p1, p2, k3 = f.true_lens
+        spec.dewarp = (f.true_f_px, f.true_f_px, f.true_pp[0], f.true_pp[1], k1, k2, p1, p2, k3)
+    return spec
+
+
+def with_flight(drone: VirtualDrone, **changes) -> VirtualDrone:
+    return replace(drone, flight=replace(drone.flight, **changes))

@@ -3,18 +3,29 @@ reading a folder of photos with progress, cancel and one line per bad file."""
 
 import os
 
+from dataclasses import dataclass
+from typing import Optional
+
 from qgis.core import (
+    QgsCoordinateReferenceSystem,
     QgsField,
     QgsFields,
     QgsProcessingAlgorithm,
     QgsProcessingException,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterCrs,
     QgsProcessingParameterDefinition,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFile,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
 )
 from qgis.PyQt.QtCore import QCoreApplication, QVariant
 from qgis.PyQt.QtGui import QIcon
 
-from ..core import photos
+from ..core import mapping, photos
 from ..core.metadata import PhotoError, read_photo
+from . import qgis_io
 
 ICON_DIR = os.path.join(os.path.dirname(os.path.dirname(__file__)), "icons")
 
@@ -145,3 +156,138 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
                 self.skipped += 1
                 feedback.reportError(self.tr("Skipped {0}").format(err), False)
         feedback.setProgress(progress_start + progress_span)
+
+
+@dataclass
+class MappingSetup:
+    """What the mapping algorithms share for one run."""
+
+    metas: list
+    doc: Optional[dict]
+    epsg: int
+    ground: mapping.GroundSpec
+    takeoff_z: Optional[float]
+    yaw_source: Optional[str]
+    target_crs: QgsCoordinateReferenceSystem
+
+    @property
+    def method(self) -> str:
+        return self.doc["method"] if self.doc else "rigorous"
+
+    def mapper(self, meta):
+        """The photo's mapper; ModelError names what its metadata lacks."""
+        return mapping.mapper_for(meta, self.doc, self.ground, self.epsg, self.takeoff_z,
+                                  self.yaw_source)
+
+
+class MappingAlgorithm(DirectGeoAlgorithm):
+    """Base of the algorithms that map photos to the ground: the shared
+    parameters PHOTOS, CALIBRATION, DEM, TARGET_CRS and the advanced ones."""
+
+    PHOTOS = "PHOTOS"
+    RECURSIVE = "RECURSIVE"
+    CALIBRATION = "CALIBRATION"
+    DEM = "DEM"
+    TARGET_CRS = "TARGET_CRS"
+    ALTITUDE = "ALTITUDE"
+    TAKEOFF_Z = "TAKEOFF_Z"
+    YAW_SOURCE = "YAW_SOURCE"
+
+    ALTITUDE_OPTIONS = ("Absolute altitude (AbsoluteAltitude / GPS altitude)",
+                        "Take-off ground height + relative altitude")
+    YAW_OPTIONS = ("The calibration's (gimbal yaw without calibration)", "Gimbal yaw",
+                   "Flight (aircraft) yaw")
+
+    def add_photo_parameters(self, calibration=True, dem=True, target_crs=True):
+        self.add(QgsProcessingParameterFile(
+            self.PHOTOS, self.tr("Photos folder"),
+            behavior=QgsProcessingParameterFile.Behavior.Folder),
+            "The folder of JPEG photos (or one photo).")
+        if calibration:
+            self.add(QgsProcessingParameterFile(
+                self.CALIBRATION, self.tr("Calibration file"), extension="json",
+                optional=True),
+                "A calibration file from 'Calibrate camera from reference photos'. Without "
+                "it the rigorous model uses the metadata as it is.")
+        if dem:
+            self.add(QgsProcessingParameterRasterLayer(
+                self.DEM, self.tr("DEM"), optional=True),
+                "A terrain or surface model (any CRS; heights in the vertical reference "
+                "of the photos' altitudes). Without it the ground is the horizontal plane "
+                "at the take-off height of each photo (absolute − relative altitude).")
+        if target_crs:
+            self.add(QgsProcessingParameterCrs(
+                self.TARGET_CRS, self.tr("Output CRS"), optional=True),
+                "CRS of the output layer. Default: the WGS 84 / UTM zone of the first "
+                "photo.")
+        self.add(QgsProcessingParameterBoolean(
+            self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
+            "Also use the photos of every sub-folder.", advanced=True)
+        self.add(QgsProcessingParameterEnum(
+            self.ALTITUDE, self.tr("Camera height"), options=[self.tr(o) for o in
+                                                               self.ALTITUDE_OPTIONS],
+            defaultValue=0),
+            "Absolute altitude as the drone wrote it, or the take-off ground height "
+            "(TAKEOFF_Z; else the DEM under the photo with the lowest relative altitude) "
+            "plus the relative altitude, for a DEM in another vertical reference.",
+            advanced=True)
+        self.add(QgsProcessingParameterNumber(
+            self.TAKEOFF_Z, self.tr("Take-off ground height (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, optional=True),
+            "Ground height at the take-off point, for the take-off + relative mode.",
+            advanced=True)
+        self.add(QgsProcessingParameterEnum(
+            self.YAW_SOURCE, self.tr("Yaw angle"), options=[self.tr(o) for o in
+                                                             self.YAW_OPTIONS],
+            defaultValue=0),
+            "Which yaw the rigorous model uses: the calibration's choice, the gimbal's "
+            "(GimbalYawDegree) or the aircraft's (FlightYawDegree).", advanced=True)
+
+    def mapping_setup(self, parameters, context, feedback, known=None, value=None,
+                      dem_required=False) -> MappingSetup:
+        """Read the photos, the calibration and the DEM of a run."""
+        folder = self.parameterAsFile(parameters, self.PHOTOS, context)
+        recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
+        paths = self.list_photos(folder, recursive)
+        metas = list(self.read_photos(paths, feedback, 0.0, 10.0))
+        if feedback.isCanceled():
+            raise QgsProcessingException(self.tr("Cancelled."))
+        if not metas:
+            raise QgsProcessingException(self.tr("None of the photos could be read."))
+        cal_path = self.parameterAsFile(parameters, self.CALIBRATION, context) \
+            if self.CALIBRATION in parameters else ""
+        doc = qgis_io.load_calibration(cal_path, metas, feedback)
+        epsg = qgis_io.run_epsg(metas)
+        dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context) \
+            if parameters.get(self.DEM) else None
+        if known is None:
+            known = mapping.KNOWN_DEM if dem_layer is not None else mapping.KNOWN_PLANE
+        if known == mapping.KNOWN_DEM and dem_layer is None:
+            raise QgsProcessingException(self.tr("The DEM ground needs a DEM layer."))
+        if dem_required and dem_layer is None:
+            raise QgsProcessingException(self.tr("A DEM layer is required."))
+        dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
+        ground = mapping.GroundSpec(known=known, value=value, dem=dem)
+        takeoff_z = None
+        if self.parameterAsEnum(parameters, self.ALTITUDE, context) == 1:
+            takeoff_z = self.parameterAsDouble(parameters, self.TAKEOFF_Z, context) \
+                if parameters.get(self.TAKEOFF_Z) not in (None, "") else None
+            if takeoff_z is None:
+                takeoff_z = mapping.estimate_takeoff_z(metas, dem, epsg)
+            if takeoff_z is None:
+                raise QgsProcessingException(self.tr(
+                    "The take-off height is unknown: give TAKEOFF_Z or a DEM."))
+            feedback.pushInfo(self.tr("Camera heights: take-off ground {0:.2f} m + relative "
+                                      "altitude").format(takeoff_z))
+        yaw = {1: "gimbal", 2: "flight"}.get(self.parameterAsEnum(parameters, self.YAW_SOURCE,
+                                                                   context))
+        crs = self.parameterAsCrs(parameters, self.TARGET_CRS, context) \
+            if parameters.get(self.TARGET_CRS) else None
+        if crs is None or not crs.isValid():
+            crs = qgis_io.utm_crs(epsg)
+        method = doc["method"] if doc else "rigorous (uncalibrated)"
+        feedback.pushInfo(self.tr("{0} photos, method {1}, working in EPSG:{2}").format(
+            len(metas), method, epsg))
+        return MappingSetup(metas=metas, doc=doc, epsg=epsg, ground=ground,
+                            takeoff_z=takeoff_z, yaw_source=yaw, target_crs=crs)
+

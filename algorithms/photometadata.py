@@ -34,12 +34,19 @@ FIELDS = (
 )
 
 
+def qdatetime(iso):
+    """A QDateTime of an ISO 8601 text, or None (NULL) when absent or invalid."""
+    if not iso:
+        return None
+    value = QDateTime.fromString(iso, Qt.DateFormat.ISODateWithMs)
+    return value if value.isValid() else None
+
+
 def metadata_attributes(meta):
     """The attribute values of a photo's feature, in FIELDS order (None = NULL)."""
     intr = intrinsics_from_metadata(meta)
-    time = QDateTime.fromString(meta.time, Qt.DateFormat.ISODateWithMs) if meta.time else None
     return [
-        meta.photo, meta.path, time if time is not None and time.isValid() else None,
+        meta.photo, meta.path, qdatetime(meta.time),
         meta.lat, meta.lon, meta.abs_alt, meta.rel_alt,
         meta.yaw, meta.pitch, meta.roll,
         meta.flight_yaw, meta.flight_pitch, meta.flight_roll,

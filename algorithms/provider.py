@@ -4,14 +4,16 @@ from qgis.core import QgsProcessingProvider
 from qgis.PyQt.QtCore import QCoreApplication
 
 from .base import icon, icon_path
+from .footprints import FootprintsAlgorithm
 from .photometadata import PhotoMetadataAlgorithm
+from .pixelstoground import PixelsToGroundAlgorithm
 
 
 class DirectGeoProvider(QgsProcessingProvider):
     """Provider ``directgeo``: algorithms are ``directgeo:<name>``."""
 
     ID = "directgeo"
-    ALGORITHMS = (PhotoMetadataAlgorithm,)
+    ALGORITHMS = (PhotoMetadataAlgorithm, FootprintsAlgorithm, PixelsToGroundAlgorithm)
 
     def id(self):
         return self.ID

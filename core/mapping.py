@@ -68,6 +68,11 @@ class RigorousMapper:
     def position(self):
         return self.model.position
 
+    @property
+    def image_size(self):
+        """(width, height) in pixels of the photo's file."""
+        return self.model.intrinsics.width, self.model.intrinsics.height
+
     def pixel_to_ground(self, col, row, max_range_m=terrain.DEFAULT_MAX_RANGE_M):
         return projection.pixel_to_ground(self.model, col, row, self.surface, max_range_m)
 
@@ -101,16 +106,18 @@ def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
     return RigorousMapper(meta, surface, correction, epsg, takeoff_z)
 
 
-def estimate_takeoff_z(metas, surface, epsg: int) -> Optional[float]:
-    """Ground height at take-off for the "relative altitude" mode: the
-    surface height under the photo with the lowest relative altitude (the
-    nearest to take-off that the photos tell).  None when unknown."""
+def estimate_takeoff_z(metas, dem: Optional[terrain.Dem], epsg: int) -> Optional[float]:
+    """Ground height at take-off for the "take-off + relative altitude" mode,
+    taken under the photo with the lowest relative altitude (the nearest to
+    take-off that the photos tell): from the DEM, or without one from that
+    photo's metadata plane (which makes the mode equal to absolute altitude).
+    None when unknown."""
     candidates = [m for m in metas if m.rel_alt is not None and m.lat is not None]
     if not candidates:
         return None
     first = min(candidates, key=lambda m: m.rel_alt)
-    if isinstance(surface, terrain.Plane):
+    if dem is None:
         return first.ground_z
     x, y = geodesy.lonlat_to_utm(first.lon, first.lat, epsg)
-    z = float(surface.height(x, y))
+    z = float(dem.height(x, y))
     return z if np.isfinite(z) else None

@@ -1,0 +1,216 @@
+"""directgeo:pixelstoground — ground coordinates of photo pixels."""
+
+from collections import OrderedDict
+
+import numpy as np
+from qgis.core import (
+    QgsFeature,
+    QgsFeatureSink,
+    QgsFields,
+    QgsGeometry,
+    QgsPoint,
+    QgsProcessing,
+    QgsProcessingException,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
+    QgsWkbTypes,
+)
+
+from ..core import geodesy, mapping, terrain
+from ..core.photos import index_by_key, photo_key
+from ..core.projection import ModelError
+from . import qgis_io, styles
+from .base import MappingAlgorithm, make_fields
+
+OWN_FIELDS = (("photo", "string"), ("col", "double"), ("row", "double"), ("x", "double"),
+              ("y", "double"), ("z", "double"), ("lat", "double"), ("lon", "double"),
+              ("range_m", "double"), ("method", "string"), ("flags", "string"))
+
+
+def find_field(fields, name):
+    """Index of a field by case-insensitive name, or -1."""
+    for i, f in enumerate(fields):
+        if f.name().lower() == name:
+            return i
+    return -1
+
+
+class PixelsToGroundAlgorithm(MappingAlgorithm):
+    PIXELS = "PIXELS"
+    KNOWN = "KNOWN"
+    VALUE = "VALUE"
+    MAX_RANGE = "MAX_RANGE"
+    OUTPUT = "OUTPUT"
+    COUNT = "COUNT"
+    SKIPPED = "SKIPPED"
+
+    KNOWN_OPTIONS = ("Ground plane from metadata (Z = absolute − relative altitude)", "DEM",
+                     "Fixed Z (formula 9)", "Fixed X (formula 7)", "Fixed Y (formula 8)")
+
+    NAME = "pixelstoground"
+    DISPLAY_NAME = "Pixels to ground"
+    GROUP = "Mapping"
+    GROUP_ID = "mapping"
+    ICON = "pixelstoground.svg"
+    HELP = ("Ground coordinates (x, y in the output CRS — the UTM zone of the photos unless "
+            "TARGET_CRS is given —, z and lat/lon) of pixels given as rows 'photo, col, row' of a table, a layer or a CSV "
+            "file. col goes right and row down from the photo's top-left corner (the centre "
+            "of the top-left pixel is 0.5, 0.5). The ground is the metadata plane, a DEM, "
+            "or a known Z, X or Y (the paper's formulas 9, 7, 8; X and Y in the photos' UTM "
+            "zone). A pixel outside the image or whose ray misses the ground (above the "
+            "horizon, off the DEM) is kept with an empty geometry and a 'flags' text; rows "
+            "naming a photo that is not in the folder are skipped and counted.")
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.add_photo_parameters(dem=False)
+        self.add(QgsProcessingParameterFeatureSource(
+            self.PIXELS, self.tr("Pixels"), [QgsProcessing.SourceType.TypeVector]),
+            "Table, layer or CSV file with the fields photo (file name, with or without "
+            "extension), col and row (pixels of the full-size photo).")
+        self.add(QgsProcessingParameterEnum(
+            self.KNOWN, self.tr("Known ground"), options=[self.tr(o) for o in
+                                                          self.KNOWN_OPTIONS],
+            defaultValue=0),
+            "What is known of the ground point: the metadata ground plane, a DEM, or one "
+            "coordinate (Z, X or Y) given in VALUE.")
+        self.add(QgsProcessingParameterNumber(
+            self.VALUE, self.tr("Known coordinate value (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, optional=True),
+            "The known Z (height), X (easting) or Y (northing), in metres in the photos' UTM "
+            "zone, for KNOWN 2, 3 or 4.")
+        self.add(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM"), optional=True),
+                 "Terrain or surface model for KNOWN 1 (any CRS; heights in the vertical "
+                 "reference of the photos' altitudes).")
+        self.add(QgsProcessingParameterNumber(
+            self.MAX_RANGE, self.tr("Maximum range (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, minValue=1.0,
+            defaultValue=terrain.DEFAULT_MAX_RANGE_M),
+            "Rays that do not meet the ground within this distance are flagged.",
+            advanced=True)
+        self.add(QgsProcessingParameterFeatureSink(
+            self.OUTPUT, self.tr("Ground points"), QgsProcessing.SourceType.TypeVectorPoint),
+            "Point layer: photo, col, row, x, y, z, lat, lon, range_m, method, flags and the "
+            "input's other fields.")
+        self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Points written")))
+        self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Rows skipped")))
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        known = self.parameterAsEnum(parameters, self.KNOWN, context)
+        value = self.parameterAsDouble(parameters, self.VALUE, context) \
+            if parameters.get(self.VALUE) not in (None, "") else None
+        if known in (mapping.KNOWN_Z, mapping.KNOWN_X, mapping.KNOWN_Y) and value is None:
+            raise QgsProcessingException(self.tr("KNOWN {0} needs a VALUE.").format(known))
+        source = self.parameterAsSource(parameters, self.PIXELS, context)
+        if source is None:
+            raise QgsProcessingException(self.invalidSourceError(parameters, self.PIXELS))
+        in_fields = source.fields()
+        idx = {name: find_field(in_fields, name) for name in ("photo", "col", "row")}
+        missing = [name for name, i in idx.items() if i < 0]
+        if missing:
+            raise QgsProcessingException(self.tr("The pixel table lacks the field(s) {0}.")
+                                         .format(", ".join(missing)))
+        setup = self.mapping_setup(parameters, context, feedback, known=known, value=value)
+        max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
+
+        own = make_fields(OWN_FIELDS)
+        own_names = {f.name().lower() for f in own}
+        kept = [i for i, f in enumerate(in_fields) if f.name().lower() not in own_names]
+        fields = QgsFields(own)
+        for i in kept:
+            fields.append(in_fields[i])
+        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
+                                             QgsWkbTypes.Type.PointZ, setup.target_crs)
+        if sink is None:
+            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
+        to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
+
+        # Rows grouped by photo, so each photo's pixels are mapped in one call.
+        by_photo = OrderedDict()
+        skipped = 0
+        total = source.featureCount() or 1
+        for n, feature in enumerate(source.getFeatures()):
+            if feedback.isCanceled():
+                raise QgsProcessingException(self.tr("Cancelled."))
+            attrs = feature.attributes()
+            col = qgis_io.number(attrs[idx["col"]])
+            row = qgis_io.number(attrs[idx["row"]])
+            name = attrs[idx["photo"]]
+            by_photo.setdefault(photo_key(str(name)), []).append(
+                (str(name), col, row, [attrs[i] for i in kept]))
+            if n % 1000 == 0:
+                feedback.setProgress(10.0 + 20.0 * n / total)
+        index, duplicates = index_by_key(m.path for m in setup.metas)
+        for dropped, kept_path in duplicates:
+            feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
+                                 .format(dropped, kept_path))
+        metas = {m.path: m for m in setup.metas}
+
+        count = 0
+        for k, (key, rows) in enumerate(by_photo.items()):
+            if feedback.isCanceled():
+                raise QgsProcessingException(self.tr("Cancelled."))
+            feedback.setProgress(30.0 + 70.0 * k / max(len(by_photo), 1))
+            meta = metas.get(index.get(key))
+            if meta is None:
+                skipped += len(rows)
+                feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: no such photo in "
+                                             "the folder (or it could not be read)")
+                                     .format(len(rows), rows[0][0]), False)
+                continue
+            try:
+                mapper = setup.mapper(meta)
+            except (ModelError, ValueError) as err:
+                skipped += len(rows)
+                feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: {2}").format(
+                    len(rows), meta.photo, err), False)
+                continue
+            count += self._write_photo_points(sink, fields, mapper, meta, rows, setup,
+                                              max_range, to_target)
+        feedback.pushInfo(self.tr("{0} points written, {1} rows skipped").format(count, skipped))
+        styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)
+        return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: skipped}
+
+    def _write_photo_points(self, sink, fields, mapper, meta, rows, setup, max_range,
+                            to_target):
+        cols = np.array([r[1] if r[1] is not None else np.nan for r in rows], dtype=float)
+        rws = np.array([r[2] if r[2] is not None else np.nan for r in rows], dtype=float)
+        numeric = np.isfinite(cols) & np.isfinite(rws)
+        width, height = mapper.image_size
+        on_image = numeric & (cols >= 0) & (cols <= width) & (rws >= 0) & (rws <= height)
+        points = np.full((len(rows), 3), np.nan)
+        ok = np.zeros(len(rows), dtype=bool)
+        rng = np.full(len(rows), np.nan)
+        if on_image.any():
+            p, o, r = mapper.pixel_to_ground(cols[on_image], rws[on_image], max_range)
+            points[on_image], ok[on_image], rng[on_image] = p, o, r
+        lon = np.full(len(rows), np.nan)
+        lat = np.full(len(rows), np.nan)
+        if ok.any():
+            lon[ok], lat[ok] = geodesy.utm_to_lonlat(points[ok, 0], points[ok, 1], setup.epsg)
+        written = 0
+        for i, (name, col, row, extra) in enumerate(rows):
+            feature = QgsFeature(fields)
+            xyz = [None, None, None]
+            if ok[i]:
+                geometry = QgsGeometry(QgsPoint(*points[i]))
+                geometry.transform(to_target)
+                feature.setGeometry(geometry)
+                at = geometry.constGet()
+                xyz = [at.x(), at.y(), float(points[i, 2])]
+                flag = None
+            elif not numeric[i]:
+                flag = "col/row not numbers"
+            elif not on_image[i]:
+                flag = "outside the image"
+            else:
+                flag = "no ground (above the horizon, beyond the range or off the DEM)"
+            feature.setAttributes([meta.photo, col, row] + xyz + [
+                float(lat[i]) if ok[i] else None, float(lon[i]) if ok[i] else None,
+                float(rng[i]) if ok[i] else None, mapper.method, flag] + extra)
+            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
+            written += 1
+        return written

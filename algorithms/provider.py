@@ -4,6 +4,7 @@ from qgis.core import QgsProcessingProvider
 from qgis.PyQt.QtCore import QCoreApplication
 
 from .base import icon, icon_path
+from .calibrate import CalibrateAlgorithm
 from .footprints import FootprintsAlgorithm
 from .photometadata import PhotoMetadataAlgorithm
 from .pixelstoground import PixelsToGroundAlgorithm
@@ -13,7 +14,8 @@ class DirectGeoProvider(QgsProcessingProvider):
     """Provider ``directgeo``: algorithms are ``directgeo:<name>``."""
 
     ID = "directgeo"
-    ALGORITHMS = (PhotoMetadataAlgorithm, FootprintsAlgorithm, PixelsToGroundAlgorithm)
+    ALGORITHMS = (PhotoMetadataAlgorithm, CalibrateAlgorithm, FootprintsAlgorithm,
+                  PixelsToGroundAlgorithm)
 
     def id(self):
         return self.ID

@@ -25,7 +25,7 @@ leave-one-photo-out ground error.
 
 from dataclasses import dataclass, field, replace
 import math
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -112,15 +112,14 @@ class RigorousCalibration:
     loo_rmse_m: float
     loo_median_m: float
     notes: List[str]
-    ground_residuals: List[Tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
+    observations: List[Observation] = field(default_factory=list)  # corner orders chosen
 
-    def to_doc(self, camera_desc: dict, software: str) -> dict:
-        """The calibration file document (core.calibration_file)."""
+    def to_doc(self) -> dict:
+        """The method's part of the calibration file (core.calibration_file);
+        the caller adds camera and software."""
         c = self.correction
         return {
             "method": "rigorous",
-            "software": software,
-            "camera": camera_desc,
             "parameters": {
                 "mounting": c.mounting,
                 "mounting_matrix": rotation.mountings()[c.mounting].astype(int).tolist(),
@@ -537,7 +536,8 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         photos=results, rmse_px=_rms(px), rmse_m=_rms(all_m),
         uncalibrated_rmse_m=_rms(unc_m),
         loo_rmse_m=_rms(loo_m) if loo_m.size else math.nan,
-        loo_median_m=float(np.median(loo_m)) if loo_m.size else math.nan, notes=notes)
+        loo_median_m=float(np.median(loo_m)) if loo_m.size else math.nan, notes=notes,
+        observations=list(observations))
 
 
 def _model_error(meta, epsg, takeoff_z) -> bool:

@@ -16,7 +16,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import calibration, geodesy, projection, terrain
+from . import calibration, geodesy, paper, projection, terrain
 from .projection import Correction, ModelError
 
 KNOWN_PLANE, KNOWN_DEM, KNOWN_Z, KNOWN_X, KNOWN_Y = range(5)
@@ -90,6 +90,130 @@ class RigorousMapper:
         return {}
 
 
+class PaperMapper:
+    """A photo under the paper's model (``core.paper``) with the view and
+    fields of view of a paper calibration: its calibrated basis (step VI)
+    and formulas (7)–(9).  The model's rays are lines, not half-lines (its
+    pixel rays may point away from the ground, as under the paper's view 4),
+    so any finite intersection within range counts."""
+
+    method = "paper"
+
+    def __init__(self, meta, surface, doc: dict, epsg: int):
+        try:
+            basis = paper.primary_basis(meta, epsg)
+        except ValueError as err:
+            raise ModelError(str(err).split(": ", 1)[-1])
+        self.meta = meta
+        self.surface = surface
+        self.epsg = epsg
+        self.basis = paper.calibrated_basis(basis, view_from_doc(doc), doc["tx_rad"],
+                                            doc["ty_rad"])
+
+    @property
+    def position(self):
+        return self.basis.camera_utm
+
+    @property
+    def image_size(self):
+        return self.basis.s_y_px, self.basis.s_x_px
+
+    def pixel_to_ground(self, col, row, max_range_m=terrain.DEFAULT_MAX_RANGE_M):
+        col = np.ravel(np.asarray(col, dtype=float))
+        row = np.ravel(np.asarray(row, dtype=float))
+        surface = self.surface
+        if isinstance(surface, terrain.Plane):
+            xyz = np.stack(paper.pixel_to_ground(self.basis, col, row, "Z", surface.z_m), -1)
+        elif isinstance(surface, terrain.VerticalPlane):
+            known = "XY"[surface.axis]
+            xyz = np.stack(paper.pixel_to_ground(self.basis, col, row, known, surface.value_m),
+                           -1)
+        else:
+            xyz = self._on_dem(col, row, surface)
+        rng = np.linalg.norm(xyz - self.position, axis=-1)
+        ok = np.all(np.isfinite(xyz), axis=-1) & (rng <= max_range_m)
+        xyz[~ok] = np.nan
+        return xyz, ok, np.where(ok, rng, np.nan)
+
+    def _on_dem(self, col, row, dem, iterations=30):
+        """Formula (9) with Z from the DEM at the point: fixed-point
+        iteration from the metadata plane (the paper gives Z as known)."""
+        z = np.full(col.shape, self.basis.ground_z_m)
+        for _ in range(iterations):
+            x, y, _ = paper.pixel_to_ground(self.basis, col, row, "Z", z)
+            z_new = dem.height(x, y)
+            if np.all(np.abs(np.nan_to_num(z_new - z, nan=0.0)) < 1e-4):
+                z = z_new
+                break
+            z = z_new
+        x, y, _ = paper.pixel_to_ground(self.basis, col, row, "Z", z)
+        return np.stack([x, y, z], -1)
+
+    def ground_to_pixel(self, points):
+        """Inverse of formula (6): ``Aᵀ(P − S) = t·[x', y', −1]``."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        b = self.basis
+        local = (points - self.position) @ b.A
+        t = -local[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            col = local[:, 0] / t * b.s_y_px + b.y0_px
+            row = local[:, 1] / t * b.s_x_px + b.x0_px
+        in_front = np.isfinite(col) & np.isfinite(row) & (t > 0)
+        inside = in_front & (col >= 0) & (col <= b.s_y_px) & (row >= 0) & (row <= b.s_x_px)
+        return col, row, in_front, inside, np.linalg.norm(points - self.position, axis=1)
+
+    def footprint(self, max_range_m=DEFAULT_FOOTPRINT_RANGE_M, per_edge=1):
+        """The calibrated polygon P' (step V): the four image corners TL, BL,
+        BR, TR of ``paper.footprint`` on this ground; corners out of range
+        are flagged as clipped (and left at the range limit)."""
+        cols, rows = paper.corner_pixels(self.basis.s_x_px, self.basis.s_y_px)
+        xyz, ok, _ = self.pixel_to_ground(cols, rows, math.inf)
+        clipped = not ok.all() or bool(np.any(
+            np.linalg.norm(xyz[:, :2] - self.position[:2], axis=1) > max_range_m))
+        if clipped:
+            d = xyz[:, :2] - self.position[:2]
+            norm = np.maximum(np.linalg.norm(d, axis=1), 1e-9)
+            far = self.position[:2] + d / norm[:, None] * np.minimum(norm, max_range_m)[:, None]
+            xyz = np.column_stack([far, np.full(4, self.basis.ground_z_m)])
+        return xyz, clipped
+
+    def gsd_m(self) -> float:
+        """Ground distance between the centre pixel and its neighbours."""
+        c, r = self.basis.s_y_px / 2.0, self.basis.s_x_px / 2.0
+        xyz, ok, _ = self.pixel_to_ground([c, c + 1.0, c], [r, r, r + 1.0])
+        if not ok.all():
+            return math.nan
+        return float(math.sqrt(np.linalg.norm(xyz[1] - xyz[0]) * np.linalg.norm(xyz[2] - xyz[0])))
+
+    def attributes(self) -> dict:
+        """The calibrated basis for the footprint layer (Table 8's rows)."""
+        b = self.basis
+        values = {"x0": b.x0_px, "y0": b.y0_px, "gamma_rad": float(b.angles_rad[0]),
+                  "theta_rad": float(b.angles_rad[1]), "psi_rad": float(b.angles_rad[2]),
+                  "tx_rad": b.t_x_rad, "ty_rad": b.t_y_rad}
+        for i in range(3):
+            for j in range(3):
+                values["a%d%d" % (i + 1, j + 1)] = float(b.A[i, j])
+        return values
+
+
+def view_from_doc(doc: dict) -> paper.View:
+    """The paper view stored in a calibration document."""
+    v = doc["view"]
+    try:
+        view = paper.View(d_rad=tuple(float(x) for x in v["d"]), s=tuple(int(x) for x in v["s"]),
+                          c=tuple(int(x) for x in v["c"]))
+    except (KeyError, TypeError, ValueError):
+        raise calibration.CalibrationError("invalid paper view %r" % (v,))
+    if len(view.d_rad) != 3 or len(view.s) != 3 or sorted(view.c) != [0, 1, 2]:
+        raise calibration.CalibrationError("invalid paper view %r" % (v,))
+    return view
+
+
+def view_to_doc(view: paper.View) -> dict:
+    return {"d": list(view.d_rad), "s": list(view.s), "c": list(view.c)}
+
+
 def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
                takeoff_z: Optional[float] = None, yaw_source: Optional[str] = None):
     """The mapper of a photo: the method of the calibration document ``doc``
@@ -98,7 +222,6 @@ def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
     a model, with the reason."""
     surface = ground.surface(meta)
     if doc is not None and doc["method"] == "paper":
-        from .paper import PaperMapper  # the paper's model, kept apart
         return PaperMapper(meta, surface, doc, epsg)
     correction = Correction() if doc is None else calibration.correction_from_doc(doc)
     if yaw_source is not None:

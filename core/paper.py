@@ -640,7 +640,7 @@ def ground_to_lonlat(cb: CalibratedBasis, x_utm, y_utm):
     return geodesy.utm_to_lonlat(x_utm, y_utm, cb.epsg)
 
 
-def _corner_pixels(s_x, s_y):
+def corner_pixels(s_x, s_y):
     """(col, row) of the image's outer corners in the order TL, BL, BR, TR,
     broadcasting over sizes: (..., 4) each."""
     s_x, s_y = np.asarray(s_x, dtype=float), np.asarray(s_y, dtype=float)
@@ -665,7 +665,7 @@ def footprint(cb: CalibratedBasis) -> np.ndarray:
     Formula (4) compares corner j of this polygon with vertex j of the
     reference polygon (after ``reference_order`` / ``best_corner_order``).
     """
-    cols, rows = _corner_pixels(cb.s_x_px, cb.s_y_px)
+    cols, rows = corner_pixels(cb.s_x_px, cb.s_y_px)
     return np.stack(pixel_to_ground(cb, cols, rows), -1)
 
 
@@ -733,7 +733,7 @@ def _formula4_deviations(bases, polygons, views: Views, t_x, t_y, auto: bool):
     t_x = np.asarray(t_x, dtype=float)[None, :, None]                    # (1, T, 1)
     t_y = np.asarray(t_y, dtype=float)[None, :, None]
     x_o, y_o = _principal_point_arrays(A, cameras, ground_z, s_x, s_y, t_x, t_y)  # (V, T, M)
-    cols, rows = _corner_pixels(s_x, s_y)                                # (M, 4)
+    cols, rows = corner_pixels(s_x, s_y)                                # (M, 4)
     direction = _pixel_directions(A[..., None, :, :], x_o[..., None], y_o[..., None],
                                   s_x[:, None], s_y[:, None], cols, rows)  # (V, T, M, 4, 3)
     corners = _ground_hits(cameras[:, None], direction, ground_z[:, None])

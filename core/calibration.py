@@ -14,11 +14,14 @@ and flight:
 Before refining, the 24 axis-aligned camera mountings and both yaw sources
 (gimbal, flight) are tried — the paper's "view" search done right — so a
 reversed gimbal or another maker's axis convention is found automatically.
-The fit is a robust Levenberg–Marquardt (soft-L1 loss, iteratively
-reweighted) on reprojection residuals in pixels normalised by their expected
-error.  Parameters are freed one at a time in order of physical importance
-and kept only when the data determines them (σ below a meaningful bound,
-normal matrix well conditioned); the others stay at zero and are reported.
+The fit (``core.adjustment``) is a robust Levenberg–Marquardt (soft-L1
+loss) on reprojection residuals normalised by their expected error, with
+each photo's own attitude and position errors as random effects whose σ are
+estimated from the data.  Parameters are fitted only when the data determine
+them: all are fitted, then, worst first, those whose σ exceeds a meaningful
+bound, that are almost perfectly correlated with a more important one, or
+that would override trusted metadata (RTK positions, DJI's factory lens
+calibration) without a clear (3σ) reason are held at zero, and reported.
 Uncertainties come from the Jacobian; every photo also gets a
 leave-one-photo-out ground error.
 """
@@ -29,33 +32,10 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-from . import camera, projection, rotation, terrain
+from . import projection, rotation, terrain
+from .adjustment import (ATTITUDE_PRIOR_RAD, NAMES, RTK_FIXED, SCALE, Problem, position_prior,
+                         soft_l1_cost, solve, trusted_significance, worst_determined)
 from .projection import Correction, ModelError
-
-# Free parameters, in the order they are tried; with the scale used to
-# normalise them (a typical size of the error) and the σ below which the data
-# is said to determine them.
-PARAMETERS = (
-    # name,            scale,  determined when σ <
-    ("boresight_x_rad", 0.02, 0.005),
-    ("boresight_y_rad", 0.02, 0.005),
-    ("boresight_z_rad", 0.02, 0.005),
-    ("focal_scale", 0.05, 0.01),
-    ("offset_up_m", 5.0, 1.0),
-    ("offset_east_m", 5.0, 1.0),
-    ("offset_north_m", 5.0, 1.0),
-    ("principal_col_px", 20.0, 5.0),
-    ("principal_row_px", 20.0, 5.0),
-    ("k1_delta", 0.05, 0.01),
-)
-NAMES = tuple(p[0] for p in PARAMETERS)
-SCALE = np.array([p[1] for p in PARAMETERS])
-DETERMINED_SIGMA = np.array([p[2] for p in PARAMETERS])
-
-# Expected errors of the observations.
-CORNER_GROUND_SIGMA_M = 0.5   # a footprint corner digitised on a map
-GCP_GROUND_SIGMA_M = 0.05     # a surveyed ground control point
-GCP_PIXEL_SIGMA_PX = 1.0      # where it was clicked in the photo
 
 # A mounting other than DJI's standard must fit clearly better to be chosen:
 # rotating the camera 180° about its axis and the reference polygon's corner
@@ -245,158 +225,6 @@ def corner_observation(photo_index: int, vertices, width: int, height: int,
                        corner_order=order)
 
 
-# -- the observation model, vectorised over all observations ----------------
-class _Problem:
-    """Everything per observation as flat arrays, for one mounting and yaw
-    source: metadata rotation and position of its photo, interior, ground
-    point, observed pixel and expected error."""
-
-    def __init__(self, base_models, observations, mounting):
-        # R for another mounting: R_enu_from_cam = N·Rz·Ry·Rx·M, so swapping
-        # M0 for Mm is a right factor M0ᵀ·Mm on the standard model's R.
-        mounts = rotation.mountings()
-        swap = mounts[0].T @ mounts[mounting]
-        models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ swap) for m in base_models]
-        self.models = models
-        idx = np.concatenate([np.full(len(o.col), o.photo_index) for o in observations])
-        self.obs_photo = idx
-        self.col = np.concatenate([o.col for o in observations]).astype(float)
-        self.row = np.concatenate([o.row for o in observations]).astype(float)
-        self.ground = np.concatenate([o.ground for o in observations]).astype(float)
-        self.is_gcp = np.concatenate([np.full(len(o.col), o.kind == "gcp")
-                                      for o in observations])
-        self.R = np.stack([models[i].R_enu_from_cam for i in idx])
-        self.C = np.stack([models[i].position for i in idx])
-        intr = [models[i].intrinsics for i in idx]
-        self.fx = np.array([k.fx for k in intr])
-        self.fy = np.array([k.fy for k in intr])
-        self.cx = np.array([k.cx for k in intr])
-        self.cy = np.array([k.cy for k in intr])
-        self.k = {name: np.array([getattr(k, name) for k in intr])
-                  for name in ("k1", "k2", "k3", "p1", "p2")}
-        self.width = np.array([k.width for k in intr], dtype=float)
-        self.height = np.array([k.height for k in intr], dtype=float)
-        self.ref_size = (models[0].intrinsics.width, models[0].intrinsics.height)
-        rng = np.linalg.norm(self.ground - self.C, axis=1)
-        ground_sigma = np.where(self.is_gcp, GCP_GROUND_SIGMA_M, CORNER_GROUND_SIGMA_M)
-        pixel_sigma = np.where(self.is_gcp, GCP_PIXEL_SIGMA_PX, 0.0)
-        f = 0.5 * (self.fx + self.fy)
-        self.sigma_px = np.sqrt(pixel_sigma ** 2 + (ground_sigma * f / np.maximum(rng, 1.0)) ** 2)
-
-    def project(self, p, ground=None):
-        """Pixels (col, row) of the ground points under parameters ``p``."""
-        v = dict(zip(NAMES, p))
-        ground = self.ground if ground is None else ground
-        bore = rotation.small_rotation(np.array([v["boresight_x_rad"], v["boresight_y_rad"],
-                                                 v["boresight_z_rad"]]))
-        offset = np.array([v["offset_east_m"], v["offset_north_m"], v["offset_up_m"]])
-        d = ground - (self.C + offset)
-        # x_cam = (R_meta · B)ᵀ d = Bᵀ (R_metaᵀ d)
-        cam = np.einsum("nji,nj->ni", self.R, d) @ bore
-        z = cam[:, 2]
-        front = z > 1e-9
-        zs = np.where(front, z, 1e-9)
-        x, y = cam[:, 0] / zs, cam[:, 1] / zs
-        lens = _ArrayLens(self.k["k1"] + v["k1_delta"], self.k["k2"], self.k["k3"],
-                          self.k["p1"], self.k["p2"])
-        xd, yd = camera.distort(lens, x, y)
-        s = 1.0 + v["focal_scale"]
-        dcol = v["principal_col_px"] * self.width / self.ref_size[0]
-        drow = v["principal_row_px"] * self.height / self.ref_size[1]
-        col = self.cx + dcol + s * self.fx * xd
-        row = self.cy + drow + s * self.fy * yd
-        # Behind the camera: a large, finite residual keeps the fit away.
-        col = np.where(front, col, self.cx + 1e4 * np.sign(x + 1e-12))
-        row = np.where(front, row, self.cy + 1e4)
-        return col, row
-
-    def residuals(self, p, ground=None):
-        col, row = self.project(p, ground)
-        return np.concatenate([(col - self.col) / self.sigma_px,
-                               (row - self.row) / self.sigma_px])
-
-
-@dataclass
-class _ArrayLens:
-    """Distortion coefficients as arrays, for camera.distort."""
-
-    k1: np.ndarray
-    k2: np.ndarray
-    k3: np.ndarray
-    p1: np.ndarray
-    p2: np.ndarray
-
-
-# -- robust Levenberg–Marquardt ---------------------------------------------
-def _soft_l1_weights(r):
-    """IRLS weights of the soft-L1 loss ρ(s) = 2(√(1+s) − 1), s = r²."""
-    return 1.0 / np.sqrt(1.0 + r * r)
-
-
-def _soft_l1_cost(r):
-    return float(np.sum(2.0 * (np.sqrt(1.0 + r * r) - 1.0)))
-
-
-def levenberg_marquardt(fun, p0, free, max_iter=60, tol=1e-10):
-    """Minimise the soft-L1 cost of ``fun(p)`` over the parameters ``free``
-    (a boolean mask), in units of SCALE.  Returns (p, covariance of the free
-    parameters in their own units, cost, residuals)."""
-    p = np.array(p0, dtype=float)
-    free_idx = np.nonzero(free)[0]
-    r = fun(p)
-    cost = _soft_l1_cost(r)
-    lam = 1e-3
-    jac = None
-    for _ in range(max_iter):
-        jac = _jacobian(fun, p, r, free_idx)
-        w = _soft_l1_weights(r)
-        a = jac.T @ (jac * w[:, None])
-        g = jac.T @ (w * r)
-        improved = False
-        while lam < 1e12:
-            damp = a + lam * np.diag(np.diag(a) + 1e-12)
-            try:
-                step = -np.linalg.solve(damp, g)
-            except np.linalg.LinAlgError:
-                lam *= 10.0
-                continue
-            trial = p.copy()
-            trial[free_idx] += step * SCALE[free_idx]
-            r_trial = fun(trial)
-            cost_trial = _soft_l1_cost(r_trial)
-            if cost_trial < cost:
-                improved = True
-                converged = cost - cost_trial < tol * (1.0 + cost) or np.max(np.abs(step)) < 1e-9
-                p, r, cost = trial, r_trial, cost_trial
-                lam = max(lam / 3.0, 1e-9)
-                break
-            lam *= 4.0
-        if not improved or converged:
-            break
-    jac = _jacobian(fun, p, r, free_idx)
-    w = _soft_l1_weights(r)
-    a = jac.T @ (jac * w[:, None])
-    dof = max(len(r) - len(free_idx), 1)
-    # The a-posteriori variance factor, but never below the a-priori one: exact
-    # synthetic references must not make every parameter look determined.
-    s2 = max(float(np.sum(w * r * r)) / dof, 1.0)
-    try:
-        cov = np.linalg.inv(a + 1e-9 * np.eye(len(free_idx))) * s2
-    except np.linalg.LinAlgError:
-        cov = np.full((len(free_idx), len(free_idx)), np.inf)
-    return p, cov, cost, r
-
-
-def _jacobian(fun, p, r, free_idx, h=1e-6):
-    """Forward differences in normalised parameter units."""
-    jac = np.empty((len(r), len(free_idx)))
-    for j, i in enumerate(free_idx):
-        q = p.copy()
-        q[i] += h * SCALE[i]
-        jac[:, j] = (fun(q) - r) / h
-    return jac
-
-
 # -- the calibration ----------------------------------------------------------
 def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
               ground=None, takeoff_z: Optional[float] = None,
@@ -435,8 +263,8 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     for yaw_source, models in base.items():
         for mounting in mountings:
             obs = _choose_corner_orders(models, observations, mounting)
-            problem = _Problem(models, obs, mounting)
-            cost = _soft_l1_cost(problem.residuals(np.zeros(len(NAMES))))
+            problem = Problem(models, obs, mounting)
+            cost = soft_l1_cost(problem.residuals(np.zeros(len(NAMES))))
             candidates.append((cost, mounting, yaw_source, obs, problem))
     candidates.sort(key=lambda c: c[0])
     # Refine the boresight of the few best before comparing: a small boresight
@@ -445,8 +273,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     boresight[:3] = True
     refined = []
     for _, mounting, yaw_source, obs, problem in candidates[:6]:
-        _, _, cost, _ = levenberg_marquardt(problem.residuals, np.zeros(len(NAMES)), boresight,
-                                            max_iter=15)
+        cost = solve(problem, np.zeros(len(NAMES)), boresight, max_iter=15).cost
         refined.append((cost, mounting, yaw_source, obs, problem))
     best = min(refined, key=lambda c: c[0])
     standard = [c for c in refined if c[1] == 0 and c[2] == "gimbal"]
@@ -459,29 +286,19 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
                      % (mounting, yaw_source))
     _progress(feedback, 0.3, "mounting and yaw source chosen")
 
-    # 2. Fit everything the observations could hold, then hold fixed, one at
-    # a time and least important first, what the data does not determine.
-    free = np.ones(len(NAMES), dtype=bool)
+    # 2. Which parameters to fit: what the observations could hold, then what
+    # the data determine and (with 3+ photos) what generalises.
+    allowed = np.ones(len(NAMES), dtype=bool)
     has_lens = any(m.dewarp is not None for m in metas)
     if not has_lens and n_obs < 20:
-        free[NAMES.index("k1_delta")] = False  # learning a lens needs many points
-    while 2 * n_obs < free.sum() + 1:
-        drop = np.nonzero(free)[0][-1]
-        free[drop] = False
+        allowed[NAMES.index("k1_delta")] = False  # learning a lens needs many points
+    while 2 * n_obs < allowed.sum() + 1:
+        drop = np.nonzero(allowed)[0][-1]
+        allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
-    p = np.zeros(len(NAMES))
-    while True:
-        if _canceled(feedback):
-            raise CalibrationError("cancelled")
-        p, cov, _, _ = levenberg_marquardt(problem.residuals, p, free)
-        if not free.any():
-            break
-        undetermined = _undetermined(cov, free)
-        if not undetermined:
-            break
-        drop = undetermined[-1]  # the least important of them
-        free[drop] = False
-        p[drop] = 0.0
+    solution, free = _select_parameters(models, observations, mounting, allowed, metas,
+                                        feedback)
+    p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
     if not free.any():
         notes.append("the references determine no parameter; the metadata is used as is")
@@ -514,8 +331,8 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
             if _canceled(feedback):
                 raise CalibrationError("cancelled")
             rest = [o for o in observations if o.photo_index != photo_index]
-            sub = _Problem(models, rest, mounting)
-            p_loo, _, _, _ = levenberg_marquardt(sub.residuals, p, free, max_iter=20)
+            sub = Problem(models, rest, mounting)
+            p_loo = solve(sub, p, free, solution.photo_sigma, max_iter=20, rounds=1).p
             loo = correction_from_vector(p_loo, mounting, yaw_source, problem.ref_size)
             photos[photo_index].loo_m = [
                 e for o in observations if o.photo_index == photo_index
@@ -548,20 +365,29 @@ def _model_error(meta, epsg, takeoff_z) -> bool:
         return True
 
 
-def _undetermined(cov, free, max_correlation=0.995):
-    """Indices (into NAMES, in order) of free parameters the data does not
-    determine: σ above DETERMINED_SIGMA, or (almost) perfectly correlated
-    with a more important one."""
-    idx = np.nonzero(free)[0]
-    sig = np.sqrt(np.clip(np.diag(cov), 0.0, None)) * SCALE[idx]
-    bad = set(idx[~(np.isfinite(sig) & (sig < DETERMINED_SIGMA[idx]))])
-    d = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
-    corr = cov / np.outer(d, d)
-    for a in range(len(idx)):
-        for b in range(a + 1, len(idx)):
-            if not np.isfinite(corr[a, b]) or abs(corr[a, b]) > max_correlation:
-                bad.add(idx[b])
-    return sorted(bad)
+def _select_parameters(models, observations, mounting, allowed, metas, feedback):
+    """Fit everything allowed, then hold fixed, one at a time and worst
+    first (``adjustment.worst_determined``), what the data do not determine.
+    Returns the final Solution and its free mask."""
+    problem = Problem(models, observations, mounting)
+    photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
+                             position_prior(metas)])
+    estimate_position = np.array([m.rtk_flag != RTK_FIXED for m in metas])
+    significance = trusted_significance(metas)
+    free = allowed.copy()
+    p = np.zeros(len(NAMES))
+    while True:
+        if _canceled(feedback):
+            raise CalibrationError("cancelled")
+        sol = solve(problem, p, free, photo_sigma, estimate_position)
+        if not free.any():
+            return sol, free
+        drop = worst_determined(sol.cov, free, sol.p, significance)
+        if drop is None:
+            return sol, free
+        free[drop] = False
+        p = sol.p.copy()
+        p[drop] = 0.0
 
 
 def _progress(feedback, fraction, text):

@@ -46,16 +46,16 @@ def residual_svg(pictures: Sequence[PhotoPicture], panel_px: int = 300,
     pictures = list(pictures)
     columns = max(1, min(columns, len(pictures)))
     rows = max(1, math.ceil(len(pictures) / columns))
-    pad, title_h = 14, 22
+    pad, title_h, foot_h = 22, 22, 26
     width = columns * panel_px
-    height = rows * (panel_px + title_h)
+    height = rows * (panel_px + title_h + foot_h)
     parts = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" '
              'viewBox="0 0 %d %d" font-family="sans-serif" font-size="11">'
              % (width, height, width, height),
              '<rect width="100%" height="100%" fill="white"/>']
     for k, pic in enumerate(pictures):
         ox = (k % columns) * panel_px
-        oy = (k // columns) * (panel_px + title_h)
+        oy = (k // columns) * (panel_px + title_h + foot_h)
         pts = [pic.reference, pic.predicted] + ([pic.outline] if pic.outline is not None else [])
         allxy = np.vstack([p for p in pts if p is not None and len(p)])
         lo, hi = allxy.min(axis=0), allxy.max(axis=0)
@@ -74,13 +74,13 @@ def residual_svg(pictures: Sequence[PhotoPicture], panel_px: int = 300,
         exaggeration = _nice(0.2 * span / big) if big > 0 else 1.0
         exaggeration = max(exaggeration, 1.0)
         parts.append('<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="#ccc"/>'
-                     % (ox + 1, oy + 1, panel_px - 2, panel_px + title_h - 2))
+                     % (ox + 1, oy + 1, panel_px - 2, panel_px + title_h + foot_h - 2))
         parts.append('<text x="%d" y="%d" font-weight="bold">%s</text>'
                      % (ox + 6, oy + 15, html.escape(pic.photo)))
         if pic.outline is not None and len(pic.outline):
             p = to_px(pic.outline)
-            parts.append('<polygon points="%s" fill="#f4a34222" stroke="#e07b00" '
-                         'stroke-width="1.2"/>' % _points(p))
+            parts.append('<polygon points="%s" fill="#f4a342" fill-opacity="0.15" '
+                         'stroke="#e07b00" stroke-width="1.2"/>' % _points(p))
         ref = to_px(pic.reference)
         if pic.reference_closed and len(ref) > 2:
             parts.append('<polygon points="%s" fill="none" stroke="#2e8b2e" '
@@ -97,11 +97,12 @@ def residual_svg(pictures: Sequence[PhotoPicture], panel_px: int = 300,
         # Scale bar: ground metres, and what the same length means for residuals.
         bar_m = _nice(span / 4.0)
         bar_px = bar_m * scale
-        x0, y0 = ox + pad, oy + title_h + panel_px - pad
+        x0, y0 = ox + pad, oy + title_h + panel_px + 8
         parts.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="black" '
                      'stroke-width="3"/>' % (x0, y0, x0 + bar_px, y0))
         parts.append('<text x="%.1f" y="%.1f">%s m ground · %s m residual (×%g)</text>'
-                     % (x0, y0 - 6, _fmt(bar_m), _fmt(bar_m / exaggeration), exaggeration))
+                     % (x0 + bar_px + 8, y0 + 4, _fmt(bar_m), _fmt(bar_m / exaggeration),
+                        exaggeration))
     parts.append('</svg>')
     return "\n".join(parts)
 

@@ -205,6 +205,7 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
                      flight_yaw=round(_wrap(shot.yaw + 3.0), 2), flight_pitch=0.0,
                      flight_roll=0.0, focal_mm=None, focal35_mm=f.focal35_mm,
                      rtk_flag=50 if f.rtk else 16,
+                     rtk_std=(0.01, 0.01, 0.02) if f.rtk else None,
                      time="2024:05:01 10:%02d:%02d" % divmod(int(shot.name[-4:]), 60))
     if f.dewarp:
         k1, k2, p1, p2, k3 = f.true_lens
@@ -214,3 +215,66 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
 
 def with_flight(drone: VirtualDrone, **changes) -> VirtualDrone:
     return replace(drone, flight=replace(drone.flight, **changes))
+
+
+def write_geojson(path, features, epsg: int):
+    """A GeoJSON FeatureCollection in EPSG ``epsg`` (named CRS member, which
+    GDAL reads): ``features`` are (geometry dict, properties dict)."""
+    import json
+    doc = {"type": "FeatureCollection",
+           "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::%d" % epsg}},
+           "features": [{"type": "Feature", "geometry": g, "properties": p}
+                        for g, p in features]}
+    with open(path, "w") as fh:
+        json.dump(doc, fh)
+    return str(path)
+
+
+def reference_polygons(drone: VirtualDrone, shots: Sequence[Shot], path, noise_m=0.0,
+                       rng=None, start_vertex=0, reverse=False):
+    """The true footprints of ``shots`` as polygons (TL, TR, BR, BL from
+    ``start_vertex``, optionally reversed), with digitising noise."""
+    feats = []
+    for shot in shots:
+        corners = drone.footprint_polygon(shot)[:, :2]
+        if noise_m:
+            corners = corners + rng.normal(0.0, noise_m, corners.shape)
+        order = [(start_vertex + k) % 4 for k in range(4)]
+        if reverse:
+            order = order[::-1]
+        ring = [list(map(float, corners[i])) for i in order]
+        feats.append(({"type": "Polygon", "coordinates": [ring + ring[:1]]},
+                      {"photo": shot.name + ".JPG"}))
+    return write_geojson(path, feats, drone.epsg)
+
+
+def control_points(drone: VirtualDrone, shots: Sequence[Shot], path, per_photo, rng,
+                   pixel_noise=0.0, with_z=True):
+    """Ground control points seen by ``shots``: points with photo, col, row, z."""
+    feats = []
+    for shot in shots:
+        for col, row, x, y, z in drone.gcps(shot, per_photo, rng):
+            props = {"photo": shot.name, "col": float(col + rng.normal(0, pixel_noise)),
+                     "row": float(row + rng.normal(0, pixel_noise))}
+            if with_z:
+                props["z"] = float(z)
+            feats.append(({"type": "Point", "coordinates": [float(x), float(y)]}, props))
+    return write_geojson(path, feats, drone.epsg)
+
+
+def write_dem(path, dem: terrain.Dem, epsg: int):
+    """The DEM as a GeoTIFF (float32, NaN no-data)."""
+    from osgeo import gdal, osr
+    rows, cols = dem.heights.shape
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), cols, rows, 1, gdal.GDT_Float32,
+                                              ["COMPRESS=DEFLATE"])
+    ds.SetGeoTransform((dem.x0, dem.dx, 0.0, dem.y0, 0.0, -dem.dy))
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(epsg)
+    ds.SetProjection(srs.ExportToWkt())
+    band = ds.GetRasterBand(1)
+    band.SetNoDataValue(float("nan"))
+    band.WriteArray(dem.heights.astype(np.float32))
+    ds.FlushCache()
+    ds = None
+    return str(path)

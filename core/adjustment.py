@@ -1,0 +1,423 @@
+"""The least-squares adjustment behind the rigorous calibration.
+
+Unknowns:
+
+- shared parameters ``p`` (``NAMES``): boresight (rotation vector, camera
+  frame, rad), focal scale − 1, position offset (east, north, up; m),
+  principal-point offset (px), k1 change — the same for every photo;
+- each photo's own errors ``e`` (n_photos × 6, random effects): a small
+  rotation of its camera in the grid frame (east tilt, north tilt, heading;
+  rad) and a shift of its position (east, north, up; m), with a prior σ.
+
+The per-photo errors matter: the points of one photo share its attitude and
+position errors, which no number of points averages away.  Left out, a
+boresight learnt from three photos with their own 1° attitude errors looks
+determined to a hundredth of a degree and the lens and focal absorb what the
+attitudes got wrong.  Their σ are estimated from the data (variance
+components, EM updates within bounds), except RTK positions, whose σ the
+drone reports.
+
+Observations are pixels tied to ground points; residuals are reprojection
+errors in units of their expected error, with a soft-L1 loss (robust to
+blunders, iteratively reweighted).  The solver is Levenberg–Marquardt with
+the per-photo block eliminated (Schur complement): each photo's errors
+touch only its own residuals, so the normal matrix is a 6 × 6 block per photo
+bordered by the few shared parameters.
+"""
+
+from dataclasses import dataclass, replace
+import math
+from typing import Optional
+
+import numpy as np
+
+from . import camera, rotation
+
+# Shared parameters in order of physical importance, with the scale used to
+# normalise them (a typical size) and the σ below which the data are said to
+# determine them.
+PARAMETERS = (
+    # name,             scale,  determined when σ <
+    ("boresight_x_rad", 0.02, 0.005),
+    ("boresight_y_rad", 0.02, 0.005),
+    ("boresight_z_rad", 0.02, 0.005),
+    ("focal_scale", 0.05, 0.01),
+    ("offset_up_m", 5.0, 1.0),
+    ("offset_east_m", 5.0, 1.0),
+    ("offset_north_m", 5.0, 1.0),
+    ("principal_col_px", 20.0, 5.0),
+    ("principal_row_px", 20.0, 5.0),
+    ("k1_delta", 0.05, 0.01),
+)
+NAMES = tuple(p[0] for p in PARAMETERS)
+SCALE = np.array([p[1] for p in PARAMETERS])
+DETERMINED_SIGMA = np.array([p[2] for p in PARAMETERS])
+OFFSETS = ("offset_east_m", "offset_north_m", "offset_up_m")
+INTERIOR = ("focal_scale", "principal_col_px", "principal_row_px", "k1_delta")
+
+# Expected errors of the observations.
+CORNER_GROUND_SIGMA_M = 0.5   # a footprint corner digitised on a map
+GCP_GROUND_SIGMA_M = 0.05     # a surveyed ground control point
+GCP_PIXEL_SIGMA_PX = 1.0      # where it was clicked in the photo
+
+# Per-photo errors: starting σ, and the bounds of their estimates.
+ATTITUDE_PRIOR_RAD = (math.radians(0.3), math.radians(0.3), math.radians(0.5))
+ATTITUDE_BOUNDS_RAD = (math.radians(0.02), math.radians(3.0))
+GPS_PRIOR_M = 1.0
+GPS_BOUNDS_M = (0.05, 5.0)
+RTK_FIXED = 50                # DJI RtkFlag of a fixed solution
+RTK_MIN_SIGMA_M = 0.02
+
+# Metadata that already know a parameter well are only overridden by an
+# estimate this many σ from zero.
+TRUSTED_SIGNIFICANCE = 3.0
+
+
+@dataclass
+class ArrayLens:
+    """Distortion coefficients as arrays, for camera.distort / undistort."""
+
+    k1: np.ndarray
+    k2: np.ndarray
+    k3: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    has_distortion: bool = True
+
+
+class Problem:
+    """The observations as flat arrays, for one camera mounting: per point
+    its photo's metadata rotation and position, interior, ground point,
+    observed pixel and expected error."""
+
+    def __init__(self, base_models, observations, mounting: int):
+        # R for another mounting: R_enu_from_cam = N·Rz·Ry·Rx·M, so swapping
+        # M0 for Mm is a right factor M0ᵀ·Mm on the standard model's R.
+        mounts = rotation.mountings()
+        swap = mounts[0].T @ mounts[mounting]
+        models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ swap) for m in base_models]
+        self.models = models
+        self.n_photos = len(models)
+        idx = np.concatenate([np.full(len(o.col), o.photo_index) for o in observations])
+        self.obs_photo = idx
+        self.res_photo = np.concatenate([idx, idx])  # residuals: all cols, then all rows
+        self.col = np.concatenate([o.col for o in observations]).astype(float)
+        self.row = np.concatenate([o.row for o in observations]).astype(float)
+        self.ground = np.concatenate([o.ground for o in observations]).astype(float)
+        is_gcp = np.concatenate([np.full(len(o.col), o.kind == "gcp") for o in observations])
+        self.R = np.stack([models[i].R_enu_from_cam for i in idx])
+        self.C = np.stack([models[i].position for i in idx])
+        intr = [models[i].intrinsics for i in idx]
+        self.fx = np.array([k.fx for k in intr])
+        self.fy = np.array([k.fy for k in intr])
+        self.cx = np.array([k.cx for k in intr])
+        self.cy = np.array([k.cy for k in intr])
+        self.k = {name: np.array([getattr(k, name) for k in intr])
+                  for name in ("k1", "k2", "k3", "p1", "p2")}
+        self.width = np.array([k.width for k in intr], dtype=float)
+        self.height = np.array([k.height for k in intr], dtype=float)
+        self.ref_size = (models[0].intrinsics.width, models[0].intrinsics.height)
+        rng = np.linalg.norm(self.ground - self.C, axis=1)
+        ground_sigma = np.where(is_gcp, GCP_GROUND_SIGMA_M, CORNER_GROUND_SIGMA_M)
+        pixel_sigma = np.where(is_gcp, GCP_PIXEL_SIGMA_PX, 0.0)
+        f = 0.5 * (self.fx + self.fy)
+        self.sigma_px = np.sqrt(pixel_sigma ** 2 + (ground_sigma * f / np.maximum(rng, 1.0)) ** 2)
+
+    def _pose(self, p, e):
+        v = dict(zip(NAMES, p))
+        bore = rotation.small_rotation(np.array([v["boresight_x_rad"], v["boresight_y_rad"],
+                                                 v["boresight_z_rad"]]))
+        centre = self.C + np.array([v["offset_east_m"], v["offset_north_m"], v["offset_up_m"]])
+        r = self.R
+        if e is not None:
+            centre = centre + e[self.obs_photo, 3:]
+            r = rotation.small_rotation(e[:, :3])[self.obs_photo] @ r
+        return v, r @ bore, centre
+
+    def _interior(self, v):
+        s = 1.0 + v["focal_scale"]
+        lens = ArrayLens(self.k["k1"] + v["k1_delta"], self.k["k2"], self.k["k3"],
+                         self.k["p1"], self.k["p2"])
+        cx = self.cx + v["principal_col_px"] * self.width / self.ref_size[0]
+        cy = self.cy + v["principal_row_px"] * self.height / self.ref_size[1]
+        return s * self.fx, s * self.fy, cx, cy, lens
+
+    def project(self, p, e=None):
+        """Pixels (col, row) of the ground points under shared parameters
+        ``p`` and per-photo errors ``e`` (n_photos, 6; None: zero)."""
+        v, r, centre = self._pose(p, e)
+        cam = np.einsum("nji,nj->ni", r, self.ground - centre)  # Rᵀ d
+        z = cam[:, 2]
+        front = z > 1e-9
+        zs = np.where(front, z, 1e-9)
+        fx, fy, cx, cy, lens = self._interior(v)
+        xd, yd = camera.distort(lens, cam[:, 0] / zs, cam[:, 1] / zs)
+        # Behind the camera: a large, finite residual keeps the fit away.
+        col = np.where(front, cx + fx * xd, cx + 1e4)
+        row = np.where(front, cy + fy * yd, cy + 1e4)
+        return col, row
+
+    def residuals(self, p, e=None):
+        """Reprojection residuals in units of their expected error."""
+        col, row = self.project(p, e)
+        return np.concatenate([(col - self.col) / self.sigma_px,
+                               (row - self.row) / self.sigma_px])
+
+    def ground_errors(self, p):
+        """Horizontal distances (m) between where each observed pixel's ray
+        meets the horizontal plane through its reference point and that
+        point, under ``p`` alone; NaN where it does not meet it."""
+        v, r, centre = self._pose(p, None)
+        fx, fy, cx, cy, lens = self._interior(v)
+        x, y = camera.undistort(lens, (self.col - cx) / fx, (self.row - cy) / fy)
+        ray = np.einsum("nij,nj->ni", r, np.column_stack([x, y, np.ones_like(x)]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (self.ground[:, 2] - centre[:, 2]) / ray[:, 2]
+        hit = centre + t[:, None] * ray
+        err = np.hypot(hit[:, 0] - self.ground[:, 0], hit[:, 1] - self.ground[:, 1])
+        return np.where((ray[:, 2] < 0) & (t > 0), err, np.nan)
+
+
+def position_prior(metas) -> np.ndarray:
+    """(n_photos, 3) prior σ (m) of each photo's own position error: RTK's
+    standard deviations for a fixed solution, else a GPS's (then estimated)."""
+    sigma = np.full((len(metas), 3), GPS_PRIOR_M)
+    for i, m in enumerate(metas):
+        if m.rtk_flag == RTK_FIXED:
+            std = (m.rtk_std_lon, m.rtk_std_lat, m.rtk_std_hgt)
+            sigma[i] = [max(v, RTK_MIN_SIGMA_M) if v is not None else 0.05 for v in std]
+    return sigma
+
+
+def trusted_significance(metas) -> np.ndarray:
+    """Per parameter, how many σ from zero an estimate must be to override
+    metadata that already know it well (0: no such requirement).  An
+    RTK-fixed flight knows its camera positions to centimetres, a camera with
+    DJI's factory calibration (DewarpData, CalibratedFocalLength) its
+    interior: corrections are only fitted when the references show them
+    clearly (a datum shift, a damaged lens), not to absorb noise."""
+    significance = np.zeros(len(NAMES))
+    if metas and all(m.rtk_flag == RTK_FIXED for m in metas):
+        significance[[NAMES.index(n) for n in OFFSETS]] = TRUSTED_SIGNIFICANCE
+    if metas and all(m.dewarp is not None or m.calibrated_focal_px is not None
+                     for m in metas):
+        significance[[NAMES.index(n) for n in INTERIOR]] = TRUSTED_SIGNIFICANCE
+    return significance
+
+
+# -- robust Levenberg–Marquardt with the per-photo errors eliminated ----------
+def soft_l1_weights(r):
+    """IRLS weights of the soft-L1 loss ρ(s) = 2(√(1+s) − 1), s = r²."""
+    return 1.0 / np.sqrt(1.0 + r * r)
+
+
+def soft_l1_cost(r):
+    return float(np.sum(2.0 * (np.sqrt(1.0 + r * r) - 1.0)))
+
+
+@dataclass
+class Solution:
+    p: np.ndarray            # shared parameters (physical units)
+    e: np.ndarray            # per-photo errors (n_photos, 6; zeros without them)
+    cov: np.ndarray          # covariance of the free shared parameters, units of SCALE
+    cost: float
+    photo_sigma: np.ndarray  # per-photo error σ used (n_photos, 6)
+
+
+def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
+          estimate_position: Optional[np.ndarray] = None, rounds: int = 3,
+          max_iter: int = 40, tol: float = 1e-10) -> Solution:
+    """Fit the free shared parameters (boolean mask ``free``) and, when
+    ``photo_sigma`` (n_photos, 6 prior σ) is given, every photo's own
+    attitude and position errors.
+
+    Each of ``rounds`` re-estimates the attitude σ (one per axis for all
+    photos) and, for the photos in ``estimate_position``, the position σ,
+    from the photos' errors the last fit implies, EM style (σ² = mean of e²
+    + posterior variance, Bessel-corrected since the shared parameters take
+    their mean), within ATTITUDE_BOUNDS_RAD and GPS_BOUNDS_M.
+    """
+    p = np.array(p0, dtype=float)
+    e = np.zeros((problem.n_photos, 6))
+    if photo_sigma is None:
+        p, e, cost = _levenberg_marquardt(problem, p, e, free, None, max_iter, tol)
+        a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, p, e, free, None)
+        cov, _ = _marginals(a_pp, a_pe, a_ee)
+        return Solution(p=p, e=e, cov=cov * _variance_factor(problem, p, None, free),
+                        cost=cost, photo_sigma=np.zeros((problem.n_photos, 6)))
+    sigma = np.array(photo_sigma, dtype=float)
+    used = np.bincount(problem.obs_photo, minlength=problem.n_photos) > 0
+    n_used = int(used.sum())
+    # Bessel's correction: the shared boresight and offset take the mean of
+    # the photos' errors, one degree of freedom per component.
+    bessel = n_used / (n_used - 1) if n_used > 1 else 1.0
+    for _ in range(rounds):
+        p, e, cost = _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol)
+        a_pp, a_pe, a_ee, _, g_e = _normal_blocks(problem, p, e, free, sigma)
+        cov, e_var = _marginals(a_pp, a_pe, a_ee)
+        # The photos' errors their residuals imply (a Gauss–Newton step with
+        # the shared parameters held), for the variance components.
+        implied = e - np.einsum("nkl,nl->nk", np.linalg.inv(a_ee), g_e) * sigma
+        second = implied ** 2 + e_var * sigma ** 2
+        lo, hi = ATTITUDE_BOUNDS_RAD
+        sigma[:, :3] = np.sqrt(np.clip(bessel * second[used, :3].mean(axis=0), lo * lo,
+                                       hi * hi))
+        if estimate_position is not None and (estimate_position & used).any():
+            lo, hi = GPS_BOUNDS_M
+            pos = bessel * second[estimate_position & used, 3:].mean()
+            sigma[estimate_position, 3:] = math.sqrt(min(max(pos, lo * lo), hi * hi))
+    a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, p, e, free, sigma)
+    cov, _ = _marginals(a_pp, a_pe, a_ee)
+    return Solution(p=p, e=e, cov=cov * _variance_factor(problem, p, e, free), cost=cost,
+                    photo_sigma=sigma)
+
+
+def _variance_factor(problem, p, e, free) -> float:
+    """The a-posteriori variance factor, never below the a-priori one: exact
+    synthetic references must not make every parameter look determined."""
+    r = problem.residuals(p, e)
+    w = soft_l1_weights(r)
+    return max(float(np.sum(w * r * r)) / max(len(r) - int(free.sum()), 1), 1.0)
+
+
+def _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol):
+    """Minimise soft-L1(reprojection) + Σ (e/σ)² over the free shared
+    parameters (steps in units of SCALE) and, with ``sigma``, the photo
+    errors (steps in units of σ)."""
+    free_idx = np.nonzero(free)[0]
+    random_effects = sigma is not None
+
+    def cost_of(p, e):
+        r = problem.residuals(p, e if random_effects else None)
+        prior = float(np.sum((e / sigma) ** 2)) if random_effects else 0.0
+        return soft_l1_cost(r) + prior
+
+    cost = cost_of(p, e)
+    lam = 1e-3
+    for _ in range(max_iter):
+        a_pp, a_pe, a_ee, g_p, g_e = _normal_blocks(problem, p, e, free, sigma)
+        improved = converged = False
+        while lam < 1e12:
+            dp, de = _damped_step(a_pp, a_pe, a_ee, g_p, g_e, lam)
+            p_try = p.copy()
+            p_try[free_idx] += dp * SCALE[free_idx]
+            e_try = e + de * sigma if random_effects else e
+            cost_try = cost_of(p_try, e_try)
+            if cost_try < cost:
+                improved = True
+                step = max(np.max(np.abs(dp)) if dp.size else 0.0,
+                           np.max(np.abs(de)) if de.size else 0.0)
+                converged = cost - cost_try < tol * (1.0 + cost) or step < 1e-9
+                p, e, cost = p_try, e_try, cost_try
+                lam = max(lam / 3.0, 1e-9)
+                break
+            lam *= 4.0
+        if not improved or converged:
+            break
+    return p, e, cost
+
+
+def _normal_blocks(problem, p, e, free, sigma, h=1e-6):
+    """Blocks of the (IRLS-weighted) normal equations by forward
+    differences: shared × shared (m, m), shared × photo (m, n, 6), photo
+    blocks (n, 6, 6), gradients (m,) and (n, 6); photo errors in units of
+    their σ, the prior added.  One residual evaluation per free shared
+    parameter and six for all photos' errors together (each residual
+    depends on its own photo's errors only)."""
+    free_idx = np.nonzero(free)[0]
+    random_effects = sigma is not None
+    ee = e if random_effects else None
+    r = problem.residuals(p, ee)
+    w = soft_l1_weights(r)
+    j_p = np.empty((len(r), len(free_idx)))
+    for j, i in enumerate(free_idx):
+        q = p.copy()
+        q[i] += h * SCALE[i]
+        j_p[:, j] = (problem.residuals(q, ee) - r) / h
+    a_pp = j_p.T @ (j_p * w[:, None])
+    g_p = j_p.T @ (w * r)
+    n = problem.n_photos
+    if not random_effects:
+        return a_pp, np.zeros((len(free_idx), n, 6)), None, g_p, None
+    j_e = np.empty((len(r), 6))
+    for k in range(6):
+        q = e.copy()
+        q[:, k] += h * sigma[:, k]
+        j_e[:, k] = (problem.residuals(p, q) - r) / h
+    photo = problem.res_photo
+    a_ee = np.zeros((n, 6, 6))
+    np.add.at(a_ee, photo, (w[:, None, None] * j_e[:, :, None]) * j_e[:, None, :])
+    a_ee += np.eye(6)  # the prior Σ (e/σ)², in σ units
+    a_pe = np.zeros((len(free_idx), n, 6))
+    for j in range(len(free_idx)):
+        np.add.at(a_pe[j], photo, (w * j_p[:, j])[:, None] * j_e)
+    g_e = np.zeros((n, 6))
+    np.add.at(g_e, photo, (w * r)[:, None] * j_e)
+    g_e += e / sigma
+    return a_pp, a_pe, a_ee, g_p, g_e
+
+
+def _damped_step(a_pp, a_pe, a_ee, g_p, g_e, lam):
+    """The Levenberg–Marquardt step (shared, photo) by the Schur complement
+    of the block-diagonal photo part."""
+    m = len(a_pp)
+    damp_pp = a_pp + lam * np.diag(np.diag(a_pp) + 1e-12)
+    if a_ee is None:
+        dp = -np.linalg.solve(damp_pp + 1e-12 * np.eye(m), g_p) if m else np.zeros(0)
+        return dp, np.zeros(0)
+    diag = np.einsum("nii->ni", a_ee)
+    damp_ee = a_ee + lam * np.einsum("ni,ij->nij", diag + 1e-12, np.eye(6))
+    inv_ee = np.linalg.inv(damp_ee)                                  # (n, 6, 6)
+    # S = A_pp − A_pe A_ee⁻¹ A_ep,  b = g_p − A_pe A_ee⁻¹ g_e
+    t = np.einsum("mnk,nkl->mnl", a_pe, inv_ee)                      # (m, n, 6)
+    s = damp_pp - np.einsum("mnl,qnl->mq", t, a_pe)
+    b = g_p - np.einsum("mnl,nl->m", t, g_e)
+    dp = -np.linalg.solve(s + 1e-12 * np.eye(m), b) if m else np.zeros(0)
+    rhs = g_e + np.einsum("mnk,m->nk", a_pe, dp)
+    de = -np.einsum("nkl,nl->nk", inv_ee, rhs)
+    return dp, de
+
+
+def _marginals(a_pp, a_pe, a_ee):
+    """Covariance of the shared parameters (units of SCALE) and posterior
+    variances of the photo errors (n, 6; in units of their σ²)."""
+    m = len(a_pp)
+    if a_ee is None:
+        cov = np.linalg.inv(a_pp + 1e-9 * np.eye(m)) if m else np.zeros((0, 0))
+        return cov, None
+    inv_ee = np.linalg.inv(a_ee)
+    t = np.einsum("mnk,nkl->mnl", a_pe, inv_ee)
+    s = a_pp - np.einsum("mnl,qnl->mq", t, a_pe)
+    cov = np.linalg.inv(s + 1e-9 * np.eye(m)) if m else np.zeros((0, 0))
+    # Var(e) = A_ee⁻¹ + A_ee⁻¹ A_ep S⁻¹ A_pe A_ee⁻¹ (diagonal), in σ units.
+    var = np.einsum("nkk->nk", inv_ee)
+    if m:
+        var = var + np.einsum("mnk,mq,qnk->nk", t, cov, t)
+    return cov, var
+
+
+def worst_determined(cov, free, p=None, significance=None, max_correlation=0.995):
+    """The free parameter (index into NAMES) the data determine worst, or
+    None when all are determined.  A parameter is undetermined when its σ
+    exceeds DETERMINED_SIGMA, when it is (almost) perfectly correlated with
+    a more important one, or — where ``significance`` asks for it — when the
+    estimate ``p`` is not that many σ from zero.  The worst is one (almost)
+    perfectly correlated, else the largest σ / DETERMINED_SIGMA (not the
+    least important: a flight's position offset must not give way to a
+    boresight the photos disagree on); among equals the least important."""
+    idx = np.nonzero(free)[0]
+    sig = np.sqrt(np.clip(np.diag(cov), 0.0, None)) * SCALE[idx]
+    ratio = np.where(np.isfinite(sig), sig / DETERMINED_SIGMA[idx], np.inf)
+    if p is not None and significance is not None:
+        weak = (significance[idx] > 0) & (np.abs(p[idx]) < significance[idx] * sig)
+        ratio = np.where(weak, np.maximum(ratio, 1.0), ratio)
+    d = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
+    corr = cov / np.outer(d, d)
+    for a in range(len(idx)):
+        for b in range(a + 1, len(idx)):
+            if not np.isfinite(corr[a, b]) or abs(corr[a, b]) > max_correlation:
+                ratio[b] = np.inf
+    worst = ratio.max() if len(ratio) else 0.0
+    if worst < 1.0:
+        return None
+    return int(idx[np.nonzero(ratio == worst)[0][-1]])

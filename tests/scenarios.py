@@ -1,0 +1,104 @@
+"""The accuracy scenarios of the rigorous calibration, shared by the tests
+(which assert the thresholds) and ``bench/accuracy.py`` (which prints them).
+
+Each returns ``(calibrated_errors_m, uncalibrated_errors_m, result)``:
+horizontal ground errors, against the truth, of pixels of photos that were
+*not* used for the calibration.
+"""
+
+import glob
+import os
+
+import numpy as np
+
+from directgeo.core import calibration, metadata, projection, terrain
+from virtualdrone import Flight, make_flight
+
+
+def _read(drone, folder):
+    return [metadata.read_photo(p) for p in drone.write_photos(folder)]
+
+
+def nadir_rtk_footprints(folder, seed=11):
+    """RTK nadir survey 100 m above flat ground; hidden boresight ≈ 1° and a
+    35 mm focal 5 % off; four reference footprints digitised to 0.3 m."""
+    rng = np.random.default_rng(seed)
+    flight = Flight(boresight_deg=(0.6, -0.7, 0.4), focal_error=0.05, rtk=True,
+                    gps_noise_m=0.02, alt_noise_m=0.03, angle_noise_deg=0.1, seed=seed)
+    drone = make_flight(flight, height_agl=100.0, pitch=-90.0, lines=4, per_line=6,
+                        spacing_m=60.0)
+    metas = _read(drone, folder)
+    ref = [1, 8, 15, 22]
+    obs = []
+    for k, i in enumerate(ref):
+        corners = drone.footprint_polygon(drone.shots[i])
+        corners[:, :2] += rng.normal(0.0, 0.3, (4, 2))
+        obs.append(calibration.corner_observation(k, corners, flight.width, flight.height))
+    result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg)
+    others = [i for i in range(len(metas)) if i not in ref]
+    ground = terrain.Plane(flight.ground_z)
+    return _errors(drone, metas, others, result.correction, ground) + (result,)
+
+
+def oblique_hills_gcps(folder, seed=12):
+    """Oblique (−50°) non-RTK flight over hills: GPS noise 0.8 m per photo,
+    barometric altitude 3 m off, boresight ≈ 1°, focal 5 % off, angle noise;
+    ground control points on five photos; the DEM is given."""
+    rng = np.random.default_rng(seed)
+    flight = Flight(boresight_deg=(-0.5, 0.8, 0.3), focal_error=0.05, rtk=False,
+                    gps_noise_m=0.8, alt_bias_m=3.0, alt_noise_m=0.3, angle_noise_deg=0.1,
+                    seed=seed)
+    drone = make_flight(flight, height_agl=100.0, pitch=-50.0, lines=4, per_line=6,
+                        spacing_m=70.0, hilly=True)
+    metas = _read(drone, folder)
+    ref = [0, 5, 9, 14, 20]
+    obs = []
+    for k, i in enumerate(ref):
+        g = drone.gcps(drone.shots[i], 8, rng)
+        col = g[:, 0] + rng.normal(0.0, 1.0, len(g))
+        row = g[:, 1] + rng.normal(0.0, 1.0, len(g))
+        obs.append(calibration.Observation(k, col, row, g[:, 2:], "gcp"))
+    result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg,
+                                   ground=drone.ground)
+    others = [i for i in range(len(metas)) if i not in ref]
+    return _errors(drone, metas, others, result.correction, drone.ground) + (result,)
+
+
+def _errors(drone, metas, others, correction, ground):
+    shots = [drone.shots[i] for i in others]
+    cal = [projection.photo_model(metas[i], correction, epsg=drone.epsg) for i in others]
+    unc = [projection.photo_model(metas[i], epsg=drone.epsg) for i in others]
+    return drone.evaluate(cal, shots, ground), drone.evaluate(unc, shots, ground)
+
+
+def p4rtk_leave_one_out(folder, seed=0, gcps_per_photo=12):
+    """The real Phantom 4 RTK frames: for each frame in turn, ground control
+    points (from the SfM truth) on the other three, the DSM as ground; the
+    held-out frame's pixels against the truth."""
+    from sfm_truth import SfmTruth
+
+    truth = SfmTruth(folder)
+    metas = [metadata.read_photo(p) for p in sorted(glob.glob(os.path.join(folder, "*.JPG")))]
+    rng = np.random.default_rng(seed)
+    col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
+                           np.linspace(0.05, 0.95, 7) * truth.height)
+    cal_err, unc_err, results = [], [], []
+    for k, held in enumerate(metas):
+        train = [m for m in metas if m is not held]
+        obs = []
+        for j, meta in enumerate(train):
+            c = rng.uniform(300, truth.width - 300, gcps_per_photo)
+            r = rng.uniform(300, truth.height - 300, gcps_per_photo)
+            pts, ok = truth.ground(meta.photo[:-4], c, r)
+            obs.append(calibration.Observation(j, c[ok], r[ok], pts[ok], "gcp"))
+        result = calibration.calibrate(train, obs, 32651, ground=truth.dsm,
+                                       leave_one_out=False)
+        results.append(result)
+        true_pts, ok_t = truth.ground(held.photo[:-4], col, row)
+        for correction, sink in ((result.correction, cal_err),
+                                 (projection.Correction(), unc_err)):
+            model = projection.photo_model(held, correction, epsg=32651)
+            pts, ok, _ = projection.pixel_to_ground(model, col.ravel(), row.ravel(), truth.dsm)
+            good = ok & ok_t
+            sink.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
+    return np.concatenate(cal_err), np.concatenate(unc_err), results

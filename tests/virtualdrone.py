@@ -36,6 +36,8 @@ class Flight:
     alt_bias_m: float = 0.0                 # added to abs and rel altitude
     alt_noise_m: float = 0.0
     angle_noise_deg: float = 0.0            # per photo on yaw, pitch, roll
+    gimbal_yaw_relative: bool = False       # GimbalYawDegree relative to the aircraft
+    flight_yaw_offset_deg: float = 3.0      # FlightYawDegree written this far off
     rtk: bool = True
     origin_lonlat: tuple = (120.95, 24.68)
     ground_z: float = 50.0                  # take-off ground height (flat part)
@@ -199,10 +201,12 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
     spec = PhotoSpec(width=f.width, height=f.height, model="FC-VIRTUAL", lat=lat, lon=lon,
                      gps_seconds_denominator=100000,
                      abs_alt=round(abs_alt, 3), rel_alt=round(rel_alt, 3),
-                     yaw=round(_wrap(shot.yaw + noise[0]), 2),
+                     yaw=round(_wrap((-f.flight_yaw_offset_deg if f.gimbal_yaw_relative
+                                      else shot.yaw) + noise[0]), 2),
                      pitch=round(shot.pitch + noise[1], 2),
                      roll=round(shot.roll + noise[2], 2),
-                     flight_yaw=round(_wrap(shot.yaw + 3.0), 2), flight_pitch=0.0,
+                     flight_yaw=round(_wrap(shot.yaw + f.flight_yaw_offset_deg + noise[0]), 2),
+                     flight_pitch=0.0,
                      flight_roll=0.0, focal_mm=None, focal35_mm=f.focal35_mm,
                      rtk_flag=50 if f.rtk else 16,
                      rtk_std=(0.01, 0.01, 0.02) if f.rtk else None,

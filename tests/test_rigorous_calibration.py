@@ -1,0 +1,159 @@
+"""The rigorous calibration against a virtual drone whose truth is known, and
+against the real Phantom 4 RTK frames with their SfM reconstruction."""
+
+import math
+
+import numpy as np
+import pytest
+
+import scenarios
+from conftest import shared_path
+from directgeo.core import calibration, metadata, projection, terrain
+from directgeo.core.adjustment import NAMES
+from virtualdrone import Flight, make_flight
+
+
+def photos(drone, tmp_path):
+    return [metadata.read_photo(p) for p in drone.write_photos(tmp_path)]
+
+
+def gcp_observations(drone, indices, rng, per_photo=8, pixel_noise=0.5):
+    obs = []
+    for k, i in enumerate(indices):
+        g = drone.gcps(drone.shots[i], per_photo, rng)
+        obs.append(calibration.Observation(k, g[:, 0] + rng.normal(0, pixel_noise, len(g)),
+                                           g[:, 1] + rng.normal(0, pixel_noise, len(g)),
+                                           g[:, 2:], "gcp"))
+    return obs
+
+
+def test_nadir_rtk_survey_with_four_reference_footprints(tmp_path):
+    cal, unc, result = scenarios.nadir_rtk_footprints(tmp_path)
+    assert np.median(cal) <= 0.30
+    assert np.percentile(cal, 95) <= 0.8
+    assert np.median(unc) >= 4.0 * np.median(cal)
+    # RTK positions are trusted: no offset is fitted to absorb noise.
+    assert not {"offset_east_m", "offset_north_m", "offset_up_m"} & set(result.free)
+    assert result.correction.mounting == 0 and result.correction.yaw_source == "gimbal"
+
+
+def test_oblique_flight_over_hills_with_control_points(tmp_path):
+    cal, unc, result = scenarios.oblique_hills_gcps(tmp_path)
+    assert np.median(cal) <= 1.5
+    assert np.percentile(cal, 95) <= 3.5
+    assert np.median(unc) >= 3.0 * np.median(cal)
+    # The barometric bias (+3 m) is found.
+    assert result.values["offset_up_m"] == pytest.approx(-3.0, abs=1.0)
+
+
+def test_injected_parameters_are_recovered_within_their_sigma(tmp_path):
+    flight = Flight(boresight_deg=(0.7, -0.4, 0.9), focal_error=0.05, alt_bias_m=2.0,
+                    rtk=False, gps_noise_m=0.05, angle_noise_deg=0.02, seed=5)
+    drone = make_flight(flight, height_agl=90.0, pitch=-55.0, hilly=True)
+    metas = photos(drone, tmp_path)
+    rng = np.random.default_rng(5)
+    ref = [0, 4, 8, 13, 17, 21]
+    result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
+                                   drone.epsg, ground=drone.ground)
+    truth = {"boresight_x_rad": math.radians(0.7), "boresight_y_rad": math.radians(-0.4),
+             "boresight_z_rad": math.radians(0.9), "focal_scale": 1 / 1.05 - 1,
+             "offset_up_m": -2.0}
+    for name, value in truth.items():
+        assert name in result.free, name
+        assert abs(result.values[name] - value) < 4 * result.sigma[name] + 1e-4, name
+    assert result.sigma["boresight_z_rad"] < math.radians(0.1)
+
+
+def test_reversed_camera_is_found_among_the_24_mountings(tmp_path):
+    # A camera mounted upside down (turned 180° about its axis), with GCPs.
+    flight = Flight(boresight_deg=(0.0, 0.0, 180.0), focal_error=0.0, angle_noise_deg=0.02,
+                    seed=6)
+    drone = make_flight(flight, height_agl=80.0, pitch=-70.0)
+    metas = photos(drone, tmp_path)
+    rng = np.random.default_rng(6)
+    ref = [0, 7, 12, 19]
+    result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
+                                   drone.epsg)
+    assert result.correction.mounting != 0
+    assert any("mounting" in n for n in result.notes)
+    others = [i for i in range(len(metas)) if i not in ref]
+    models = [projection.photo_model(metas[i], result.correction, epsg=drone.epsg)
+              for i in others]
+    errors = drone.evaluate(models, [drone.shots[i] for i in others], terrain.Plane(50.0))
+    assert np.median(errors) < 0.3
+
+
+def test_flight_yaw_is_chosen_when_the_gimbal_yaw_is_relative(tmp_path):
+    # Some aircraft write the gimbal's yaw relative to the body: only the
+    # flight yaw then says where the camera looks (a constant offset would
+    # be a boresight, which the gimbal yaw plus calibration absorbs).
+    flight = Flight(gimbal_yaw_relative=True, flight_yaw_offset_deg=-2.0, focal_error=0.0,
+                    angle_noise_deg=0.02, seed=7)
+    drone = make_flight(flight, height_agl=80.0, pitch=-60.0)
+    metas = photos(drone, tmp_path)
+    rng = np.random.default_rng(7)
+    ref = [1, 6, 13, 18]
+    result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
+                                   drone.epsg)
+    assert result.correction.yaw_source == "flight"
+    assert result.correction.mounting == 0
+
+
+def test_undetermined_parameters_are_held_fixed_and_reported(tmp_path):
+    # Nadir over flat ground at one height: camera height and focal length
+    # scale the footprint alike; only the focal (more important) is fitted.
+    flight = Flight(focal_error=0.05, rtk=False, gps_noise_m=0.05, angle_noise_deg=0.02, seed=8)
+    drone = make_flight(flight, height_agl=100.0, pitch=-90.0)
+    metas = photos(drone, tmp_path)
+    ref = [0, 7, 14, 21]
+    obs = [calibration.corner_observation(k, drone.footprint_polygon(drone.shots[i]),
+                                          flight.width, flight.height)
+           for k, i in enumerate(ref)]
+    result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg)
+    assert "focal_scale" in result.free
+    assert "offset_up_m" in result.fixed
+    assert set(result.free) | set(result.fixed) == set(NAMES)
+    assert result.values["focal_scale"] == pytest.approx(1 / 1.05 - 1, abs=2e-3)
+
+
+def test_too_few_observations_fit_fewer_parameters_and_say_so(tmp_path):
+    flight = Flight(seed=9)
+    drone = make_flight(flight, height_agl=100.0, pitch=-60.0)
+    metas = photos(drone, tmp_path)
+    rng = np.random.default_rng(9)
+    obs = gcp_observations(drone, [3], rng, per_photo=2)
+    result = calibration.calibrate([metas[3]], obs, drone.epsg)
+    assert len(result.free) <= 3
+    assert any("too few observations" in n for n in result.notes)
+    assert any("leave-one-photo-out" in n for n in result.notes)
+    assert math.isnan(result.loo_rmse_m)
+
+
+def test_leave_one_out_and_uncalibrated_errors_are_reported(tmp_path):
+    cal, unc, result = scenarios.nadir_rtk_footprints(tmp_path, seed=13)
+    assert len(result.photos) == 4
+    for photo in result.photos:
+        assert len(photo.residuals_m) == len(photo.uncalibrated_m) == len(photo.loo_m) == 4
+        assert photo.kind == "corner"
+    assert result.loo_rmse_m < result.uncalibrated_rmse_m / 3
+    doc = result.to_doc()
+    assert doc["method"] == "rigorous"
+    assert calibration.correction_from_doc(doc) == result.correction
+
+
+@pytest.mark.shared_data
+def test_real_p4rtk_frames_leave_one_frame_out():
+    """Independent truth (OpenSfM poses cast on the ODM DSM).  The metadata
+    alone are off by 3.4 m (median) there; a convention error would be tens
+    of metres.  The calibration must at least halve it to pass here; see the
+    README for the figures and why the per-frame attitude errors of these
+    four frames (up to 2°) bound what three frames can teach."""
+    folder = shared_path("p4rtk-oblique")
+    cal, unc, results = scenarios.p4rtk_leave_one_out(folder)
+    assert 2.5 < np.median(unc) < 4.5
+    assert np.median(cal) < 0.65 * np.median(unc)
+    assert np.percentile(cal, 90) < np.percentile(unc, 90)
+    for result in results:
+        # The GPS-to-SfM shift (about 1.5 m south-west) is learnt every time.
+        assert result.values["offset_east_m"] < -0.8
+        assert result.values["offset_north_m"] < -0.8

@@ -13,7 +13,8 @@ from qgis.core import (
     QgsProject,
 )
 
-from ..core import terrain
+from ..core import mapping, terrain
+from ..core.calibration import CalibrationError
 from ..core.calibration_file import CalibrationFileError, camera_mismatch, read_calibration
 
 
@@ -74,8 +75,11 @@ def load_calibration(path, metas, feedback):
         return None
     try:
         doc = read_calibration(path)
+        mapping.check_calibration(doc)
     except CalibrationFileError as err:
         raise QgsProcessingException(str(err))
+    except CalibrationError as err:
+        raise QgsProcessingException("{0}: {1}".format(path, err))
     mismatches = [w for w in (camera_mismatch(doc, m) for m in metas) if w]
     for warning in mismatches[:5]:
         feedback.pushWarning(warning)

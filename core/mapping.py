@@ -210,6 +210,19 @@ def view_from_doc(doc: dict) -> paper.View:
     return view
 
 
+def check_calibration(doc: dict) -> None:
+    """Raise CalibrationError when a calibration document's method
+    parameters are unusable (the file format itself is checked on reading)."""
+    if doc["method"] == "paper":
+        view_from_doc(doc)
+        for key in ("tx_rad", "ty_rad"):
+            value = doc[key]
+            if not isinstance(value, (int, float)) or not 0.0 < value < math.pi:
+                raise calibration.CalibrationError("invalid field of view %s=%r" % (key, value))
+    else:
+        calibration.correction_from_doc(doc)
+
+
 def view_to_doc(view: paper.View) -> dict:
     return {"d": list(view.d_rad), "s": list(view.s), "c": list(view.c)}
 

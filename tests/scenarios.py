@@ -16,6 +16,7 @@ from virtualdrone import Flight, make_flight
 
 
 def _read(drone, folder):
+    os.makedirs(folder, exist_ok=True)
     return [metadata.read_photo(p) for p in drone.write_photos(folder)]
 
 

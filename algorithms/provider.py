@@ -5,7 +5,10 @@ from qgis.PyQt.QtCore import QCoreApplication
 
 from .base import icon, icon_path
 from .calibrate import CalibrateAlgorithm
+from .coverage import CoverageAlgorithm
 from .footprints import FootprintsAlgorithm
+from .georeference import GeoreferenceAlgorithm
+from .groundtopixel import GroundToPixelAlgorithm
 from .photometadata import PhotoMetadataAlgorithm
 from .pixelstoground import PixelsToGroundAlgorithm
 
@@ -15,7 +18,8 @@ class DirectGeoProvider(QgsProcessingProvider):
 
     ID = "directgeo"
     ALGORITHMS = (PhotoMetadataAlgorithm, CalibrateAlgorithm, FootprintsAlgorithm,
-                  PixelsToGroundAlgorithm)
+                  PixelsToGroundAlgorithm, GroundToPixelAlgorithm, CoverageAlgorithm,
+                  GeoreferenceAlgorithm)
 
     def id(self):
         return self.ID

@@ -79,6 +79,17 @@ class RigorousMapper:
     def ground_to_pixel(self, points):
         return projection.ground_to_pixel(self.model, points)
 
+    def sees(self, points):
+        """``ground_to_pixel`` plus ``visible``: on the image, in front of
+        the camera and not hidden behind the DEM."""
+        col, row, in_front, inside, rng = self.ground_to_pixel(points)
+        visible = inside.copy()
+        if visible.any():
+            idx = np.nonzero(visible)[0]
+            points = np.atleast_2d(np.asarray(points, dtype=float))
+            visible[idx] = terrain.line_of_sight(self.surface, self.position, points[idx])
+        return col, row, in_front, inside, visible, rng
+
     def footprint(self, max_range_m=DEFAULT_FOOTPRINT_RANGE_M, per_edge=8):
         return projection.footprint(self.model, self.surface, per_edge, max_range_m)
 
@@ -150,7 +161,9 @@ class PaperMapper:
         return np.stack([x, y, z], -1)
 
     def ground_to_pixel(self, points):
-        """Inverse of formula (6): ``Aᵀ(P − S) = t·[x', y', −1]``."""
+        """Inverse of formula (6): ``Aᵀ(P − S) = t·[x', y', −1]``.  As the
+        model's rays are lines, either sign of t is "in front" (under the
+        paper's view 4 the rays of ground points have t < 0)."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
         b = self.basis
         local = (points - self.position) @ b.A
@@ -158,9 +171,15 @@ class PaperMapper:
         with np.errstate(divide="ignore", invalid="ignore"):
             col = local[:, 0] / t * b.s_y_px + b.y0_px
             row = local[:, 1] / t * b.s_x_px + b.x0_px
-        in_front = np.isfinite(col) & np.isfinite(row) & (t > 0)
+        in_front = np.isfinite(col) & np.isfinite(row) & (t != 0)
         inside = in_front & (col >= 0) & (col <= b.s_y_px) & (row >= 0) & (row <= b.s_x_px)
         return col, row, in_front, inside, np.linalg.norm(points - self.position, axis=1)
+
+    def sees(self, points):
+        """``ground_to_pixel`` plus ``visible`` (= on the image: the paper's
+        line model has no notion of terrain hiding anything)."""
+        col, row, in_front, inside, rng = self.ground_to_pixel(points)
+        return col, row, in_front, inside, inside.copy(), rng
 
     def footprint(self, max_range_m=DEFAULT_FOOTPRINT_RANGE_M, per_edge=1):
         """The calibrated polygon P' (step V): the four image corners TL, BL,

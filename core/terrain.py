@@ -107,6 +107,23 @@ def intersect(ground, origin, direction, max_range_m=DEFAULT_MAX_RANGE_M):
     return points, ok, t
 
 
+def line_of_sight(ground, origin, points, tolerance_m=1.0, relative_tolerance=0.005):
+    """True where the straight line from ``origin`` (3,) to each point (N, 3)
+    meets the ground no earlier than the point itself (within
+    max(``tolerance_m``, ``relative_tolerance``·distance)): the point is not
+    hidden behind terrain.  Only a DEM can hide anything; on a plane every
+    point is in sight."""
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    if not isinstance(ground, Dem) or not len(points):
+        return np.ones(len(points), dtype=bool)
+    offset = points - np.asarray(origin, dtype=float)
+    dist = np.linalg.norm(offset, axis=1)
+    safe = np.where(dist > 0, dist, 1.0)
+    tol = np.maximum(tolerance_m, relative_tolerance * dist)
+    _, ok, t = intersect(ground, origin, offset / safe[:, None], float(dist.max()) + 1.0)
+    return ~(ok & (t < dist - tol))
+
+
 def _intersect_plane(z_m, origin, direction, max_range_m):
     dz = direction[:, 2]
     going_down = dz < -1e-12

@@ -1,0 +1,128 @@
+"""directgeo:coverage — which photos cover each feature."""
+
+from qgis.core import (
+    QgsFeature,
+    QgsFeatureSink,
+    QgsFields,
+    QgsGeometry,
+    QgsPointXY,
+    QgsProcessing,
+    QgsProcessingException,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFeatureSource,
+    QgsWkbTypes,
+)
+
+from ..core import mapping
+from ..core.projection import ModelError
+from . import qgis_io
+from .base import MappingAlgorithm, make_fields
+from .groundtopixel import ground_points, input_points
+
+
+class CoverageAlgorithm(MappingAlgorithm):
+    INPUT = "INPUT"
+    MODE = "MODE"
+    OUTPUT = "OUTPUT"
+
+    MODES = ("Footprint contains the polygon", "Footprint overlaps the polygon")
+
+    NAME = "coverage"
+    DISPLAY_NAME = "Photos covering features"
+    GROUP = "Mapping"
+    GROUP_ID = "mapping"
+    ICON = "coverage.svg"
+    HELP = ("How many and which photos cover each feature. A point is covered by a photo "
+            "that sees it (on the image, in front of the camera, with a DEM not hidden "
+            "behind terrain; height from a 'z' field, the geometry's Z, the DEM or the "
+            "metadata ground plane). A polygon is covered by a photo whose ground footprint "
+            "contains it, or overlaps it (MODE).")
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.add(QgsProcessingParameterFeatureSource(
+            self.INPUT, self.tr("Points or polygons"),
+            [QgsProcessing.SourceType.TypeVectorPoint,
+             QgsProcessing.SourceType.TypeVectorPolygon]),
+            "Features in any CRS.")
+        self.add_photo_parameters(target_crs=False)
+        self.add(QgsProcessingParameterEnum(
+            self.MODE, self.tr("Polygons"), options=[self.tr(m) for m in self.MODES],
+            defaultValue=0),
+            "For polygons: count the photos whose footprint contains the whole polygon, or "
+            "those whose footprint overlaps it.")
+        self.add(QgsProcessingParameterFeatureSink(
+            self.OUTPUT, self.tr("Coverage"), QgsProcessing.SourceType.TypeVectorAnyGeometry),
+            "The input with photo_count and photos (comma-separated names).")
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        source = self.parameterAsSource(parameters, self.INPUT, context)
+        if source is None:
+            raise QgsProcessingException(self.invalidSourceError(parameters, self.INPUT))
+        if not source.sourceCrs().isValid():
+            raise QgsProcessingException(self.tr("The layer has no CRS."))
+        setup = self.mapping_setup(parameters, context, feedback)
+        polygons = QgsWkbTypes.geometryType(source.wkbType()) == \
+            QgsWkbTypes.GeometryType.PolygonGeometry
+        overlaps = self.parameterAsEnum(parameters, self.MODE, context) == 1
+
+        if polygons:
+            to_utm = qgis_io.transform(source.sourceCrs(), qgis_io.utm_crs(setup.epsg), context)
+            features = list(source.getFeatures())
+            shapes = []
+            for f in features:
+                g = QgsGeometry(f.geometry())
+                g.transform(to_utm)
+                shapes.append(g)
+        else:
+            features, xy, given_z = input_points(source, setup.epsg, context, feedback)
+        seen_by = [[] for _ in features]
+        n = len(setup.metas)
+        for k, meta in enumerate(setup.metas):
+            if feedback.isCanceled():
+                raise QgsProcessingException(self.tr("Cancelled."))
+            feedback.setProgress(10.0 + 85.0 * k / n)
+            try:
+                mapper = setup.mapper(meta)
+                if polygons:
+                    vertices, _ = mapper.footprint(mapping.DEFAULT_FOOTPRINT_RANGE_M)
+                else:
+                    points = ground_points(xy, given_z, setup.ground.surface(meta))
+            except (ModelError, ValueError) as err:
+                feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, err), False)
+                continue
+            if polygons:
+                ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
+                footprint = QgsGeometry.fromPolygonXY([ring + ring[:1]]).makeValid()
+                for i, shape in enumerate(shapes):
+                    if shape.isEmpty():
+                        continue
+                    hit = footprint.intersects(shape) if overlaps else footprint.contains(shape)
+                    if hit:
+                        seen_by[i].append(meta.photo)
+            else:
+                visible = mapper.sees(points)[4]
+                for i in visible.nonzero()[0]:
+                    seen_by[i].append(meta.photo)
+
+        fields = source.fields()
+        out_fields = make_fields((("photo_count", "int"), ("photos", "string")))
+        all_fields = QgsFields(fields)
+        for f in out_fields:
+            if all_fields.lookupField(f.name()) < 0:
+                all_fields.append(f)
+        count_at = all_fields.lookupField("photo_count")
+        names_at = all_fields.lookupField("photos")
+        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, all_fields,
+                                             source.wkbType(), source.sourceCrs())
+        if sink is None:
+            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
+        for feature, names in zip(features, seen_by):
+            out = QgsFeature(all_fields)
+            out.setGeometry(feature.geometry())
+            attrs = list(feature.attributes()) + [None] * (len(all_fields) - len(fields))
+            attrs[count_at] = len(names)
+            attrs[names_at] = ",".join(sorted(names)) or None
+            out.setAttributes(attrs)
+            sink.addFeature(out, QgsFeatureSink.Flag.FastInsert)
+        return {self.OUTPUT: dest_id}

@@ -1,0 +1,148 @@
+"""directgeo:georeference — each photo as a GeoTIFF on the ground."""
+
+import math
+import os
+
+import numpy as np
+from osgeo import gdal
+from qgis.core import (
+    QgsProcessingException,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterFolderDestination,
+    QgsProcessingContext,
+    QgsProcessingParameterNumber,
+)
+
+from ..core import georeference, mapping
+from ..core.projection import ModelError
+from .base import MappingAlgorithm
+
+BLOCK_ROWS = 256
+CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "BIGTIFF=IF_SAFER",
+                  "BLOCKXSIZE=256", "BLOCKYSIZE=256"]
+
+
+def read_image(path):
+    """The photo's pixels as (bands, rows, cols) uint8, decoded by GDAL."""
+    dataset = gdal.Open(path)
+    if dataset is None:
+        raise ModelError("GDAL cannot decode the image")
+    data = dataset.ReadAsArray()
+    if data is None:
+        raise ModelError("GDAL cannot decode the image")
+    return data[None] if data.ndim == 2 else data
+
+
+class GeoreferenceAlgorithm(MappingAlgorithm):
+    GSD = "GSD"
+    MAX_RANGE = "MAX_RANGE"
+    OUTPUT = "OUTPUT"
+    COUNT = "COUNT"
+    SKIPPED = "SKIPPED"
+
+    NAME = "georeference"
+    DISPLAY_NAME = "Georeferenced photos"
+    GROUP = "Mapping"
+    GROUP_ID = "mapping"
+    ICON = "georeference.svg"
+    HELP = ("Each photo as a GeoTIFF on the ground, in the photos' UTM zone, north up: every "
+            "cell of the output is mapped back into the photo (ground to pixel, lens "
+            "included, height from the DEM or the metadata ground plane) and sampled "
+            "bilinearly, so the photo lies in place under its footprint. Cells the photo does "
+            "not see are transparent (alpha band). Tiled, DEFLATE-compressed, with "
+            "overviews; one file <photo name>.tif per photo. Ground hidden behind a hill is "
+            "not detected (the cell shows what hides it).")
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.add_photo_parameters(target_crs=False)
+        self.add(QgsProcessingParameterNumber(
+            self.GSD, self.tr("Cell size (m, 0 = the photo's own)"),
+            type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, defaultValue=0.0),
+            "Ground size of the output cells in metres; 0 uses each photo's ground sample "
+            "distance at its centre.")
+        self.add(QgsProcessingParameterNumber(
+            self.MAX_RANGE, self.tr("Maximum range (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, minValue=1.0,
+            defaultValue=mapping.DEFAULT_FOOTPRINT_RANGE_M),
+            "Ground farther from the camera than this (oblique photos) is left out.",
+            advanced=True)
+        self.add(QgsProcessingParameterFolderDestination(
+            self.OUTPUT, self.tr("Output folder")),
+            "Folder for the GeoTIFFs (created if needed).")
+        self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("GeoTIFFs written")))
+        self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
+
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        setup = self.mapping_setup(parameters, context, feedback)
+        gsd = self.parameterAsDouble(parameters, self.GSD, context)
+        max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
+        folder = self.parameterAsString(parameters, self.OUTPUT, context)
+        os.makedirs(folder, exist_ok=True)
+        skipped = self.skipped
+        written = []
+        n = len(setup.metas)
+        for k, meta in enumerate(setup.metas):
+            span = 90.0 / n
+            start = 10.0 + span * k
+            try:
+                path = self._one(meta, setup, gsd, max_range, folder, feedback, start, span)
+            except (ModelError, ValueError, RuntimeError) as err:
+                skipped += 1
+                feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, err), False)
+                continue
+            written.append(path)
+            if context.project() is not None:
+                details = QgsProcessingContext.LayerDetails(os.path.splitext(meta.photo)[0],
+                                               context.project(), self.OUTPUT)
+                context.addLayerToLoadOnCompletion(path, details)
+        feedback.pushInfo(self.tr("{0} GeoTIFFs written to {1}, {2} photos skipped").format(
+            len(written), folder, skipped))
+        return {self.OUTPUT: folder, self.COUNT: len(written), self.SKIPPED: skipped}
+
+    def _one(self, meta, setup, gsd, max_range, folder, feedback, start, span):
+        mapper = setup.mapper(meta)
+        surface = setup.ground.surface(meta)
+        vertices, _ = mapper.footprint(max_range)
+        cell = gsd if gsd > 0 else mapper.gsd_m()
+        if not math.isfinite(cell):
+            raise ModelError("the image centre does not see the ground (no own GSD); "
+                             "give GSD")
+        grid = georeference.grid_for(vertices[:, :2], cell)
+        image = read_image(meta.path)
+        bands = image.shape[0]
+        target = os.path.join(folder, os.path.splitext(meta.photo)[0] + ".tif")
+        partial = target + ".part"
+        driver = gdal.GetDriverByName("GTiff")
+        dataset = driver.Create(partial, grid.cols, grid.rows, bands + 1, gdal.GDT_Byte,
+                                CREATE_OPTIONS + ["PHOTOMETRIC=%s" % (
+                                    "RGB" if bands == 3 else "MINISBLACK"), "ALPHA=YES"])
+        if dataset is None:
+            raise RuntimeError("cannot create {0}".format(partial))
+        try:
+            dataset.SetGeoTransform(grid.geotransform)
+            dataset.SetProjection(setup.target_crs.toWkt())
+            for r0 in range(0, grid.rows, BLOCK_ROWS):
+                if feedback.isCanceled():
+                    raise QgsProcessingException(self.tr("Cancelled."))
+                r1 = min(r0 + BLOCK_ROWS, grid.rows)
+                values, valid = georeference.resample_rows(mapper, surface, image, grid, r0,
+                                                           r1, mapper.image_size)
+                for b in range(bands):
+                    block = np.where(valid, np.clip(np.rint(values[b]), 0, 255), 0)
+                    dataset.GetRasterBand(b + 1).WriteArray(block.astype(np.uint8), 0, r0)
+                alpha = np.where(valid, 255, 0).astype(np.uint8)
+                dataset.GetRasterBand(bands + 1).WriteArray(alpha, 0, r0)
+                feedback.setProgress(start + span * 0.9 * r1 / grid.rows)
+            levels = [f for f in (2, 4, 8, 16, 32) if min(grid.cols, grid.rows) // f >= 64]
+            if levels:
+                dataset.BuildOverviews("AVERAGE", levels)
+            dataset.FlushCache()
+            dataset = None
+            os.replace(partial, target)
+        finally:
+            dataset = None
+            if os.path.exists(partial):
+                os.unlink(partial)
+        feedback.pushInfo(self.tr("{0}: {1} × {2} cells of {3:.3f} m").format(
+            meta.photo, grid.cols, grid.rows, cell))
+        return target

@@ -1,0 +1,112 @@
+"""Georeferenced photos: a photo resampled onto a north-up ground grid.
+
+Every output cell is filled by inverse mapping: the cell centre (x, y) on the
+ground (z from the plane or the DEM) is projected into the photo
+(``ground_to_pixel`` of a mapper, lens included) and the photo is sampled
+there bilinearly.  Cells whose ground point the photo does not see (outside
+the image, behind the camera, off the DEM) are no-data.  Hidden ground
+(behind a hill in an oblique photo) is not detected: the cell then shows
+what hides it, as in any ortho-photo without a surface model of occluders.
+
+Grids are north-up in the photo's UTM zone: the top-left corner ``(x0, y0)``
+and the cell size ``gsd_m``; cell (r, c) has its centre at
+``(x0 + (c + ½)·gsd, y0 − (r + ½)·gsd)``.  Image arrays are (bands, rows,
+cols); pixel (col, row) follows core.camera: the centre of array element
+[.., i, j] is at (j + ½, i + ½).
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A north-up grid: top-left corner, cell size (m), size in cells."""
+
+    x0: float
+    y0: float
+    gsd_m: float
+    cols: int
+    rows: int
+
+    @property
+    def geotransform(self):
+        """GDAL's (x0, dx, 0, y0, 0, −dy)."""
+        return (self.x0, self.gsd_m, 0.0, self.y0, 0.0, -self.gsd_m)
+
+    def centres(self, row_start: int, row_end: int):
+        """(x, y) arrays of the cell centres of rows [row_start, row_end)."""
+        c = self.x0 + (np.arange(self.cols) + 0.5) * self.gsd_m
+        r = self.y0 - (np.arange(row_start, row_end) + 0.5) * self.gsd_m
+        return np.meshgrid(c, r)
+
+
+MAX_CELLS = 400_000_000  # a grid larger than this is a mistake (a GSD far too small)
+
+
+def grid_for(footprint_xy, gsd_m: float) -> Grid:
+    """The grid covering a footprint (N, 2), its corners on multiples of the
+    cell size (so photos of one flight share cell edges)."""
+    if not (gsd_m > 0 and math.isfinite(gsd_m)):
+        raise ValueError("the cell size must be a positive number of metres, not %r" % gsd_m)
+    xy = np.asarray(footprint_xy, dtype=float)
+    if not np.isfinite(xy).all():
+        raise ValueError("the footprint is not finite")
+    x0 = math.floor(xy[:, 0].min() / gsd_m) * gsd_m
+    x1 = math.ceil(xy[:, 0].max() / gsd_m) * gsd_m
+    y0 = math.ceil(xy[:, 1].max() / gsd_m) * gsd_m
+    y1 = math.floor(xy[:, 1].min() / gsd_m) * gsd_m
+    cols = max(int(round((x1 - x0) / gsd_m)), 1)
+    rows = max(int(round((y0 - y1) / gsd_m)), 1)
+    if cols * rows > MAX_CELLS:
+        raise ValueError("%d × %d cells of %.3g m: the cell size is too small for this "
+                         "footprint" % (cols, rows, gsd_m))
+    return Grid(x0=x0, y0=y0, gsd_m=gsd_m, cols=cols, rows=rows)
+
+
+def bilinear(image: np.ndarray, col, row):
+    """Sample ``image`` (bands, H, W) at pixel coordinates: (values (bands,
+    N) float, valid (N,)).  Valid where the point lies on the image
+    (0 ≤ col ≤ W, 0 ≤ row ≤ H); half a pixel at the border is the edge
+    pixel's value."""
+    bands, height, width = image.shape
+    col = np.asarray(col, dtype=float).ravel()
+    row = np.asarray(row, dtype=float).ravel()
+    valid = np.isfinite(col) & np.isfinite(row) & (col >= 0) & (col <= width) \
+        & (row >= 0) & (row <= height)
+    # Array coordinates of the pixel centres around each point.
+    fj = np.clip(np.where(valid, col, 0.5) - 0.5, 0.0, width - 1.0)
+    fi = np.clip(np.where(valid, row, 0.5) - 0.5, 0.0, height - 1.0)
+    j0 = np.minimum(fj.astype(np.intp), max(width - 2, 0))
+    i0 = np.minimum(fi.astype(np.intp), max(height - 2, 0))
+    j1 = np.minimum(j0 + 1, width - 1)
+    i1 = np.minimum(i0 + 1, height - 1)
+    tj = fj - j0
+    ti = fi - i0
+    out = np.empty((bands, col.size), dtype=float)
+    for b in range(bands):
+        band = image[b]
+        top = band[i0, j0] * (1.0 - tj) + band[i0, j1] * tj
+        bottom = band[i1, j0] * (1.0 - tj) + band[i1, j1] * tj
+        out[b] = top * (1.0 - ti) + bottom * ti
+    return out, valid
+
+
+def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
+                  row_end: int, image_size):
+    """One block of grid rows of the georeferenced photo: (values (bands,
+    rows, cols) float, valid (rows, cols)).  ``image_size`` is the photo's
+    (width, height) in the mapper's pixels; the decoded ``image`` may be a
+    reduced copy and is sampled at the scaled position."""
+    x, y = grid.centres(row_start, row_end)
+    z = surface.height(x, y)
+    points = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    col, row, _, inside, _ = mapper.ground_to_pixel(points)
+    scale_c = image.shape[2] / image_size[0]
+    scale_r = image.shape[1] / image_size[1]
+    values, on_image = bilinear(image, col * scale_c, row * scale_r)
+    valid = inside & on_image & np.isfinite(points[:, 2])
+    shape = (image.shape[0],) + x.shape
+    return values.reshape(shape), valid.reshape(x.shape)

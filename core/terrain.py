@@ -10,6 +10,7 @@ point.
 """
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -49,13 +50,22 @@ class Dem:
     dx: float
     dy: float
 
-    @property
+    @cached_property
     def z_min(self) -> float:
         return float(np.nanmin(self.heights))
 
-    @property
+    @cached_property
     def z_max(self) -> float:
         return float(np.nanmax(self.heights))
+
+    @cached_property
+    def max_slope(self) -> float:
+        """An upper bound of the bilinear surface's gradient (rise per run):
+        the steepest neighbour difference in each axis, combined."""
+        with np.errstate(invalid="ignore"):
+            sx = np.nanmax(np.abs(np.diff(self.heights, axis=1)), initial=0.0) / self.dx
+            sy = np.nanmax(np.abs(np.diff(self.heights, axis=0)), initial=0.0) / self.dy
+        return float(np.hypot(sx, sy))
 
     @property
     def extent(self):
@@ -141,52 +151,81 @@ def _intersect_vertical(plane, origin, direction, max_range_m):
     return t, ok
 
 
-def _intersect_dem(dem, origin, direction, max_range_m, chunk_steps=32):
-    """Ray marching from where the ray enters the DEM's height range, then
-    bisection on the first sign change of ``ray z − terrain z``."""
-    n = direction.shape[0]
-    step = 0.5 * min(dem.dx, dem.dy)
-    z_min, z_max = dem.z_min, dem.z_max
-    oz, dz = origin[:, 2], direction[:, 2]
-    # Skip the air above the highest point: nothing can be hit there.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_top = np.where(dz < 0.0, (z_max - oz) / dz, 0.0)
-        t_bottom = np.where(dz < 0.0, (z_min - oz) / dz, np.inf)
-    t_start = np.clip(t_top, 0.0, None)
-    t_end = np.minimum(t_bottom, max_range_m)
-    t_end = np.minimum(t_end, _exit_distance(dem, origin, direction))
+def _intersect_dem(dem, origin, direction, max_range_m):
+    """The first crossing of the ray below the terrain.
 
+    Sphere tracing: where the ray is f metres above the terrain, the
+    surface's slope bound S (``Dem.max_slope``) means nothing can be hit
+    within f / (|d_z| + S·|d_xy|) along the ray, so that step is safe; steps
+    are at least half a cell (what plain marching would take, so the worst
+    case — cliffs, buildings — is no slower).  Marching starts where the ray
+    enters the DEM's height range; the crossing found is refined by false
+    position (Illinois) on its bracket."""
+    n = direction.shape[0]
+    min_step = 0.5 * min(dem.dx, dem.dy)
+    oz, dz = origin[:, 2], direction[:, 2]
+    horizontal = np.hypot(direction[:, 0], direction[:, 1])
+    speed = np.abs(dz) + dem.max_slope * horizontal  # how fast f can shrink per metre
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_top = np.where(dz < 0.0, (dem.z_max - oz) / dz, 0.0)
+        t_bottom = np.where(dz < 0.0, (dem.z_min - oz) / dz, np.inf)
+    t = np.clip(t_top, 0.0, None)
+    t_end = np.minimum(np.minimum(t_bottom, max_range_m), _exit_distance(dem, origin, direction))
+    f = _height_above(dem, origin, direction, t)
     t_hit = np.full(n, np.nan)
     ok = np.zeros(n, dtype=bool)
-    t_prev = t_start.copy()
-    f_prev = _height_above(dem, origin, direction, t_prev)
-    below_at_start = f_prev < 0.0  # camera under the terrain: no valid intersection
-    active = np.isfinite(f_prev) & ~below_at_start & (t_start <= t_end)
-    k = np.arange(1, chunk_steps + 1, dtype=float)
-    while active.any():
-        idx = np.nonzero(active)[0]
-        ts = t_prev[idx, None] + step * k[None, :]
-        ts = np.minimum(ts, t_end[idx, None])
-        f = _height_above(dem, origin[idx, None, :], direction[idx, None, :], ts)
-        hit = f <= 0.0
-        bad = ~np.isfinite(f)
-        first_hit = np.where(hit.any(1), hit.argmax(1), chunk_steps)
-        first_bad = np.where(bad.any(1), bad.argmax(1), chunk_steps)
-        found = first_hit < first_bad
-        # Bracket [t_before, t_after] of the crossing for the rays that found one.
-        j = first_hit[found]
-        rows = np.arange(len(idx))[found]
-        t_after = ts[rows, j]
-        t_before = np.where(j > 0, ts[rows, np.maximum(j - 1, 0)], t_prev[idx[found]])
-        t_hit[idx[found]] = _bisect(dem, origin[idx[found]], direction[idx[found]],
-                                    t_before, t_after)
-        ok[idx[found]] = True
-        # Rays that crossed no-data, left the DEM or reached their end stop here.
-        reached_end = ts[:, -1] >= t_end[idx]
-        stop = found | (first_bad < chunk_steps) | reached_end
-        active[idx[stop]] = False
-        t_prev[idx] = ts[:, -1]
+    # A camera under the terrain, or starting off the DEM, gets nothing.
+    active = np.nonzero(np.isfinite(f) & (f >= 0.0) & (t <= t_end))[0]
+    t_a, f_a = t[active], f[active]
+    while active.size:
+        step = np.maximum(f_a / np.maximum(speed[active], 1e-12), min_step)
+        t_next = np.minimum(t_a + step, t_end[active])
+        f_next = _height_above(dem, origin[active], direction[active], t_next)
+        crossed = f_next <= 0.0
+        if crossed.any():
+            rays = active[crossed]
+            t_hit[rays] = _false_position(dem, origin[rays], direction[rays], t_a[crossed],
+                                          t_next[crossed], f_a[crossed], f_next[crossed])
+            ok[rays] = True
+        # No-data or off the DEM before any crossing, or the end reached: stop.
+        going = ~crossed & np.isfinite(f_next) & (t_next < t_end[active])
+        active, t_a, f_a = active[going], t_next[going], f_next[going]
     return t_hit, ok
+
+
+def _false_position(dem, origin, direction, t_lo, t_hi, f_lo, f_hi, tol_m=1e-5,
+                    max_iter=40):
+    """Root of f = ``ray z − terrain z`` on brackets with f(t_lo) > 0 ≥
+    f(t_hi), by the Illinois variant of false position (superlinear, never
+    leaves the bracket).  Returns, per ray, the iterate with the smallest |f|."""
+    t_lo, t_hi = t_lo.copy(), t_hi.copy()
+    g_lo, g_hi = f_lo.copy(), f_hi.copy()  # end values, Illinois-weighted
+    best_t = np.where(np.abs(f_lo) < np.abs(f_hi), t_lo, t_hi)
+    best_f = np.minimum(np.abs(f_lo), np.abs(f_hi))
+    last = np.zeros(t_lo.shape, dtype=np.int8)  # which end moved last: 1 low, -1 high
+    for _ in range(max_iter):
+        todo = (t_hi - t_lo > tol_m) & (best_f > 1e-9)
+        if not todo.any():
+            break
+        denom = g_lo - g_hi  # > 0 on a bracket
+        t_new = np.where(denom > 0, t_hi + g_hi * (t_hi - t_lo) / np.where(denom > 0, denom, 1.0),
+                         0.5 * (t_lo + t_hi))
+        t_new = np.clip(t_new, t_lo, t_hi)
+        f_new = _height_above(dem, origin, direction, t_new)
+        f_new = np.where(np.isfinite(f_new), f_new, 0.0)
+        better = np.abs(f_new) < best_f
+        best_t = np.where(better, t_new, best_t)
+        best_f = np.where(better, np.abs(f_new), best_f)
+        above = f_new > 0.0
+        # Illinois: an end kept twice in a row has its weight halved.
+        g_hi = np.where(above & (last == 1), 0.5 * g_hi, g_hi)
+        g_lo = np.where(~above & (last == -1), 0.5 * g_lo, g_lo)
+        t_lo = np.where(above, t_new, t_lo)
+        g_lo = np.where(above, f_new, g_lo)
+        t_hi = np.where(above, t_hi, t_new)
+        g_hi = np.where(above, g_hi, f_new)
+        last = np.where(above, 1, -1).astype(np.int8)
+    return best_t
 
 
 def _height_above(dem, origin, direction, t):
@@ -207,16 +246,3 @@ def _exit_distance(dem, origin, direction):
         outside = (o < lo) | (o > hi)
         t_exit = np.minimum(t_exit, np.where(outside, 0.0, t_far))
     return t_exit
-
-
-def _bisect(dem, origin, direction, t_lo, t_hi, tol_m=1e-4, max_iter=40):
-    """Bisection of ``ray z − terrain z`` on [t_lo, t_hi] (positive at t_lo)."""
-    for _ in range(max_iter):
-        if np.all(t_hi - t_lo < tol_m):
-            break
-        t_mid = 0.5 * (t_lo + t_hi)
-        f = _height_above(dem, origin, direction, t_mid)
-        above = f > 0.0
-        t_lo = np.where(above, t_mid, t_lo)
-        t_hi = np.where(above, t_hi, t_mid)
-    return 0.5 * (t_lo + t_hi)

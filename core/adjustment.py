@@ -25,6 +25,7 @@ touch only its own residuals, so the normal matrix is a 6 × 6 block per photo
 bordered by the few shared parameters.
 """
 
+import copy
 from dataclasses import dataclass, replace
 import math
 from typing import Optional
@@ -90,12 +91,9 @@ class Problem:
     its photo's metadata rotation and position, interior, ground point,
     observed pixel and expected error."""
 
-    def __init__(self, base_models, observations, mounting: int):
-        # R for another mounting: R_enu_from_cam = N·Rz·Ry·Rx·M, so swapping
-        # M0 for Mm is a right factor M0ᵀ·Mm on the standard model's R.
-        mounts = rotation.mountings()
-        swap = mounts[0].T @ mounts[mounting]
-        models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ swap) for m in base_models]
+    def __init__(self, base_models, observations, mounting: int = 0):
+        models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ mounting_swap(mounting))
+                  for m in base_models]
         self.models = models
         self.n_photos = len(models)
         idx = np.concatenate([np.full(len(o.col), o.photo_index) for o in observations])
@@ -117,22 +115,42 @@ class Problem:
         self.width = np.array([k.width for k in intr], dtype=float)
         self.height = np.array([k.height for k in intr], dtype=float)
         self.ref_size = (models[0].intrinsics.width, models[0].intrinsics.height)
+        self.is_gcp = is_gcp
+        self._set_sigma()
+
+    def _set_sigma(self):
         rng = np.linalg.norm(self.ground - self.C, axis=1)
-        ground_sigma = np.where(is_gcp, GCP_GROUND_SIGMA_M, CORNER_GROUND_SIGMA_M)
-        pixel_sigma = np.where(is_gcp, GCP_PIXEL_SIGMA_PX, 0.0)
+        ground_sigma = np.where(self.is_gcp, GCP_GROUND_SIGMA_M, CORNER_GROUND_SIGMA_M)
+        pixel_sigma = np.where(self.is_gcp, GCP_PIXEL_SIGMA_PX, 0.0)
         f = 0.5 * (self.fx + self.fy)
         self.sigma_px = np.sqrt(pixel_sigma ** 2 + (ground_sigma * f / np.maximum(rng, 1.0)) ** 2)
 
+    def variant(self, mounting: int = 0, ground=None) -> "Problem":
+        """The same observations under another mounting (relative to this
+        problem's) and optionally other ground points (N, 3): a cheap copy
+        for trying the 24 mountings and polygon corner orders."""
+        other = copy.copy(self)
+        swap = mounting_swap(mounting)
+        other.R = self.R @ swap
+        other.models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ swap) for m in self.models]
+        if ground is not None:
+            other.ground = np.asarray(ground, dtype=float)
+            other._set_sigma()
+        return other
+
     def _pose(self, p, e):
+        """Per point: the camera's rotation (as the shared R·B and, with
+        ``e``, each photo's own small rotation E: R_enu_from_cam = E·R·B)
+        and centre."""
         v = dict(zip(NAMES, p))
         bore = rotation.small_rotation(np.array([v["boresight_x_rad"], v["boresight_y_rad"],
                                                  v["boresight_z_rad"]]))
         centre = self.C + np.array([v["offset_east_m"], v["offset_north_m"], v["offset_up_m"]])
-        r = self.R
+        own = None
         if e is not None:
             centre = centre + e[self.obs_photo, 3:]
-            r = rotation.small_rotation(e[:, :3])[self.obs_photo] @ r
-        return v, r @ bore, centre
+            own = rotation.small_rotation(e[:, :3])[self.obs_photo]
+        return v, bore, own, centre
 
     def _interior(self, v):
         s = 1.0 + v["focal_scale"]
@@ -145,8 +163,11 @@ class Problem:
     def project(self, p, e=None):
         """Pixels (col, row) of the ground points under shared parameters
         ``p`` and per-photo errors ``e`` (n_photos, 6; None: zero)."""
-        v, r, centre = self._pose(p, e)
-        cam = np.einsum("nji,nj->ni", r, self.ground - centre)  # Rᵀ d
+        v, bore, own, centre = self._pose(p, e)
+        d = self.ground - centre
+        if own is not None:
+            d = np.einsum("nji,nj->ni", own, d)          # Eᵀ d
+        cam = np.einsum("nji,nj->ni", self.R, d) @ bore    # Bᵀ Rᵀ Eᵀ d, as rows
         z = cam[:, 2]
         front = z > 1e-9
         zs = np.where(front, z, 1e-9)
@@ -167,15 +188,24 @@ class Problem:
         """Horizontal distances (m) between where each observed pixel's ray
         meets the horizontal plane through its reference point and that
         point, under ``p`` alone; NaN where it does not meet it."""
-        v, r, centre = self._pose(p, None)
+        v, bore, _, centre = self._pose(p, None)
         fx, fy, cx, cy, lens = self._interior(v)
         x, y = camera.undistort(lens, (self.col - cx) / fx, (self.row - cy) / fy)
-        ray = np.einsum("nij,nj->ni", r, np.column_stack([x, y, np.ones_like(x)]))
+        ray_cam = np.column_stack([x, y, np.ones_like(x)]) @ bore.T
+        ray = np.einsum("nij,nj->ni", self.R, ray_cam)
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (self.ground[:, 2] - centre[:, 2]) / ray[:, 2]
         hit = centre + t[:, None] * ray
         err = np.hypot(hit[:, 0] - self.ground[:, 0], hit[:, 1] - self.ground[:, 1])
         return np.where((ray[:, 2] < 0) & (t > 0), err, np.nan)
+
+
+def mounting_swap(mounting: int) -> np.ndarray:
+    """The right factor that turns the standard model's R into mounting
+    ``mounting``'s: R_enu_from_cam = N·Rz·Ry·Rx·M, so swapping M0 for Mm is
+    R·M0ᵀ·Mm."""
+    mounts = rotation.mountings()
+    return mounts[0].T @ mounts[mounting]
 
 
 def position_prior(metas) -> np.ndarray:
@@ -225,8 +255,8 @@ class Solution:
 
 
 def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
-          estimate_position: Optional[np.ndarray] = None, rounds: int = 3,
-          max_iter: int = 40, tol: float = 1e-10) -> Solution:
+          estimate_position: Optional[np.ndarray] = None, rounds: int = 2,
+          max_iter: int = 40, tol: float = 1e-9, e0: Optional[np.ndarray] = None) -> Solution:
     """Fit the free shared parameters (boolean mask ``free``) and, when
     ``photo_sigma`` (n_photos, 6 prior σ) is given, every photo's own
     attitude and position errors.
@@ -235,10 +265,11 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
     photos) and, for the photos in ``estimate_position``, the position σ,
     from the photos' errors the last fit implies, EM style (σ² = mean of e²
     + posterior variance, Bessel-corrected since the shared parameters take
-    their mean), within ATTITUDE_BOUNDS_RAD and GPS_BOUNDS_M.
+    their mean), within ATTITUDE_BOUNDS_RAD and GPS_BOUNDS_M.  ``p0`` and
+    ``e0`` start the fit (a warm start from a previous solution).
     """
     p = np.array(p0, dtype=float)
-    e = np.zeros((problem.n_photos, 6))
+    e = np.zeros((problem.n_photos, 6)) if e0 is None else np.array(e0, dtype=float)
     if photo_sigma is None:
         p, e, cost = _levenberg_marquardt(problem, p, e, free, None, max_iter, tol)
         a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, p, e, free, None)
@@ -317,44 +348,102 @@ def _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol):
     return p, e, cost
 
 
-def _normal_blocks(problem, p, e, free, sigma, h=1e-6):
-    """Blocks of the (IRLS-weighted) normal equations by forward
-    differences: shared × shared (m, m), shared × photo (m, n, 6), photo
-    blocks (n, 6, 6), gradients (m,) and (n, 6); photo errors in units of
-    their σ, the prior added.  One residual evaluation per free shared
-    parameter and six for all photos' errors together (each residual
-    depends on its own photo's errors only)."""
+def _jacobians(problem, p, e, free, sigma, h=1e-6):
+    """Residuals, their IRLS weights and forward-difference Jacobians: by the
+    free shared parameters (units of SCALE; one evaluation each) and by each
+    residual's own photo's errors (units of σ; six evaluations for all
+    photos together, since each residual depends on its own photo's only)."""
     free_idx = np.nonzero(free)[0]
-    random_effects = sigma is not None
-    ee = e if random_effects else None
+    ee = e if sigma is not None else None
     r = problem.residuals(p, ee)
-    w = soft_l1_weights(r)
     j_p = np.empty((len(r), len(free_idx)))
     for j, i in enumerate(free_idx):
         q = p.copy()
         q[i] += h * SCALE[i]
         j_p[:, j] = (problem.residuals(q, ee) - r) / h
+    j_e = None
+    if sigma is not None:
+        j_e = np.empty((len(r), 6))
+        for k in range(6):
+            q = e.copy()
+            q[:, k] += h * sigma[:, k]
+            j_e[:, k] = (problem.residuals(p, q) - r) / h
+    return r, soft_l1_weights(r), j_p, j_e
+
+
+def _per_photo(photo, n, values):
+    """Sums of ``values`` (N,) per photo (n,)."""
+    return np.bincount(photo, weights=values, minlength=n)
+
+
+def _normal_blocks(problem, p, e, free, sigma):
+    """Blocks of the (IRLS-weighted) normal equations: shared × shared (m,
+    m), shared × photo (m, n, 6), photo blocks (n, 6, 6), gradients (m,)
+    and (n, 6); photo errors in units of their σ, the prior added."""
+    r, w, j_p, j_e = _jacobians(problem, p, e, free, sigma)
     a_pp = j_p.T @ (j_p * w[:, None])
     g_p = j_p.T @ (w * r)
     n = problem.n_photos
-    if not random_effects:
-        return a_pp, np.zeros((len(free_idx), n, 6)), None, g_p, None
-    j_e = np.empty((len(r), 6))
-    for k in range(6):
-        q = e.copy()
-        q[:, k] += h * sigma[:, k]
-        j_e[:, k] = (problem.residuals(p, q) - r) / h
+    if sigma is None:
+        return a_pp, np.zeros((j_p.shape[1], n, 6)), None, g_p, None
     photo = problem.res_photo
-    a_ee = np.zeros((n, 6, 6))
-    np.add.at(a_ee, photo, (w[:, None, None] * j_e[:, :, None]) * j_e[:, None, :])
+    wj = w[:, None] * j_e
+    a_ee = np.empty((n, 6, 6))
+    for k in range(6):
+        for m in range(k, 6):
+            a_ee[:, k, m] = a_ee[:, m, k] = _per_photo(photo, n, wj[:, k] * j_e[:, m])
     a_ee += np.eye(6)  # the prior Σ (e/σ)², in σ units
-    a_pe = np.zeros((len(free_idx), n, 6))
-    for j in range(len(free_idx)):
-        np.add.at(a_pe[j], photo, (w * j_p[:, j])[:, None] * j_e)
-    g_e = np.zeros((n, 6))
-    np.add.at(g_e, photo, (w * r)[:, None] * j_e)
+    a_pe = np.empty((j_p.shape[1], n, 6))
+    for j in range(j_p.shape[1]):
+        for k in range(6):
+            a_pe[j, :, k] = _per_photo(photo, n, wj[:, k] * j_p[:, j])
+    g_e = np.column_stack([_per_photo(photo, n, wj[:, k] * r) for k in range(6)])
     g_e += e / sigma
     return a_pp, a_pe, a_ee, g_p, g_e
+
+
+def leave_one_photo_out(problem: Problem, solution: Solution, free) -> dict:
+    """The shared parameters refitted without each photo, ``{photo index:
+    p}``, by one Newton step from the full solution on the reduced normal
+    equations (each photo's own errors eliminated): the photos' reduced
+    contributions S_i, b_i add up, so leaving photo i out moves the
+    estimate by (S − S_i)⁻¹ b_i.  Exact for a linear problem and as good as a
+    refit near the optimum, at the cost of one Jacobian."""
+    free_idx = np.nonzero(free)[0]
+    random_effects = solution.photo_sigma.any()
+    sigma = solution.photo_sigma if random_effects else None
+    r, w, j_p, j_e = _jacobians(problem, solution.p, solution.e, free, sigma)
+    n, m = problem.n_photos, len(free_idx)
+    photo = problem.res_photo
+    s_i = np.zeros((n, m, m))
+    b_i = np.zeros((n, m))
+    for a in range(m):
+        b_i[:, a] = _per_photo(photo, n, w * j_p[:, a] * r)
+        for b in range(a, m):
+            s_i[:, a, b] = s_i[:, b, a] = _per_photo(photo, n, w * j_p[:, a] * j_p[:, b])
+    if random_effects:
+        wj = w[:, None] * j_e
+        a_ee = np.empty((n, 6, 6))
+        for k in range(6):
+            for q in range(k, 6):
+                a_ee[:, k, q] = a_ee[:, q, k] = _per_photo(photo, n, wj[:, k] * j_e[:, q])
+        a_ee += np.eye(6)
+        a_pe = np.stack([np.column_stack([_per_photo(photo, n, wj[:, k] * j_p[:, a])
+                                          for k in range(6)]) for a in range(m)], axis=1)
+        g_e = np.column_stack([_per_photo(photo, n, wj[:, k] * r) for k in range(6)])
+        g_e += solution.e / sigma
+        inv_ee = np.linalg.inv(a_ee)
+        t = np.einsum("nak,nkl->nal", a_pe, inv_ee)                    # (n, m, 6)
+        s_i -= np.einsum("nal,nbl->nab", t, a_pe)
+        b_i -= np.einsum("nal,nl->na", t, g_e)
+    total = s_i.sum(axis=0)
+    out = {}
+    for i in np.unique(problem.obs_photo):
+        step = np.linalg.solve(total - s_i[i] + 1e-9 * np.eye(m), b_i[i]) if m else np.zeros(0)
+        p = solution.p.copy()
+        p[free_idx] += step * SCALE[free_idx]
+        out[int(i)] = p
+    return out
 
 
 def _damped_step(a_pp, a_pe, a_ee, g_p, g_e, lam):

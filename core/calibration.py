@@ -33,8 +33,9 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from . import projection, rotation, terrain
-from .adjustment import (ATTITUDE_PRIOR_RAD, NAMES, RTK_FIXED, SCALE, Problem, position_prior,
-                         soft_l1_cost, solve, trusted_significance, worst_determined)
+from .adjustment import (ATTITUDE_PRIOR_RAD, NAMES, RTK_FIXED, SCALE, Problem,
+                         leave_one_photo_out, position_prior, soft_l1_cost, solve,
+                         trusted_significance, worst_determined)
 from .projection import Correction, ModelError
 
 # A mounting other than DJI's standard must fit clearly better to be chosen:
@@ -261,9 +262,11 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     # 1. Mounting, yaw source and polygon corner orders, with zero correction.
     candidates = []
     for yaw_source, models in base.items():
+        standard = Problem(models, _first_orders(observations))
+        corners = _CornerChoice(models, observations)
         for mounting in mountings:
-            obs = _choose_corner_orders(models, observations, mounting)
-            problem = Problem(models, obs, mounting)
+            obs, points = corners.choose(mounting)
+            problem = standard.variant(mounting, points)
             cost = soft_l1_cost(problem.residuals(np.zeros(len(NAMES))))
             candidates.append((cost, mounting, yaw_source, obs, problem))
     candidates.sort(key=lambda c: c[0])
@@ -325,15 +328,14 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         res.uncalibrated_m += _ground_errors(meta, o, uncalibrated, epsg, ground, takeoff_z)
         start += n
 
-    # 4. Leave one photo out: refit without it, measure it.
+    # 4. Leave one photo out: the fit without it, measured on it.
     if leave_one_out and len(used) > 1:
+        loo_p = leave_one_photo_out(problem, solution, free)
         for k, photo_index in enumerate(used):
             if _canceled(feedback):
                 raise CalibrationError("cancelled")
-            rest = [o for o in observations if o.photo_index != photo_index]
-            sub = Problem(models, rest, mounting)
-            p_loo = solve(sub, p, free, solution.photo_sigma, max_iter=20, rounds=1).p
-            loo = correction_from_vector(p_loo, mounting, yaw_source, problem.ref_size)
+            loo = correction_from_vector(loo_p[photo_index], mounting, yaw_source,
+                                         problem.ref_size)
             photos[photo_index].loo_m = [
                 e for o in observations if o.photo_index == photo_index
                 for e in _ground_errors(metas[photo_index], o, loo, epsg, ground, takeoff_z)]
@@ -376,10 +378,13 @@ def _select_parameters(models, observations, mounting, allowed, metas, feedback)
     significance = trusted_significance(metas)
     free = allowed.copy()
     p = np.zeros(len(NAMES))
+    e = None
+    rounds = 3  # variance components from scratch, then refined as parameters go
     while True:
         if _canceled(feedback):
             raise CalibrationError("cancelled")
-        sol = solve(problem, p, free, photo_sigma, estimate_position)
+        sol = solve(problem, p, free, photo_sigma, estimate_position, rounds=rounds, e0=e)
+        photo_sigma, e, rounds = sol.photo_sigma, sol.e, 1
         if not free.any():
             return sol, free
         drop = worst_determined(sol.cov, free, sol.p, significance)
@@ -404,27 +409,43 @@ def _rms(values) -> float:
     return float(np.sqrt(np.mean(values * values))) if values.size else math.nan
 
 
-def _choose_corner_orders(models, observations, mounting):
-    """Observations with each polygon's vertex order fixed: the order whose
-    vertices project nearest to the image corners under the metadata model
-    with this mounting."""
-    swap = rotation.mountings()[0].T @ rotation.mountings()[mounting]
-    chosen = []
-    for o in observations:
-        if o.candidates is None:
-            chosen.append(o)
-            continue
-        base = models[o.photo_index]
-        model = replace(base, R_enu_from_cam=base.R_enu_from_cam @ swap)
-        verts = o.candidates.reshape(-1, 3)
-        col, row, front, _, _ = projection.ground_to_pixel(model, verts)
-        k = len(o.candidates)
-        col, row, front = col.reshape(k, -1), row.reshape(k, -1), front.reshape(k, -1)
-        cost = np.where(front.all(1),
-                        np.nansum((col - o.col) ** 2 + (row - o.row) ** 2, axis=1), np.inf)
-        best = int(np.argmin(cost))
-        chosen.append(replace(o, ground=o.candidates[best], candidates=None, corner_order=best))
-    return chosen
+def _first_orders(observations):
+    """Observations with every polygon's first candidate order (a start)."""
+    return [o if o.candidates is None else replace(o, ground=o.candidates[0])
+            for o in observations]
+
+
+class _CornerChoice:
+    """Each polygon's vertex order under a mounting: the order whose vertices
+    project nearest to the image corners under the metadata model.  All
+    candidate vertices of all polygons are projected at once."""
+
+    def __init__(self, models, observations):
+        self.observations = list(observations)
+        self.polygons = [i for i, o in enumerate(observations) if o.candidates is not None]
+        pseudo = [Observation(o.photo_index, np.tile(o.col, len(o.candidates)),
+                              np.tile(o.row, len(o.candidates)),
+                              o.candidates.reshape(-1, 3), o.kind)
+                  for o in (observations[i] for i in self.polygons)]
+        self.problem = Problem(models, pseudo) if pseudo else None
+
+    def choose(self, mounting):
+        """(observations with orders fixed, their ground points stacked)."""
+        chosen = list(self.observations)
+        if self.problem is not None:
+            col, row = self.problem.variant(mounting).project(np.zeros(len(NAMES)))
+            start = 0
+            for i in self.polygons:
+                o = self.observations[i]
+                k, m = o.candidates.shape[:2]
+                c = col[start:start + k * m].reshape(k, m)
+                r = row[start:start + k * m].reshape(k, m)
+                start += k * m
+                cost = np.sum((c - o.col) ** 2 + (r - o.row) ** 2, axis=1)
+                best = int(np.argmin(cost))
+                chosen[i] = replace(o, ground=o.candidates[best], candidates=None,
+                                    corner_order=best)
+        return chosen, np.concatenate([o.ground for o in chosen])
 
 
 def _ground_errors(meta, obs: Observation, correction, epsg, ground, takeoff_z) -> List[float]:

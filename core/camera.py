@@ -17,6 +17,7 @@ Conventions (used everywhere in DirectGeo):
 """
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 import math
 from typing import Optional
 
@@ -59,6 +60,11 @@ class Intrinsics:
     @property
     def has_distortion(self) -> bool:
         return any((self.k1, self.k2, self.k3, self.p1, self.p2))
+
+    @cached_property
+    def fold_radius(self) -> float:
+        """See ``fold_radius``; computed once per lens."""
+        return fold_radius(self)
 
     def scaled(self, width: int, height: int) -> "Intrinsics":
         """The same lens for a resized copy of ``width`` × ``height`` pixels.
@@ -199,7 +205,7 @@ def ray_to_pixel(intr: Intrinsics, ray):
     safe_z = np.where(valid, z, 1.0)
     x = ray[..., 0] / safe_z
     y = ray[..., 1] / safe_z
-    r_fold = fold_radius(intr)
+    r_fold = intr.fold_radius if isinstance(intr, Intrinsics) else fold_radius(intr)
     if math.isfinite(r_fold):
         valid &= x * x + y * y < r_fold * r_fold
     xd, yd = distort(intr, x, y)

@@ -22,6 +22,7 @@ roll ±180° turns the image about the optical axis without moving the view.
 All functions are vectorised over leading axes: angles (...,) → (..., 3, 3).
 """
 
+from functools import lru_cache
 import itertools
 
 import numpy as np
@@ -83,25 +84,30 @@ def enu_from_cam(yaw_deg, pitch_deg, roll_deg, convergence_deg=0.0,
 
 def small_rotation(omega_rad):
     """The rotation exp([ω]×) of a rotation vector ω (..., 3), by Rodrigues'
-    formula; used for the boresight misalignment in the camera frame."""
+    formula ``cos θ·I + sin θ·[k]× + (1 − cos θ)·k kᵀ`` (k = ω/θ); used for
+    the boresight and per-photo attitude errors."""
     omega = np.asarray(omega_rad, dtype=float)
-    theta = np.linalg.norm(omega, axis=-1)[..., None, None]
-    k = np.zeros(omega.shape[:-1] + (3, 3))
-    k[..., 0, 1], k[..., 0, 2] = -omega[..., 2], omega[..., 1]
-    k[..., 1, 0], k[..., 1, 2] = omega[..., 2], -omega[..., 0]
-    k[..., 2, 0], k[..., 2, 1] = -omega[..., 1], omega[..., 0]
-    eye = np.broadcast_to(np.eye(3), k.shape)
+    theta = np.sqrt(np.sum(omega * omega, axis=-1))
     safe = np.where(theta > 1e-12, theta, 1.0)
-    a = np.where(theta > 1e-12, np.sin(theta) / safe, 1.0)
-    b = np.where(theta > 1e-12, (1.0 - np.cos(theta)) / (safe * safe), 0.5)
-    return eye + a * k + b * (k @ k)
+    kx, ky, kz = (omega[..., i] / safe for i in range(3))
+    c = np.cos(theta)
+    s = np.sin(theta)
+    v = 1.0 - c
+    out = np.empty(omega.shape[:-1] + (3, 3))
+    out[..., 0, 0] = c + v * kx * kx
+    out[..., 0, 1] = v * kx * ky - s * kz
+    out[..., 0, 2] = v * kx * kz + s * ky
+    out[..., 1, 0] = v * kx * ky + s * kz
+    out[..., 1, 1] = c + v * ky * ky
+    out[..., 1, 2] = v * ky * kz - s * kx
+    out[..., 2, 0] = v * kx * kz - s * ky
+    out[..., 2, 1] = v * ky * kz + s * kx
+    out[..., 2, 2] = c + v * kz * kz
+    return out
 
 
-def mountings():
-    """The 24 axis-aligned rotations (signed permutation matrices with
-    determinant +1), the standard camera → gimbal map ``R_GIMBAL_FROM_CAM``
-    first.  Trying each finds cameras mounted reversed or rotated, and makers
-    whose angle conventions differ from DJI's by axis swaps."""
+@lru_cache(maxsize=1)
+def _mountings():
     found = [R_GIMBAL_FROM_CAM]
     for perm in itertools.permutations(range(3)):
         for signs in itertools.product((1.0, -1.0), repeat=3):
@@ -109,4 +115,15 @@ def mountings():
             m[perm, range(3)] = signs
             if np.linalg.det(m) > 0 and not any(np.array_equal(m, f) for f in found):
                 found.append(m)
-    return np.array(found)
+    result = np.array(found)
+    result.setflags(write=False)
+    return result
+
+
+def mountings():
+    """The 24 axis-aligned rotations (signed permutation matrices with
+    determinant +1), the standard camera → gimbal map ``R_GIMBAL_FROM_CAM``
+    first.  Trying each finds cameras mounted reversed or rotated, and makers
+    whose angle conventions differ from DJI's by axis swaps.  (Read-only,
+    computed once.)"""
+    return _mountings()

@@ -147,8 +147,13 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
     yd = np.asarray(yd, dtype=float)
     if not intr.has_distortion:
         return xd.copy(), yd.copy()
-    x, y = xd.copy(), yd.copy()
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
+    # Start from the radial inverse at the distorted radius: one or two
+    # Newton steps fewer than starting at the distorted point itself.
+    rd2 = xd * xd + yd * yd
+    start = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3))
+    start = np.where(start > 0.2, start, 1.0)
+    x, y = xd / start, yd / start
     for _ in range(iterations):
         r2 = x * x + y * y
         radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))

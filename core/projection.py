@@ -194,13 +194,13 @@ def footprint(model: PhotoModel, ground, per_edge: int = 8,
 
 def ground_sample_distance_m(model: PhotoModel, ground) -> float:
     """Ground size of one pixel at the image centre (m), NaN when the centre
-    ray misses the ground: range / focal, divided by the cosine of the
-    incidence along the look direction (the geometric mean of the two axes)."""
+    ray misses the ground: range / focal, divided by the square root of the
+    cosine of the incidence on a level ground (the geometric mean of the
+    across- and along-look sizes)."""
     intr = model.intrinsics
     points, ok, rng = pixel_to_ground(model, [intr.width / 2.0], [intr.height / 2.0], ground)
     if not ok[0]:
         return math.nan
-    ray = pixel_rays(model, [intr.width / 2.0], [intr.height / 2.0])[0]
+    cos_incidence = max(abs(points[0, 2] - model.position[2]) / rng[0], 1e-6)
     f = 0.5 * (intr.fx + intr.fy)
-    cos_incidence = max(abs(ray[2]), 1e-6)
     return float(rng[0] / f / math.sqrt(cos_incidence))

@@ -66,6 +66,11 @@ class Intrinsics:
         """See ``fold_radius``; computed once per lens."""
         return fold_radius(self)
 
+    @cached_property
+    def undistortion_table(self) -> "UndistortionTable":
+        """See ``UndistortionTable``; computed once per lens."""
+        return UndistortionTable(self)
+
     def scaled(self, width: int, height: int) -> "Intrinsics":
         """The same lens for a resized copy of ``width`` × ``height`` pixels.
 
@@ -136,24 +141,56 @@ def distort(intr: Intrinsics, x, y):
     return xd, yd
 
 
+# From this many points on, undistortion starts from a table of the inverse
+# map (computed once per lens) and needs two Newton steps instead of six.
+TABLE_MIN_POINTS = 20_000
+TABLE_NODES = (129, 97)
+
+
 def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12):
     """Distorted normalised (xd, yd) → undistorted (x, y) by Newton's method.
 
     Newton on the 2 × 2 Jacobian of ``distort`` converges in a few steps over
     the whole frame even for the strong barrel of small drone lenses, where
-    the usual fixed-point iteration is slow at the corners.
+    the usual fixed-point iteration is slow at the corners.  Many points at
+    once start from ``Intrinsics.undistortion_table`` (bilinear in the
+    inverse map, a few pixels off in the corners), where two steps reach
+    1e-9 (a few 1e-6 px).
     """
     xd = np.asarray(xd, dtype=float)
     yd = np.asarray(yd, dtype=float)
     if not intr.has_distortion:
         return xd.copy(), yd.copy()
-    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
-    # Start from the radial inverse at the distorted radius: one or two
-    # Newton steps fewer than starting at the distorted point itself.
+    if xd.size >= TABLE_MIN_POINTS and isinstance(intr, Intrinsics):
+        table = intr.undistortion_table
+        x, y, covered = table.start(xd, yd)
+        x, y = _newton(intr, xd, yd, x, y, 2, 0.0)
+        if covered.all():
+            return x, y
+        # Points off the table (outside the image) take the full iteration.
+        rest = ~covered
+        x[rest], y[rest] = _newton(intr, xd[rest], yd[rest], *_radial_start(intr, xd[rest],
+                                                                          yd[rest]),
+                                   iterations, tol)
+        return x, y
+    return _newton(intr, xd, yd, *_radial_start(intr, xd, yd), iterations, tol)
+
+
+def _radial_start(intr, xd, yd):
+    """The radial inverse at the distorted radius: one or two Newton steps
+    fewer than starting at the distorted point itself."""
     rd2 = xd * xd + yd * yd
-    start = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3))
+    start = 1.0 + rd2 * (intr.k1 + rd2 * (intr.k2 + rd2 * intr.k3))
     start = np.where(start > 0.2, start, 1.0)
-    x, y = xd / start, yd / start
+    return xd / start, yd / start
+
+
+def _newton(intr, xd, yd, x, y, iterations, tol):
+    """Newton iterations of ``distort(x, y) = (xd, yd)`` from (x, y); stops
+    early when every step is below ``tol``."""
+    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
+    x = np.array(x, dtype=float)
+    y = np.array(y, dtype=float)
     for _ in range(iterations):
         r2 = x * x + y * y
         radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
@@ -162,16 +199,50 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
         fy = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y - yd
         j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
         j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
-        j21 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
         j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
-        det = j11 * j22 - j12 * j21
+        det = j11 * j22 - j12 * j12
         dx = (fx * j22 - fy * j12) / det
-        dy = (fy * j11 - fx * j21) / det
+        dy = (fy * j11 - fx * j12) / det
         x -= dx
         y -= dy
-        if np.all(np.abs(dx) + np.abs(dy) < tol):
+        if tol and np.all(np.abs(dx) + np.abs(dy) < tol):
             break
     return x, y
+
+
+class UndistortionTable:
+    """The inverse lens map sampled on a grid of distorted normalised
+    coordinates covering the image (and a margin), for starting Newton."""
+
+    def __init__(self, intr: Intrinsics, nodes=TABLE_NODES):
+        margin = 0.05
+        x_lo, x_hi = (-intr.cx / intr.fx, (intr.width - intr.cx) / intr.fx)
+        y_lo, y_hi = (-intr.cy / intr.fy, (intr.height - intr.cy) / intr.fy)
+        pad_x, pad_y = margin * (x_hi - x_lo), margin * (y_hi - y_lo)
+        self.xs = np.linspace(x_lo - pad_x, x_hi + pad_x, nodes[0])
+        self.ys = np.linspace(y_lo - pad_y, y_hi + pad_y, nodes[1])
+        gx, gy = np.meshgrid(self.xs, self.ys)
+        ux, uy = _newton(intr, gx, gy, *_radial_start(intr, gx, gy), 30, 1e-14)
+        # One complex array, so that a bilinear lookup gathers 4 values, not 8.
+        self.table = (ux + 1j * uy).ravel()
+        self.step = (self.xs[1] - self.xs[0], self.ys[1] - self.ys[0])
+
+    def start(self, xd, yd):
+        """Bilinear (x, y) from the table, and where the table covers."""
+        fx = (xd - self.xs[0]) / self.step[0]
+        fy = (yd - self.ys[0]) / self.step[1]
+        nx, ny = len(self.xs) - 1, len(self.ys) - 1
+        covered = (fx >= 0) & (fx <= nx) & (fy >= 0) & (fy <= ny)
+        i = np.clip(fx.astype(np.intp), 0, nx - 1)
+        j = np.clip(fy.astype(np.intp), 0, ny - 1)
+        tx = np.clip(fx - i, 0.0, 1.0)
+        ty = np.clip(fy - j, 0.0, 1.0)
+        k = j * (nx + 1) + i
+        t = self.table
+        top = t[k] + (t[k + 1] - t[k]) * tx
+        bottom = t[k + nx + 1] + (t[k + nx + 2] - t[k + nx + 1]) * tx
+        z = top + (bottom - top) * ty
+        return z.real, z.imag, covered
 
 
 def pixel_to_ray(intr: Intrinsics, col, row):

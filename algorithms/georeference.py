@@ -19,7 +19,7 @@ from .base import MappingAlgorithm
 
 BLOCK_ROWS = 256
 CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "BIGTIFF=IF_SAFER",
-                  "BLOCKXSIZE=256", "BLOCKYSIZE=256"]
+                  "BLOCKXSIZE=256", "BLOCKYSIZE=256", "NUM_THREADS=ALL_CPUS"]
 
 
 def read_image(path):
@@ -112,35 +112,38 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         bands = image.shape[0]
         target = os.path.join(folder, os.path.splitext(meta.photo)[0] + ".tif")
         partial = target + ".part"
-        driver = gdal.GetDriverByName("GTiff")
-        dataset = driver.Create(partial, grid.cols, grid.rows, bands + 1, gdal.GDT_Byte,
-                                CREATE_OPTIONS + ["PHOTOMETRIC=%s" % (
-                                    "RGB" if bands == 3 else "MINISBLACK"), "ALPHA=YES"])
-        if dataset is None:
-            raise RuntimeError("cannot create {0}".format(partial))
+        # Cells go into memory first: overviews built there need no
+        # decompression, and the compressed file is written once, with them.
+        memory = gdal.GetDriverByName("MEM").Create("", grid.cols, grid.rows, bands + 1,
+                                                     gdal.GDT_Byte)
+        memory.SetGeoTransform(grid.geotransform)
+        memory.SetProjection(setup.target_crs.toWkt())
+        for r0 in range(0, grid.rows, BLOCK_ROWS):
+            if feedback.isCanceled():
+                raise QgsProcessingException(self.tr("Cancelled."))
+            r1 = min(r0 + BLOCK_ROWS, grid.rows)
+            values, valid = georeference.resample_rows(mapper, surface, image, grid, r0, r1,
+                                                       mapper.image_size, vertices[:, :2])
+            for b in range(bands):
+                block = np.where(valid, np.clip(np.rint(values[b]), 0, 255), 0)
+                memory.GetRasterBand(b + 1).WriteArray(block.astype(np.uint8), 0, r0)
+            memory.GetRasterBand(bands + 1).WriteArray(
+                np.where(valid, 255, 0).astype(np.uint8), 0, r0)
+            feedback.setProgress(start + span * 0.8 * r1 / grid.rows)
+        levels = [f for f in (2, 4, 8, 16, 32) if min(grid.cols, grid.rows) // f >= 64]
+        if levels:
+            memory.BuildOverviews("AVERAGE", levels)
+        options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
+                                    "ALPHA=YES", "COPY_SRC_OVERVIEWS=YES"]
         try:
-            dataset.SetGeoTransform(grid.geotransform)
-            dataset.SetProjection(setup.target_crs.toWkt())
-            for r0 in range(0, grid.rows, BLOCK_ROWS):
-                if feedback.isCanceled():
-                    raise QgsProcessingException(self.tr("Cancelled."))
-                r1 = min(r0 + BLOCK_ROWS, grid.rows)
-                values, valid = georeference.resample_rows(mapper, surface, image, grid, r0,
-                                                           r1, mapper.image_size)
-                for b in range(bands):
-                    block = np.where(valid, np.clip(np.rint(values[b]), 0, 255), 0)
-                    dataset.GetRasterBand(b + 1).WriteArray(block.astype(np.uint8), 0, r0)
-                alpha = np.where(valid, 255, 0).astype(np.uint8)
-                dataset.GetRasterBand(bands + 1).WriteArray(alpha, 0, r0)
-                feedback.setProgress(start + span * 0.9 * r1 / grid.rows)
-            levels = [f for f in (2, 4, 8, 16, 32) if min(grid.cols, grid.rows) // f >= 64]
-            if levels:
-                dataset.BuildOverviews("AVERAGE", levels)
+            dataset = gdal.GetDriverByName("GTiff").CreateCopy(partial, memory, 0, options)
+            if dataset is None:
+                raise RuntimeError("cannot write {0}".format(partial))
             dataset.FlushCache()
             dataset = None
             os.replace(partial, target)
         finally:
-            dataset = None
+            memory = None
             if os.path.exists(partial):
                 os.unlink(partial)
         feedback.pushInfo(self.tr("{0}: {1} × {2} cells of {3:.3f} m").format(

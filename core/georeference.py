@@ -2,7 +2,7 @@
 
 Every output cell is filled by inverse mapping: the cell centre (x, y) on the
 ground (z from the plane or the DEM) is projected into the photo
-(``ground_to_pixel`` of a mapper, lens included) and the photo is sampled
+(``project`` of a mapper, lens included) and the photo is sampled
 there bilinearly.  Cells whose ground point the photo does not see (outside
 the image, behind the camera, off the DEM) are no-data.  Hidden ground
 (behind a hill in an oblique photo) is not detected: the cell then shows
@@ -74,39 +74,74 @@ def bilinear(image: np.ndarray, col, row):
     bands, height, width = image.shape
     col = np.asarray(col, dtype=float).ravel()
     row = np.asarray(row, dtype=float).ravel()
-    valid = np.isfinite(col) & np.isfinite(row) & (col >= 0) & (col <= width) \
-        & (row >= 0) & (row <= height)
+    with np.errstate(invalid="ignore"):
+        valid = (col >= 0) & (col <= width) & (row >= 0) & (row <= height)
     # Array coordinates of the pixel centres around each point.
     fj = np.clip(np.where(valid, col, 0.5) - 0.5, 0.0, width - 1.0)
     fi = np.clip(np.where(valid, row, 0.5) - 0.5, 0.0, height - 1.0)
     j0 = np.minimum(fj.astype(np.intp), max(width - 2, 0))
     i0 = np.minimum(fi.astype(np.intp), max(height - 2, 0))
-    j1 = np.minimum(j0 + 1, width - 1)
-    i1 = np.minimum(i0 + 1, height - 1)
     tj = fj - j0
     ti = fi - i0
+    # Flat indices of the four neighbours: one gather each per band.
+    k00 = i0 * width + j0
+    k01 = k00 + (1 if width > 1 else 0)
+    k10 = k00 + (width if height > 1 else 0)
+    k11 = k10 + (1 if width > 1 else 0)
     out = np.empty((bands, col.size), dtype=float)
     for b in range(bands):
-        band = image[b]
-        top = band[i0, j0] * (1.0 - tj) + band[i0, j1] * tj
-        bottom = band[i1, j0] * (1.0 - tj) + band[i1, j1] * tj
-        out[b] = top * (1.0 - ti) + bottom * ti
+        band = image[b].ravel()
+        top = band[k00] + (band[k01] - band[k00].astype(float)) * tj
+        bottom = band[k10] + (band[k11] - band[k10].astype(float)) * tj
+        out[b] = top + (bottom - top) * ti
     return out, valid
 
 
+def polygon_x_range(polygon_xy, y_lo: float, y_hi: float):
+    """The x extent of a polygon (N, 2) within the band y_lo ≤ y ≤ y_hi:
+    (x_min, x_max), or None when it does not reach the band."""
+    p = np.asarray(polygon_xy, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    xs = list(p[(p[:, 1] >= y_lo) & (p[:, 1] <= y_hi), 0])
+    for y in (y_lo, y_hi):
+        crossing = (p[:, 1] - y) * (q[:, 1] - y) < 0
+        t = (y - p[crossing, 1]) / (q[crossing, 1] - p[crossing, 1])
+        xs.extend(p[crossing, 0] + t * (q[crossing, 0] - p[crossing, 0]))
+    if not xs:
+        return None
+    return min(xs), max(xs)
+
+
 def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
-                  row_end: int, image_size):
+                  row_end: int, image_size, footprint_xy=None):
     """One block of grid rows of the georeferenced photo: (values (bands,
     rows, cols) float, valid (rows, cols)).  ``image_size`` is the photo's
     (width, height) in the mapper's pixels; the decoded ``image`` may be a
-    reduced copy and is sampled at the scaled position."""
+    reduced copy and is sampled at the scaled position.  With the photo's
+    ``footprint_xy`` only the columns the footprint reaches in this block
+    (plus a cell) are mapped; the others are invalid at once."""
+    values = np.zeros((image.shape[0], row_end - row_start, grid.cols))
+    valid = np.zeros((row_end - row_start, grid.cols), dtype=bool)
+    c0, c1 = 0, grid.cols
+    if footprint_xy is not None:
+        y_hi = grid.y0 - row_start * grid.gsd_m
+        y_lo = grid.y0 - row_end * grid.gsd_m
+        reach = polygon_x_range(footprint_xy, y_lo, y_hi)
+        if reach is None:
+            return values, valid
+        c0 = max(int(math.floor((reach[0] - grid.x0) / grid.gsd_m)) - 1, 0)
+        c1 = min(int(math.ceil((reach[1] - grid.x0) / grid.gsd_m)) + 1, grid.cols)
+        if c1 <= c0:
+            return values, valid
     x, y = grid.centres(row_start, row_end)
+    x, y = x[:, c0:c1], y[:, c0:c1]
     z = surface.height(x, y)
     points = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
-    col, row, _, inside, _ = mapper.ground_to_pixel(points)
+    col, row, in_front = mapper.project(points)
     scale_c = image.shape[2] / image_size[0]
     scale_r = image.shape[1] / image_size[1]
-    values, on_image = bilinear(image, col * scale_c, row * scale_r)
-    valid = inside & on_image & np.isfinite(points[:, 2])
-    shape = (image.shape[0],) + x.shape
-    return values.reshape(shape), valid.reshape(x.shape)
+    sampled, on_image = bilinear(image, col * scale_c, row * scale_r)
+    ok = in_front & on_image & np.isfinite(points[:, 2])
+    values[:, :, c0:c1] = sampled.reshape((image.shape[0],) + x.shape)
+    valid[:, c0:c1] = ok.reshape(x.shape)
+    return values, valid

@@ -16,7 +16,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import calibration, geodesy, paper, projection, terrain
+from . import calibration, camera, geodesy, paper, projection, terrain
 from .projection import Correction, ModelError
 
 KNOWN_PLANE, KNOWN_DEM, KNOWN_Z, KNOWN_X, KNOWN_Y = range(5)
@@ -78,6 +78,13 @@ class RigorousMapper:
 
     def ground_to_pixel(self, points):
         return projection.ground_to_pixel(self.model, points)
+
+    def project(self, points):
+        """Pixels of many ground points (N, 3), the lean path for resampling:
+        (col, row, valid) with NaN where the lens model does not hold."""
+        points = np.asarray(points, dtype=float)
+        cam = (points - self.model.position) @ self.model.R_enu_from_cam
+        return camera.ray_to_pixel(self.model.intrinsics, cam)
 
     def sees(self, points):
         """``ground_to_pixel`` plus ``visible``: on the image, in front of
@@ -174,6 +181,11 @@ class PaperMapper:
         in_front = np.isfinite(col) & np.isfinite(row) & (t != 0)
         inside = in_front & (col >= 0) & (col <= b.s_y_px) & (row >= 0) & (row <= b.s_x_px)
         return col, row, in_front, inside, np.linalg.norm(points - self.position, axis=1)
+
+    def project(self, points):
+        """(col, row, valid) of ground points, for resampling."""
+        col, row, in_front, _, _ = self.ground_to_pixel(points)
+        return col, row, in_front
 
     def sees(self, points):
         """``ground_to_pixel`` plus ``visible`` (= on the image: the paper's

@@ -20,8 +20,15 @@ test: setup
 zip: setup
 	@$(PY) tools/make_zip.py --output dist
 
-bench: setup
+bench: setup .venv-bench/.done
 	@$(ENV); $(PY) bench/run_all.py
+
+# cameratransform (the comparison of bench/bench_projection.py) needs newer
+# numpy/scipy wheels than Debian's QGIS stack: it gets a venv of its own.
+.venv-bench/.done: bench/requirements-bench.txt
+	@/usr/bin/python3 -m venv .venv-bench
+	@.venv-bench/bin/pip install --quiet --disable-pip-version-check -r bench/requirements-bench.txt
+	@touch $@
 
 fuzz: setup
 	@$(ENV); DIRECTGEO_FUZZ_EXAMPLES=$${DIRECTGEO_FUZZ_EXAMPLES:-20000} $(PY) -m pytest tests/test_fuzz.py -q -s

@@ -2,6 +2,7 @@
 
 import math
 import os
+from typing import NamedTuple
 
 import numpy as np
 from qgis.core import (
@@ -29,6 +30,18 @@ from .base import DirectGeoAlgorithm
 
 SOFTWARE = "DirectGeo"
 
+
+class Reference(NamedTuple):
+    """One reference feature, checked: its photo, geometry and attributes."""
+
+    path: str
+    geometry: object
+    attrs: list
+    fields: object
+    label: str
+    kind: str       # "corner" (a footprint polygon) or "gcp"
+    to_utm: object  # QgsCoordinateTransform to the run's UTM zone
+
 _PAPER_CORNERS = {calibration.CORNER_ORDER_AUTO: paper.CORNERS_AUTO,
                   calibration.CORNER_ORDER_TL_BL_BR_TR: paper.CORNERS_TL_BL_BR_TR,
                   calibration.CORNER_ORDER_TL_TR_BR_BL: paper.CORNERS_TL_TR_BR_BL}
@@ -51,6 +64,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
     PHOTOS = "PHOTOS"
     RECURSIVE = "RECURSIVE"
     REFERENCE = "REFERENCE"
+    CONTROL_POINTS = "CONTROL_POINTS"
     PHOTO_FIELD = "PHOTO_FIELD"
     CORNER_ORDER = "CORNER_ORDER"
     METHOD = "METHOD"
@@ -99,7 +113,13 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         self.add(QgsProcessingParameterField(
             self.PHOTO_FIELD, self.tr("Photo name field"), defaultValue="photo",
             parentLayerParameterName=self.REFERENCE, optional=True),
-            "Field with the photo's file name (case-insensitive, with or without extension).")
+            "Field with the photo's file name (case-insensitive, with or without extension), "
+            "in the reference layer and the control points.")
+        self.add(QgsProcessingParameterFeatureSource(
+            self.CONTROL_POINTS, self.tr("More ground control points"),
+            [QgsProcessing.SourceType.TypeVectorPoint], optional=True),
+            "Rigorous method: ground control points (photo, col, row, optional z) used "
+            "together with the reference footprints.", advanced=True)
         self.add(QgsProcessingParameterEnum(
             self.CORNER_ORDER, self.tr("Corner order of the polygons"),
             options=[self.tr(o) for o in self.CORNER_ORDERS], defaultValue=0),
@@ -144,20 +164,12 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         source = self.parameterAsSource(parameters, self.REFERENCE, context)
         if source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.REFERENCE))
-        if not source.sourceCrs().isValid():
-            raise QgsProcessingException(self.tr(
-                "The reference layer has no CRS: set one so its coordinates can be used."))
         field_name = self.parameterAsString(parameters, self.PHOTO_FIELD, context) or "photo"
-        field_index = source.fields().lookupField(field_name)
-        if field_index < 0:
-            raise QgsProcessingException(self.tr("The reference layer has no field '{0}'.")
-                                         .format(field_name))
-        geometry_type = QgsWkbTypes.geometryType(source.wkbType())
-        polygons = geometry_type == QgsWkbTypes.GeometryType.PolygonGeometry
-        if not polygons and geometry_type != QgsWkbTypes.GeometryType.PointGeometry:
-            raise QgsProcessingException(self.tr("The reference layer must hold polygons "
-                                                 "(footprints) or points (control points)."))
-        if method == 1 and not polygons:
+        extra = self.parameterAsSource(parameters, self.CONTROL_POINTS, context) \
+            if parameters.get(self.CONTROL_POINTS) else None
+        polygons = QgsWkbTypes.geometryType(source.wkbType()) == \
+            QgsWkbTypes.GeometryType.PolygonGeometry
+        if method == 1 and (not polygons or extra is not None):
             raise QgsProcessingException(self.tr(
                 "The paper method calibrates from footprint polygons, not control points."))
 
@@ -166,11 +178,17 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         for dropped, kept in duplicates:
             feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
                                  .format(dropped, kept))
-        features = self._reference_features(source, field_index, polygons, index, folder,
-                                            feedback)
+        features = []
+        for layer, label in ((source, self.tr("reference")), (extra, self.tr("control point"))):
+            if layer is not None:
+                features += self._reference_features(layer, label, field_name, index, folder,
+                                                     feedback)
         metas = self._read_reference_photos(features, feedback)
         epsg = qgis_io.run_epsg(metas)
-        to_utm = qgis_io.transform(source.sourceCrs(), qgis_io.utm_crs(epsg), context)
+        utm = qgis_io.utm_crs(epsg)
+        transforms = {id(layer): qgis_io.transform(layer.sourceCrs(), utm, context)
+                      for layer in (source, extra) if layer is not None}
+        features = [f._replace(to_utm=transforms[f.to_utm]) for f in features]
         dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context) \
             if parameters.get(self.DEM) else None
         dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
@@ -178,10 +196,10 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
 
         if method == 1:
             doc, pictures, rows, params, notes = self._paper(
-                metas, features, to_utm, epsg, order, parameters, context, feedback)
+                metas, features, epsg, order, parameters, context, feedback)
         else:
             doc, pictures, rows, params, notes = self._rigorous(
-                metas, features, to_utm, epsg, dem, order, polygons, feedback)
+                metas, features, epsg, dem, order, feedback)
         if feedback.isCanceled():
             raise QgsProcessingException(self.tr("Cancelled: no calibration written."))
         doc["camera"] = camera_of(metas[0])
@@ -199,19 +217,37 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         return {self.OUTPUT: out_path, self.REPORT: report_path or None,
                 self.RMSE_M: doc["rmse_m"], self.PHOTOS_USED: len(metas)}
 
-    def _reference_features(self, source, field_index, polygons, index, folder, feedback):
-        """[(feature id, photo path, geometry, attributes, fields)] with every
-        reference checked: a known photo, a geometry, 4 corners."""
+    def _reference_features(self, source, kind_label, field_name, index, folder, feedback):
+        """The checked features of a reference layer: a CRS, a known photo, a
+        geometry, 4 corners for a polygon.  ``to_utm`` holds the layer's id
+        until the run's UTM zone is known."""
+        if not source.sourceCrs().isValid():
+            raise QgsProcessingException(self.tr(
+                "The {0} layer has no CRS: set one so its coordinates can be used.").format(
+                kind_label))
+        field_index = source.fields().lookupField(field_name)
+        if field_index < 0:
+            raise QgsProcessingException(self.tr("The {0} layer has no field '{1}'.").format(
+                kind_label, field_name))
+        geometry_type = QgsWkbTypes.geometryType(source.wkbType())
+        if geometry_type == QgsWkbTypes.GeometryType.PolygonGeometry:
+            kind = "corner"
+        elif geometry_type == QgsWkbTypes.GeometryType.PointGeometry:
+            kind = "gcp"
+        else:
+            raise QgsProcessingException(self.tr("The {0} layer must hold polygons (footprints) "
+                                                 "or points (control points).").format(kind_label))
         out = []
         fields = source.fields()
         for feature in source.getFeatures():
             if feedback.isCanceled():
                 raise QgsProcessingException(self.tr("Cancelled."))
             name = feature.attributes()[field_index]
-            label = self.tr("Reference feature {0} (photo '{1}')").format(feature.id(), name)
+            label = self.tr("{0} feature {1} (photo '{2}')").format(
+                kind_label.capitalize(), feature.id(), name)
             if name is None or (hasattr(name, "isNull") and name.isNull()) or not str(name):
-                raise QgsProcessingException(self.tr("Reference feature {0} names no photo.")
-                                             .format(feature.id()))
+                raise QgsProcessingException(self.tr("{0} feature {1} names no photo.").format(
+                    kind_label.capitalize(), feature.id()))
             path = index.get(photo_key(str(name)))
             if path is None:
                 raise QgsProcessingException(self.tr("{0}: no such photo in {1}.")
@@ -219,18 +255,19 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             geometry = feature.geometry()
             if geometry is None or geometry.isEmpty():
                 raise QgsProcessingException(self.tr("{0} has no geometry.").format(label))
-            if polygons and len(polygon_vertices(geometry)) != 4:
+            if kind == "corner" and len(polygon_vertices(geometry)) != 4:
                 raise QgsProcessingException(self.tr(
                     "{0} has {1} corners; a footprint polygon needs exactly 4 (the image "
                     "corners).").format(label, len(polygon_vertices(geometry))))
-            out.append((feature.id(), os.path.abspath(path), geometry, feature.attributes(),
-                        fields, label))
+            out.append(Reference(os.path.abspath(path), geometry, feature.attributes(), fields,
+                                 label, kind, id(source)))
         if not out:
-            raise QgsProcessingException(self.tr("The reference layer has no features."))
+            raise QgsProcessingException(self.tr("The {0} layer has no features.").format(
+                kind_label))
         return out
 
     def _read_reference_photos(self, features, feedback):
-        paths = sorted({f[1] for f in features})
+        paths = sorted({f.path for f in features})
         metas = []
         for meta in self.read_photos(paths, feedback, 0.0, 10.0):
             metas.append(meta)
@@ -240,15 +277,15 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         return metas
 
     # -- the paper's method --------------------------------------------------
-    def _paper(self, metas, features, to_utm, epsg, order, parameters, context, feedback):
+    def _paper(self, metas, features, epsg, order, parameters, context, feedback):
         by_path = {m.path: i for i, m in enumerate(metas)}
         polygons = [None] * len(metas)
-        for fid, path, geometry, _, _, label in features:
-            i = by_path[path]
+        for ref in features:
+            i = by_path[ref.path]
             if polygons[i] is not None:
                 raise QgsProcessingException(self.tr(
-                    "{0}: the paper method takes one footprint per photo.").format(label))
-            polygons[i] = _transformed(polygon_vertices(geometry), to_utm)[:, :2]
+                    "{0}: the paper method takes one footprint per photo.").format(ref.label))
+            polygons[i] = _transformed(polygon_vertices(ref.geometry), ref.to_utm)[:, :2]
         try:
             bases = [paper.primary_basis(m, epsg) for m in metas]
         except ValueError as err:
@@ -290,21 +327,20 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         return doc, pictures, rows, params, notes
 
     # -- the rigorous method ---------------------------------------------------
-    def _rigorous(self, metas, features, to_utm, epsg, dem, order, polygons, feedback):
+    def _rigorous(self, metas, features, epsg, dem, order, feedback):
         by_path = {m.path: i for i, m in enumerate(metas)}
         observations = []
-        for fid, path, geometry, attrs, fields, label in features:
-            i = by_path[path]
+        for ref in features:
+            i = by_path[ref.path]
             meta = metas[i]
-            if polygons:
-                xy = _transformed(polygon_vertices(geometry), to_utm)[:, :2]
-                z = self._heights(xy, None, dem, meta, label)
+            if ref.kind == "corner":
+                xy = _transformed(polygon_vertices(ref.geometry), ref.to_utm)[:, :2]
+                z = self._heights(xy, None, dem, meta, ref.label)
                 observations.append(calibration.corner_observation(
                     i, np.column_stack([xy, z]), meta.frame_width or meta.width,
-                    meta.frame_height or meta.height, order, feature=label))
+                    meta.frame_height or meta.height, order, feature=ref.label))
             else:
-                observations.append(self._gcp(i, geometry, attrs, fields, to_utm, dem, meta,
-                                              label))
+                observations.append(self._gcp(i, ref, dem, meta))
         try:
             result = calibration.calibrate(metas, observations, epsg, ground=dem,
                                            feedback=_Feedback(feedback, 15, 80))
@@ -359,15 +395,18 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                 .format(label))
         return np.full(len(xy), meta.ground_z)
 
-    def _gcp(self, i, geometry, attrs, fields, to_utm, dem, meta, label):
+    def _gcp(self, i, ref, dem, meta):
         values = {}
+        geometry, label, to_utm = ref.geometry, ref.label, ref.to_utm
         for name in ("col", "row", "z"):
-            idx = fields.lookupField(name)
-            values[name] = qgis_io.number(attrs[idx]) if idx >= 0 else None
+            idx = ref.fields.lookupField(name)
+            values[name] = qgis_io.number(ref.attrs[idx]) if idx >= 0 else None
         if values["col"] is None or values["row"] is None:
             raise QgsProcessingException(self.tr(
                 "{0}: a control point needs numeric col and row fields.").format(label))
         point = geometry.constGet()
+        if geometry.isMultipart():
+            point = point.geometryN(0)
         xyz = _transformed([(point.x(), point.y(), point.z() if point.is3D() else math.nan)],
                            to_utm)
         z = values["z"]

@@ -151,3 +151,48 @@ def test_rigorous_calibration_through_qgis_process(nadir, tmp_path):
     assert doc["results"]["COUNT"] == len(drone.shots)
     layer = QgsVectorLayer(out, "fp", "ogr")
     assert layer.crs().authid() == "EPSG:4326"
+
+
+def test_footprints_and_control_points_together(run_alg, nadir, tmp_path):
+    drone, folder, polygons = nadir
+    rng = np.random.default_rng(23)
+    gcps = control_points(drone, [drone.shots[i] for i in (3, 12)], tmp_path / "g.geojson", 5,
+                          rng)
+    cal = str(tmp_path / "both.json")
+    result = run_alg("calibrate", {"PHOTOS": str(folder), "REFERENCE": polygons,
+                                   "CONTROL_POINTS": gcps, "OUTPUT": cal})
+    doc = json.load(open(cal))
+    assert result["PHOTOS_USED"] == 6
+    assert sorted({p["kind"] for p in doc["photos"]}) == ["corner", "gcp"]
+
+
+def test_take_off_altitude_mode_with_a_dem_in_another_datum(run_alg, tmp_path):
+    # The DEM's heights are 30 m above the drone's altitude reference (say
+    # orthometric vs ellipsoidal): absolute altitudes put the camera 30 m too
+    # low over it, take-off height + relative altitude does not.
+    flight = Flight(seed=24, focal_error=0.0, ground_z=50.0)
+    drone = make_flight(flight, height_agl=100.0, pitch=-60.0, lines=1, per_line=2)
+    folder = tmp_path / "photos"
+    folder.mkdir()
+    drone.write_photos(folder)
+    from directgeo.core import terrain
+    flat = drone.ground
+    n, cell = 300, 2.0
+    x0 = drone.shots[0].position[0] - 300.0
+    y0 = drone.shots[0].position[1] + 300.0
+    dem = write_dem(tmp_path / "dem.tif", terrain.Dem(np.full((n, n), flat.z_m + 30.0), x0, y0,
+                                                      cell, cell), drone.epsg)
+    shot = drone.shots[0]
+    csv = tmp_path / "px.csv"
+    csv.write_text("photo,col,row\n%s,2000,1500\n" % shot.name)
+    truth = drone.true_ground_points(shot, [2000.0], [1500.0])[0][0]
+    got = {}
+    for mode, extra in (("absolute", {}), ("takeoff", {"ALTITUDE": 1, "TAKEOFF_Z": 80.0})):
+        out = run_alg("pixelstoground", dict(PHOTOS=str(folder), PIXELS=str(csv), KNOWN=1,
+                                             DEM=dem, OUTPUT="memory:", **extra))["OUTPUT"]
+        f = next(out.getFeatures())
+        got[mode] = np.array([f["x"], f["y"]])
+    # In the DEM's datum the ground is at 80 m and the camera at 80 + 100 m:
+    # the same geometry as the truth, so the same horizontal point.
+    assert np.hypot(*(got["takeoff"] - truth[:2])) < 0.05
+    assert np.hypot(*(got["absolute"] - truth[:2])) == pytest.approx(30.0 / math.tan(math.radians(60)), rel=0.05)

@@ -1,17 +1,36 @@
 """The QGIS plugin shell: registers the Processing provider and the GUI."""
 
+import os
+
 from qgis.core import QgsApplication
+from qgis.PyQt.QtCore import QCoreApplication, Qt
+from qgis.PyQt.QtGui import QIcon
+from qgis.PyQt.QtWidgets import QAction
 
 from .algorithms.provider import DirectGeoProvider
+
+ICON_DIR = os.path.join(os.path.dirname(__file__), "icons")
 
 
 class DirectGeoPlugin:
     """What QGIS loads.  ``iface`` is None under ``qgis_process``, which calls
-    ``initProcessing`` only; the desktop calls ``initGui`` (which includes it)."""
+    ``initProcessing`` only; the desktop calls ``initGui`` (which includes it).
+
+    The GUI: a toolbar and a *Plugins › DirectGeo* menu with the photo dock
+    and its two map tools (pick a photo on the map; map → photo).  The dock
+    and the tools are made when first used; ``unload`` removes them all."""
 
     def __init__(self, iface):
         self.iface = iface
         self.provider = None
+        self.toolbar = None
+        self.actions = []
+        self.dock_action = self.pick_action = self.map_action = None
+        self.dock = None
+        self.tools = {}          # action → map tool, once the dock exists
+
+    def tr(self, text):
+        return QCoreApplication.translate("DirectGeoPlugin", text)
 
     def initProcessing(self):  # noqa: N802 (QGIS's name)
         """Register the provider once: adding a provider whose id is taken
@@ -26,8 +45,91 @@ class DirectGeoPlugin:
 
     def initGui(self):  # noqa: N802
         self.initProcessing()
+        self.toolbar = self.iface.addToolBar(self.tr("DirectGeo"))
+        self.toolbar.setObjectName("DirectGeoToolbar")
+        self.dock_action = self._add_action(
+            "photo.svg", self.tr("DirectGeo photo"),
+            self.tr("Show a photo beside the map: click it to see and measure on the map"))
+        self.dock_action.toggled.connect(self._toggle_dock)
+        self.pick_action = self._add_action(
+            "pickphoto.svg", self.tr("Pick a photo on the map"),
+            self.tr("Click a camera or a footprint on the map to open that photo of the folder"))
+        self.pick_action.triggered.connect(lambda: self._activate_tool(self.pick_action))
+        self.map_action = self._add_action(
+            "maptophoto.svg", self.tr("Map to photo"),
+            self.tr("Click the map to see the point in the open photo and the photos that see "
+                    "it"))
+        self.map_action.triggered.connect(lambda: self._activate_tool(self.map_action))
+
+    def _add_action(self, icon: str, text: str, tip: str) -> QAction:
+        action = QAction(QIcon(os.path.join(ICON_DIR, icon)), text, self.iface.mainWindow())
+        action.setCheckable(True)
+        action.setToolTip(tip)
+        action.setStatusTip(tip)
+        self.toolbar.addAction(action)
+        self.iface.addPluginToMenu(self.tr("&DirectGeo"), action)
+        self.actions.append(action)
+        return action
+
+    def _ensure_dock(self):
+        """The dock and its map tools, made on first use."""
+        if self.dock is not None:
+            return self.dock
+        # Imported here: qgis_process loads this module without a GUI.
+        from .gui.map_tools import ClickTool
+        from .gui.photo_dock import PhotoDock
+
+        self.dock = PhotoDock(self.iface, self.iface.mainWindow())
+        self.iface.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
+        self.dock.closed.connect(self._dock_closed)
+        canvas = self.iface.mapCanvas()
+        pick = ClickTool(canvas, Qt.CursorShape.PointingHandCursor)
+        pick.clicked.connect(self.dock.pick_at)
+        pick.setAction(self.pick_action)
+        to_photo = ClickTool(canvas, Qt.CursorShape.CrossCursor)
+        to_photo.clicked.connect(self.dock.show_map_point)
+        to_photo.setAction(self.map_action)
+        self.tools = {self.pick_action: pick, self.map_action: to_photo}
+        return self.dock
+
+    def _toggle_dock(self, checked: bool):
+        if checked:
+            self._ensure_dock().show()
+            self.dock.raise_()
+        elif self.dock is not None and not self.dock.isHidden():
+            self.dock.close()
+
+    def _activate_tool(self, action):
+        self.dock_action.setChecked(True)  # the tools report in the dock
+        self.iface.mapCanvas().setMapTool(self.tools[action])
+
+    def _dock_closed(self):
+        """Closing the dock ends its map tools too."""
+        self.dock_action.setChecked(False)
+        self._unset_tools()
+
+    def _unset_tools(self):
+        canvas = self.iface.mapCanvas()
+        for tool in self.tools.values():
+            if canvas.mapTool() is tool:
+                canvas.unsetMapTool(tool)
 
     def unload(self):
+        if self.dock is not None:
+            self._unset_tools()
+            self.dock.closed.disconnect(self._dock_closed)
+            self.dock.shutdown()
+            self.iface.removeDockWidget(self.dock)
+            self.dock.deleteLater()
+            self.dock = None
+            self.tools = {}
+        for action in self.actions:
+            self.iface.removePluginMenu(self.tr("&DirectGeo"), action)
+            action.deleteLater()
+        self.actions = []
+        if self.toolbar is not None:
+            self.toolbar.deleteLater()
+            self.toolbar = None
         if self.provider is not None:
             QgsApplication.processingRegistry().removeProvider(self.provider)
             self.provider = None

@@ -290,7 +290,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     _progress(feedback, 0.3, "mounting and yaw source chosen")
 
     # 2. Which parameters to fit: what the observations could hold, then what
-    # the data determine and (with 3+ photos) what generalises.
+    # the data determine (``_select_parameters``).
     allowed = np.ones(len(NAMES), dtype=bool)
     has_lens = any(m.dewarp is not None for m in metas)
     if not has_lens and n_obs < 20:

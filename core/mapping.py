@@ -10,7 +10,7 @@ algorithms): the metadata plane ``Z = abs_alt − rel_alt`` of each photo, a
 DEM, or a fixed Z, X or Y (the paper's formulas (9), (7), (8)).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 from typing import Optional
 
@@ -269,7 +269,7 @@ def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
         return PaperMapper(meta, surface, doc, epsg)
     correction = Correction() if doc is None else calibration.correction_from_doc(doc)
     if yaw_source is not None:
-        correction = Correction(**{**correction.__dict__, "yaw_source": yaw_source})
+        correction = replace(correction, yaw_source=yaw_source)
     return RigorousMapper(meta, surface, correction, epsg, takeoff_z)
 
 

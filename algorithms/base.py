@@ -1,11 +1,13 @@
-"""What every DirectGeo algorithm shares: naming, help, icons, fields, and
-reading a folder of photos with progress, cancel and one line per bad file."""
+"""What every DirectGeo algorithm shares: naming, help, icons, fields,
+reading a folder of photos with progress, cancel and one line per bad file,
+and output sinks that a cancelled run removes again."""
 
 import os
 
 from dataclasses import dataclass
 from typing import Optional
 
+from osgeo import ogr
 from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsField,
@@ -19,7 +21,9 @@ from qgis.core import (
     QgsProcessingParameterFile,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
+    QgsVectorFileWriter,
 )
+from qgis.PyQt import sip
 from qgis.PyQt.QtCore import QCoreApplication, QVariant
 from qgis.PyQt.QtGui import QIcon
 
@@ -140,22 +144,83 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         """Yield the metadata of each readable photo, in order.
 
         A photo that cannot be read is reported in one line naming the file
-        and the reason and counted in ``self.skipped``; cancel stops the loop.
+        (relative to the photos' common folder) and the reason, counted in
+        ``self.skipped`` and its ``photo_key`` kept in ``self.unreadable``.
+        Cancel raises ``QgsProcessingException``: a caller never goes on with
+        a partial list.
         """
         self.skipped = 0
+        self.unreadable = set()
         n = max(len(paths), 1)
         step = max(n // 200, 1)  # about 200 progress updates whatever the count
+        root = _common_folder(paths)
         for i, path in enumerate(paths):
             if feedback.isCanceled():
-                return
+                raise QgsProcessingException(self.tr("Cancelled."))
             if i % step == 0:
                 feedback.setProgress(progress_start + progress_span * i / n)
             try:
                 yield read_photo(path)
             except PhotoError as err:
                 self.skipped += 1
-                feedback.reportError(self.tr("Skipped {0}").format(err), False)
+                self.unreadable.add(photos.photo_key(path))
+                feedback.reportError(self.tr("Skipped {0}: {1}").format(
+                    os.path.relpath(path, root) if root else err.path, err.reason), False)
         feedback.setProgress(progress_start + progress_span)
+
+    # -- outputs -------------------------------------------------------------
+    def output_sink(self, parameters, name, context, fields, wkb_type, crs):
+        """``parameterAsSink``, refused clearly when the sink cannot be
+        created; (sink, destination id)."""
+        sink, dest_id = self.parameterAsSink(parameters, name, context, fields, wkb_type, crs)
+        if sink is None:
+            raise QgsProcessingException(self.invalidSinkError(parameters, name))
+        return sink, dest_id
+
+    def discard_output(self, sink, dest_id):
+        """Close ``sink`` and remove what it wrote.
+
+        A file output given by path (QGIS replaces such a file whole) is
+        deleted with its side files; a layer added to a file
+        (``…|layername=``, e.g. a new table in an existing GeoPackage) is
+        dropped from it, and the file deleted only when no layer is left.
+        Memory layers and database tables are left to QGIS, which drops a
+        failed run's."""
+        sip.delete(sink)  # closes the file writer (Windows cannot remove an open file)
+        path, _, layer = dest_id.partition("|layername=")
+        if not os.path.isfile(path):
+            return
+        if layer:
+            dataset = ogr.Open(path, 1)
+            if dataset is not None:
+                names = [dataset.GetLayer(i).GetName() for i in range(dataset.GetLayerCount())]
+                if layer in names:
+                    dataset.DeleteLayer(names.index(layer))
+                    names.remove(layer)
+                dataset = None  # closes the file
+                if names:
+                    return
+        if path.lower().endswith(".shp"):
+            QgsVectorFileWriter.deleteShapeFile(path)
+            return
+        for file_name in (path, path + "-journal", path + "-wal", path + "-shm"):  # SQLite's
+            if os.path.exists(file_name):
+                os.remove(file_name)
+
+    def cancelled(self, sink, dest_id) -> QgsProcessingException:
+        """Discard the output of a cancelled run and return the exception to
+        raise: ``raise self.cancelled(sink, dest_id)``."""
+        self.discard_output(sink, dest_id)
+        return QgsProcessingException(self.tr("Cancelled; the partial output was removed."))
+
+
+def _common_folder(paths):
+    """The folder holding all ``paths`` ("" when there is none, e.g. paths
+    on two Windows drives), for naming photos by relative path."""
+    try:
+        return os.path.commonpath({os.path.dirname(p) for p in paths}) if paths else ""
+    except ValueError:
+        return ""
 
 
 @dataclass

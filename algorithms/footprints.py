@@ -3,12 +3,12 @@
 import math
 
 from qgis.core import (
+    QgsCsException,
     QgsFeature,
     QgsFeatureSink,
     QgsGeometry,
     QgsPointXY,
     QgsProcessing,
-    QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
     QgsProcessingParameterNumber,
@@ -19,7 +19,7 @@ from ..core import mapping
 from ..core.projection import ModelError
 from . import qgis_io, styles
 from .base import MappingAlgorithm, make_fields
-from .photometadata import qdatetime
+from .photometadata import finite_geometry, finite_or_none, qdatetime
 
 BASE_FIELDS = (
     ("photo", "string"), ("time", "datetime"), ("method", "string"), ("gsd_cm", "double"),
@@ -70,17 +70,15 @@ class FootprintsAlgorithm(MappingAlgorithm):
         max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
         paper = setup.method == "paper"
         fields = make_fields(BASE_FIELDS + (PAPER_FIELDS if paper else ()))
-        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
-                                             QgsWkbTypes.Type.Polygon, setup.target_crs)
-        if sink is None:
-            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
+        sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
+                                         QgsWkbTypes.Type.Polygon, setup.target_crs)
         to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
         skipped = self.skipped
         count = 0
         n = len(setup.metas)
         for i, meta in enumerate(setup.metas):
             if feedback.isCanceled():
-                raise QgsProcessingException(self.tr("Cancelled."))
+                raise self.cancelled(sink, dest_id)
             feedback.setProgress(10.0 + 90.0 * i / n)
             try:
                 mapper = setup.mapper(meta)
@@ -97,7 +95,17 @@ class FootprintsAlgorithm(MappingAlgorithm):
             ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
             geometry = QgsGeometry.fromPolygonXY([ring + ring[:1]])
             area = geometry.area()
-            geometry.transform(to_target)
+            try:
+                geometry.transform(to_target)
+                usable = math.isfinite(area) and finite_geometry(geometry)
+            except QgsCsException:
+                usable = False
+            if not usable:
+                skipped += 1
+                feedback.reportError(self.tr("Skipped {0}: its footprint has no finite "
+                                             "coordinates in the output CRS")
+                                     .format(meta.photo), False)
+                continue
             gsd = mapper.gsd_m()
             flags = ["clipped"] if clipped else []
             feature = QgsFeature(fields)
@@ -110,7 +118,7 @@ class FootprintsAlgorithm(MappingAlgorithm):
             if paper:
                 basis = mapper.attributes()
                 values += [basis.get(name) for name, _ in PAPER_FIELDS]
-            feature.setAttributes(values)
+            feature.setAttributes([finite_or_none(v) for v in values])
             sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
             count += 1
         feedback.pushInfo(self.tr("{0} footprints, {1} photos skipped").format(count, skipped))

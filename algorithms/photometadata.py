@@ -1,5 +1,7 @@
 """directgeo:photometadata — one point per photo at the camera position."""
 
+import math
+
 from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsFeature,
@@ -42,10 +44,29 @@ def qdatetime(iso):
     return value if value.isValid() else None
 
 
+def finite_or_none(value):
+    """``value``, or None (NULL) for a float that is NaN or infinite: no
+    layer ever gets a number that is not one."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def finite_geometry(geometry) -> bool:
+    """Whether every coordinate of ``geometry`` is a finite number."""
+    for vertex in geometry.vertices():
+        if not (math.isfinite(vertex.x()) and math.isfinite(vertex.y())):
+            return False
+        if vertex.is3D() and not math.isfinite(vertex.z()):
+            return False
+    return True
+
+
 def metadata_attributes(meta):
-    """The attribute values of a photo's feature, in FIELDS order (None = NULL)."""
+    """The attribute values of a photo's feature, in FIELDS order (None = NULL;
+    derived numbers that overflow, e.g. a 35 mm focal of 1e308, too)."""
     intr = intrinsics_from_metadata(meta)
-    return [
+    return [finite_or_none(value) for value in [
         meta.photo, meta.path, qdatetime(meta.time),
         meta.lat, meta.lon, meta.abs_alt, meta.rel_alt,
         meta.yaw, meta.pitch, meta.roll,
@@ -58,7 +79,7 @@ def metadata_attributes(meta):
         intr.source if intr else None,
         meta.rtk_flag, meta.rtk_std_lat, meta.rtk_std_lon, meta.rtk_std_hgt,
         "; ".join(meta.warnings) or None,
-    ]
+    ]]
 
 
 class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
@@ -101,19 +122,25 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
         recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
         paths = self.list_photos(folder, recursive)
         fields = make_fields(FIELDS)
-        sink, dest_id = self.parameterAsSink(
+        sink, dest_id = self.output_sink(
             parameters, self.OUTPUT, context, fields, QgsWkbTypes.Type.Point,
             QgsCoordinateReferenceSystem("EPSG:4326"))
         feedback.pushInfo(self.tr("Reading {0} photos").format(len(paths)))
         count = 0
-        for meta in self.read_photos(paths, feedback):
-            feature = QgsFeature(fields)
-            if meta.lat is not None and meta.lon is not None:
-                feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon, meta.lat)))
-            feature.setAttributes(metadata_attributes(meta))
-            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
-            count += 1
-            if meta.warnings:
-                feedback.pushWarning("{0}: {1}".format(meta.photo, "; ".join(meta.warnings)))
+        try:
+            for meta in self.read_photos(paths, feedback):
+                feature = QgsFeature(fields)
+                if meta.lat is not None and meta.lon is not None:
+                    feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon,
+                                                                           meta.lat)))
+                feature.setAttributes(metadata_attributes(meta))
+                sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
+                count += 1
+                if meta.warnings:
+                    feedback.pushWarning("{0}: {1}".format(meta.photo,
+                                                           "; ".join(meta.warnings)))
+        except BaseException:  # cancelled (or failed): no half-written layer is left behind
+            self.discard_output(sink, dest_id)
+            raise
         feedback.pushInfo(self.tr("{0} photos read, {1} skipped").format(count, self.skipped))
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: self.skipped}

@@ -4,6 +4,7 @@ from collections import OrderedDict
 
 import numpy as np
 from qgis.core import (
+    QgsCsException,
     QgsFeature,
     QgsFeatureSink,
     QgsFields,
@@ -25,6 +26,7 @@ from ..core.photos import index_by_key, photo_key
 from ..core.projection import ModelError
 from . import qgis_io, styles
 from .base import MappingAlgorithm, make_fields
+from .photometadata import finite_geometry, finite_or_none
 
 OWN_FIELDS = (("photo", "string"), ("col", "double"), ("row", "double"), ("x", "double"),
               ("y", "double"), ("z", "double"), ("lat", "double"), ("lon", "double"),
@@ -122,10 +124,8 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         fields = QgsFields(own)
         for i in kept:
             fields.append(in_fields[i])
-        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
-                                             QgsWkbTypes.Type.PointZ, setup.target_crs)
-        if sink is None:
-            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
+        sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
+                                         QgsWkbTypes.Type.PointZ, setup.target_crs)
         to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
 
         # Rows grouped by photo, so each photo's pixels are mapped in one call.
@@ -134,7 +134,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         total = source.featureCount() or 1
         for n, feature in enumerate(source.getFeatures()):
             if feedback.isCanceled():
-                raise QgsProcessingException(self.tr("Cancelled."))
+                raise self.cancelled(sink, dest_id)
             attrs = feature.attributes()
             col = qgis_io.number(attrs[idx["col"]])
             row = qgis_io.number(attrs[idx["row"]])
@@ -152,9 +152,15 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         count = 0
         for k, (key, rows) in enumerate(by_photo.items()):
             if feedback.isCanceled():
-                raise QgsProcessingException(self.tr("Cancelled."))
+                raise self.cancelled(sink, dest_id)
             feedback.setProgress(30.0 + 70.0 * k / max(len(by_photo), 1))
             meta = metas.get(index.get(key))
+            if meta is None and key in self.unreadable:
+                # Its one error line, with the reason, was written when it was read.
+                skipped += len(rows)
+                feedback.pushInfo(self.tr("{0} pixel rows of {1} skipped with the photo")
+                                  .format(len(rows), rows[0][0]))
+                continue
             if meta is None:
                 skipped += len(rows)
                 feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: no such photo in "
@@ -195,22 +201,31 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         for i, (name, col, row, extra) in enumerate(rows):
             feature = QgsFeature(fields)
             xyz = [None, None, None]
+            placed = False
             if ok[i]:
                 geometry = QgsGeometry(QgsPoint(*points[i]))
-                geometry.transform(to_target)
+                try:
+                    geometry.transform(to_target)
+                    placed = finite_geometry(geometry)
+                except QgsCsException:
+                    placed = False
+            if placed:
                 feature.setGeometry(geometry)
                 at = geometry.constGet()
                 xyz = [at.x(), at.y(), float(points[i, 2])]
                 flag = None
+            elif ok[i]:
+                flag = "no finite coordinates in the output CRS"
             elif not numeric[i]:
                 flag = "col/row not numbers"
             elif not on_image[i]:
                 flag = "outside the image"
             else:
                 flag = "no ground (above the horizon, beyond the range or off the DEM)"
-            feature.setAttributes([meta.photo, col, row] + xyz + [
-                float(lat[i]) if ok[i] else None, float(lon[i]) if ok[i] else None,
-                float(rng[i]) if ok[i] else None, mapper.method, flag] + extra)
+            values = [meta.photo, col, row] + xyz + [
+                float(lat[i]) if placed else None, float(lon[i]) if placed else None,
+                float(rng[i]) if placed else None, mapper.method, flag] + extra
+            feature.setAttributes([finite_or_none(v) for v in values])
             sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
             written += 1
         return written

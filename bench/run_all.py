@@ -5,7 +5,7 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SCRIPTS = ["bench_paper.py", "accuracy.py"]
+SCRIPTS = ["bench_paper.py", "accuracy.py", "bench_metadata.py"]
 
 
 def main():

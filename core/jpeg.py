@@ -4,16 +4,20 @@ A JPEG file is a sequence of marker segments (``FF xx`` + a big-endian 16-bit
 length that counts itself) up to the first Start Of Scan (``FF DA``), after
 which the entropy-coded pixels follow.  Everything a drone writes about a
 photo (EXIF, XMP, the frame size) sits before that first scan, so we read
-segment by segment and stop there: a 20 MP photo costs a few kilobytes of I/O.
+the file's first bytes in one go (more only for a larger header), walk the
+segments and stop there: a 20 MP photo costs a few tens of kilobytes of I/O,
+plus the last bytes of the file to see whether it was copied whole.
 
 Nothing read from the file is trusted: every length is checked against the
-file's real size before it is used.
+file's real size before it is used, and only regular files are opened for
+reading (a named pipe called ``DJI_0001.JPG`` would block forever).
 """
 
 from dataclasses import dataclass
 import os
-import struct
-from typing import BinaryIO, Optional
+import re
+import stat
+from typing import Optional
 
 EXIF_HEADER = b"Exif\x00\x00"
 XMP_HEADER = b"http://ns.adobe.com/xap/1.0/\x00"
@@ -26,8 +30,22 @@ _STANDALONE = frozenset((0x01,) + tuple(range(0xD0, 0xD8)))
 _SOS, _EOI, _APP1 = 0xDA, 0xD9, 0xE1
 
 # A header is small; a file that makes us read more than this before its first
-# scan is not a photo we want to trust (64 KiB segments, a handful of them).
+# scan, or walk more segments, is not a photo we want to trust (cameras write
+# a few dozen segments of up to 64 KiB).
 MAX_HEADER_BYTES = 4 * 1024 * 1024
+MAX_SEGMENTS = 1000
+# The first read: the whole header of every drone photo seen so far (DJI's
+# EXIF with its thumbnail, XMP and MPF segments stay under 64 KiB).
+_FIRST_READ = 64 * 1024
+# End-of-image is looked for in this many bytes at the end of the file, after
+# the zero padding some writers leave behind it.
+_TAIL_BYTES = 64
+
+_NOT_FILL = re.compile(b"[^\xff]")
+
+# The flags of os.open: binary on Windows, and non-blocking so that opening a
+# FIFO returns at once (it is then refused as not a regular file).
+_OPEN_FLAGS = os.O_RDONLY | getattr(os, "O_BINARY", 0) | getattr(os, "O_NONBLOCK", 0)
 
 
 class JpegError(ValueError):
@@ -41,86 +59,143 @@ class JpegHeader:
     ``exif`` is the TIFF structure of the first EXIF APP1 segment (from its
     byte-order mark on), ``xmp`` the first standard XMP packet, both ``None``
     when absent; ``width``/``height`` come from the frame header (SOFn).
+    ``complete`` says whether the file ends with an end-of-image marker
+    (``FF D9``, optionally followed by zero padding): ``False`` for a copy cut
+    short inside its pixels, whose header is still whole.
     """
 
     exif: Optional[bytes]
     xmp: Optional[bytes]
     width: Optional[int]
     height: Optional[int]
+    complete: bool = True
 
 
 def read_header(path: str) -> JpegHeader:
     """Read the header segments of the JPEG at ``path``.
 
-    Raises ``JpegError`` naming the reason when the file is empty, is not a
-    JPEG (PNG/TIFF/video renamed ``.JPG``), or is truncated or corrupt before
-    its first scan; ``OSError`` when it cannot be opened.
+    Raises ``JpegError`` naming the reason when the file is not a regular
+    file, is empty, is not a JPEG (PNG/TIFF/video renamed ``.JPG``), or is
+    truncated or corrupt before its image data; ``OSError`` when it cannot be
+    opened or read.
     """
-    with open(path, "rb") as fh:
-        size = os.fstat(fh.fileno()).st_size
-        return _read_header(fh, size)
+    fd = os.open(path, _OPEN_FLAGS)
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise JpegError("not a regular file")
+        return _parse(_FilePrefix(fd, info.st_size))
+    finally:
+        os.close(fd)
 
 
-def _read_header(fh: BinaryIO, size: int) -> JpegHeader:
-    start = fh.read(2)
-    if len(start) < 2:
-        raise JpegError("empty file" if not start else "file is too short to be a JPEG")
-    if start != b"\xff\xd8":
-        raise JpegError("not a JPEG file (%s)" % _sniff(start + fh.read(10)))
+class _FilePrefix:
+    """The first bytes of an open file, read on demand in large chunks."""
+
+    def __init__(self, fd: int, size: int):
+        self.fd = fd
+        self.size = size
+        self.data = b""
+
+    def need(self, end: int) -> bool:
+        """Make ``data`` hold at least the first ``end`` bytes; False when the
+        file is shorter."""
+        if end <= len(self.data):
+            return True
+        want = min(max(end, len(self.data) + _FIRST_READ), self.size)
+        parts = [self.data]
+        have = len(self.data)
+        while have < want:
+            chunk = os.read(self.fd, want - have)
+            if not chunk:
+                break
+            parts.append(chunk)
+            have += len(chunk)
+        self.data = b"".join(parts)
+        return have >= end
+
+    def tail(self, n: int) -> bytes:
+        """The last ``n`` bytes of the file (fewer when it is shorter)."""
+        start = max(self.size - n, 0)
+        if self.size <= len(self.data):
+            return self.data[start:self.size]
+        os.lseek(self.fd, start, os.SEEK_SET)
+        return os.read(self.fd, self.size - start)
+
+
+def _parse(src: _FilePrefix) -> JpegHeader:
+    if not src.need(2):
+        raise JpegError("empty file" if not src.data else "file is too short to be a JPEG")
+    if src.data[:2] != b"\xff\xd8":
+        src.need(12)
+        raise JpegError("not a JPEG file (%s)" % _sniff(src.data[:12]))
     exif = xmp = None
     width = height = None
     pos = 2
-    while True:
-        marker = _next_marker(fh)
-        if marker is None:
+    for _ in range(MAX_SEGMENTS):
+        if not src.need(pos + 1):
             raise JpegError("truncated JPEG: the file ends before the image data")
+        if src.data[pos] != 0xFF:
+            raise JpegError("corrupt JPEG: expected a marker, found byte 0x%02X"
+                            % src.data[pos])
+        pos = _skip_fill(src, pos + 1)
+        marker = src.data[pos]
+        pos += 1
         if marker in _STANDALONE:
             continue
         if marker == _EOI:
             raise JpegError("JPEG has no image data (end of image before the first scan)")
-        raw = fh.read(2)
-        if len(raw) < 2:
+        if not src.need(pos + 2):
             raise JpegError("truncated JPEG: the file ends inside a segment header")
-        length = struct.unpack(">H", raw)[0]
-        pos = fh.tell()
+        length = (src.data[pos] << 8) | src.data[pos + 1]
         if length < 2:
             raise JpegError("corrupt JPEG: segment FF%02X has an impossible length %d"
                             % (marker, length))
-        if pos + length - 2 > size:
+        end = pos + length
+        if end > src.size:
             raise JpegError("truncated JPEG: segment FF%02X of %d bytes runs past the end "
                             "of the file" % (marker, length))
-        if pos > MAX_HEADER_BYTES:
+        if end > MAX_HEADER_BYTES:
             raise JpegError("JPEG header is larger than %d bytes" % MAX_HEADER_BYTES)
         if marker == _SOS:
+            if end >= src.size:
+                raise JpegError("truncated JPEG: the file ends before the image data")
             break
-        if marker in _SOF_MARKERS:
-            body = fh.read(length - 2)
-            if len(body) < 5:
-                raise JpegError("corrupt JPEG: frame header too short")
-            height, width = struct.unpack(">HH", body[1:5])
-        elif marker == _APP1 and (exif is None or xmp is None):
-            body = fh.read(length - 2)
-            if exif is None and body.startswith(EXIF_HEADER):
+        if marker in _SOF_MARKERS or (marker == _APP1 and (exif is None or xmp is None)):
+            if not src.need(end):
+                raise JpegError("truncated JPEG: the file ends inside segment FF%02X"
+                                % marker)
+            body = src.data[pos + 2:end]
+            if marker in _SOF_MARKERS:
+                if len(body) < 5:
+                    raise JpegError("corrupt JPEG: frame header too short")
+                height = (body[1] << 8) | body[2]
+                width = (body[3] << 8) | body[4]
+            elif exif is None and body.startswith(EXIF_HEADER):
                 exif = body[len(EXIF_HEADER):]
             elif xmp is None and body.startswith(XMP_HEADER):
                 xmp = body[len(XMP_HEADER):]
-        else:
-            fh.seek(length - 2, os.SEEK_CUR)
-    return JpegHeader(exif=exif, xmp=xmp, width=width or None, height=height or None)
+        pos = end
+    else:
+        raise JpegError("corrupt JPEG: more than %d segments before the image data"
+                        % MAX_SEGMENTS)
+    complete = src.tail(_TAIL_BYTES).rstrip(b"\x00").endswith(b"\xff\xd9")
+    return JpegHeader(exif=exif, xmp=xmp, width=width or None, height=height or None,
+                      complete=complete)
 
 
-def _next_marker(fh: BinaryIO) -> Optional[int]:
-    """The next marker code, skipping fill bytes; None at end of file."""
-    byte = fh.read(1)
-    if not byte:
-        return None
-    if byte != b"\xff":
-        raise JpegError("corrupt JPEG: expected a marker, found byte 0x%02X" % byte[0])
-    while byte == b"\xff":  # any number of 0xFF fill bytes may precede a marker
-        byte = fh.read(1)
-    if not byte:
-        return None
-    return byte[0]
+def _skip_fill(src: _FilePrefix, pos: int) -> int:
+    """Where the marker code is: the first byte from ``pos`` on that is not
+    one of the 0xFF fill bytes any number of which may precede it."""
+    while True:
+        found = _NOT_FILL.search(src.data, pos)
+        if found:
+            return found.start()
+        pos = len(src.data)
+        if pos > MAX_HEADER_BYTES:
+            raise JpegError("JPEG header is larger than %d bytes" % MAX_HEADER_BYTES)
+        if not src.need(pos + 1):
+            raise JpegError("truncated JPEG: the file ends before the image data")
 
 
 def _sniff(head: bytes) -> str:

@@ -1,9 +1,9 @@
 """Photo metadata: one JPEG in, one typed record out.
 
 The record holds what a drone photo says about where the camera was and how
-it looked, read from the EXIF block (with exifread, ``details=False``) and the
-DJI XMP packet of the header; pixels are never decoded.  Units and
-conventions of the fields:
+it looked, read from the EXIF block (checked by ``core.exif``, decoded by
+exifread, ``details=False``) and the DJI XMP packet of the header; pixels are
+never decoded.  Units and conventions of the fields:
 
 - ``lat``/``lon`` WGS 84 degrees; ``abs_alt`` metres as the drone wrote it
   (DJI: ellipsoidal for RTK fixes, barometric/GPS "above sea level" otherwise);
@@ -18,20 +18,19 @@ conventions of the fields:
 - ``calibrated_cx``/``calibrated_cy``: DJI ``CalibratedOpticalCenterX/Y``,
   pixels from the top-left corner.
 
-A missing or unusable field is ``None`` and adds a line to ``warnings``; a file
-that is not a readable JPEG raises ``PhotoError``.
+A missing or unusable field is ``None`` and adds a line to ``warnings``;
+every float of the record is finite or ``None``.  A file that is not a
+readable JPEG raises ``PhotoError``, and nothing else is raised.
 """
 
-from dataclasses import dataclass, field, replace
-import io
+from dataclasses import dataclass, field
 import math
 import os
 import re
-from typing import Dict, Optional, Tuple
-
-import exifread
+from typing import Dict, List, Optional, Tuple
 
 from . import geodesy
+from .exif import exif_tags
 from .jpeg import JpegError, read_header
 from .xmp import XmpError, parse_xmp
 
@@ -87,16 +86,22 @@ class PhotoMetadata:
 
     @property
     def ground_z(self) -> Optional[float]:
-        """Height of the metadata ground plane: take-off height, abs − rel."""
+        """Height of the metadata ground plane: take-off height, abs − rel
+        (None when either is missing or the difference overflows)."""
         if self.abs_alt is None or self.rel_alt is None:
             return None
-        return self.abs_alt - self.rel_alt
+        z = self.abs_alt - self.rel_alt
+        return z if math.isfinite(z) else None
 
 
 # EXIF and XMP GPS positions are the same fix written twice; EXIF rationals
 # round it (DJI: 1e-4 arc seconds, the P1 only 5e-3").  Closer than this they
 # agree and the XMP decimals, which keep more digits, are used.
 GPS_AGREEMENT_DEG = 1e-5
+
+# Image sides at or above this (pixels) are a corrupt size field.
+MAX_IMAGE_SIDE_PX = 1_000_000
+_INT32_MIN, _INT32_MAX = -2 ** 31, 2 ** 31 - 1
 
 _EXIF_TIME = re.compile(r"^\s*(\d{4})[:-](\d\d)[:-](\d\d)[ T](\d\d):(\d\d):(\d\d)")
 _FOCAL_PLANE_UNIT_MM = {2: 25.4, 3: 10.0, 4: 1.0, 5: 1e-3}
@@ -115,38 +120,42 @@ def read_photo(path: str) -> PhotoMetadata:
     except OSError as err:
         raise PhotoError(path, "cannot read the file (%s)" % (err.strerror or err)) from None
 
-    warnings = []
-    exif = _read_exif(header.exif, warnings)
+    warnings: List[str] = []
+    if header.exif is None:
+        warnings.append("no EXIF block")
+        exif = {}
+    else:
+        exif = exif_tags(header.exif, warnings)
     xmp: Dict[str, str] = {}
     if header.xmp is not None:
         try:
-            xmp = parse_xmp(header.xmp)
+            xmp = parse_xmp(header.xmp, warnings)
         except XmpError as err:
             warnings.append("XMP ignored: %s" % err)
+    if not header.complete:
+        warnings.append("the file ends inside its image data (an interrupted copy?)")
 
     rec = _Fields(exif, xmp, warnings)
     lat, lon = rec.position()
     abs_alt = rec.xmp_float("AbsoluteAltitude")
     if abs_alt is None:
         abs_alt = rec.exif_altitude()
-    rel_alt = rec.xmp_float("RelativeAltitude")
-
     width = rec.exif_int("EXIF ExifImageWidth") or rec.exif_int("Image ImageWidth") \
         or header.width
     height = rec.exif_int("EXIF ExifImageLength") or rec.exif_int("Image ImageLength") \
         or header.height
     dewarp, dewarp_date = rec.dewarp()
-
     utm_x = utm_y = epsg = None
-    if lat is not None and lon is not None:
+    if lat is not None:
         epsg = geodesy.utm_epsg(lon, lat)
         utm_x, utm_y = geodesy.lonlat_to_utm(lon, lat, epsg)
+        if not (math.isfinite(utm_x) and math.isfinite(utm_y)):  # PROJ's answer to failure
+            warnings.append("no UTM position for latitude %r, longitude %r" % (lat, lon))
+            utm_x = utm_y = epsg = None
 
-    meta = PhotoMetadata(
-        photo=os.path.basename(path),
-        path=os.path.abspath(path),
+    values = dict(
         time=rec.time(),
-        lat=lat, lon=lon, abs_alt=abs_alt, rel_alt=rel_alt,
+        lat=lat, lon=lon, abs_alt=abs_alt, rel_alt=rec.xmp_float("RelativeAltitude"),
         yaw=rec.xmp_float("GimbalYawDegree"),
         pitch=rec.xmp_float("GimbalPitchDegree"),
         roll=rec.xmp_float("GimbalRollDegree"),
@@ -170,24 +179,9 @@ def read_photo(path: str) -> PhotoMetadata:
         rtk_std_hgt=rec.xmp_float("RtkStdHgt"),
         utm_x=utm_x, utm_y=utm_y, utm_epsg=epsg,
     )
-    _warn_missing(meta, warnings)
-    return replace(meta, warnings=tuple(warnings))
-
-
-def _read_exif(tiff: Optional[bytes], warnings: list) -> dict:
-    """exifread's tags of an EXIF TIFF block, or {} with a warning."""
-    if tiff is None:
-        warnings.append("no EXIF block")
-        return {}
-    try:
-        # Handing exifread the TIFF bytes alone keeps it from scanning the file.
-        tags = exifread.process_file(io.BytesIO(tiff), details=False)
-    except Exception as err:  # exifread raises whatever the bytes provoke
-        warnings.append("EXIF block unreadable (%s)" % (err.__class__.__name__))
-        return {}
-    if not tags:
-        warnings.append("EXIF block unreadable")
-    return tags
+    _warn_missing(values, warnings)
+    return PhotoMetadata(photo=os.path.basename(path), path=os.path.abspath(path),
+                         warnings=tuple(warnings), **values)
 
 
 def _finite(value: float) -> Optional[float]:
@@ -228,8 +222,14 @@ class _Fields:
         return value
 
     def xmp_int(self, name: str) -> Optional[int]:
+        """An integer property; beyond a 32-bit field it is unusable."""
         value = self.xmp_float(name)
-        return None if value is None else int(value)
+        if value is None:
+            return None
+        if not _INT32_MIN <= value <= _INT32_MAX:
+            self.warnings.append("XMP %s is out of range: %r" % (name, value))
+            return None
+        return int(value)
 
     # -- EXIF ----------------------------------------------------------------
     def exif_values(self, key: str):
@@ -253,8 +253,14 @@ class _Fields:
         return value
 
     def exif_int(self, key: str) -> Optional[int]:
+        """A positive size in pixels (below a million)."""
         value = self.exif_float(key, positive=True)
-        return int(value) if value is not None and value < 1e6 else None
+        if value is None:
+            return None
+        if value >= MAX_IMAGE_SIDE_PX:
+            self.warnings.append("EXIF %s is out of range: %r" % (key.split()[-1], value))
+            return None
+        return int(value)
 
     def exif_degrees(self, key: str, ref_key: str, negative_ref: str) -> Optional[float]:
         """A GPS coordinate from its degree/minute/second rationals and N/S/E/W."""
@@ -348,8 +354,9 @@ class _Fields:
         if not text:
             return None, None
         date, _, numbers = text.strip().rpartition(";")
+        parts = numbers.split(",", 9)
         try:
-            values = tuple(float(v) for v in numbers.split(","))
+            values = tuple(float(v) for v in parts) if len(parts) == 9 else ()
         except ValueError:
             values = ()
         if len(values) != 9 or not all(math.isfinite(v) for v in values) \
@@ -366,11 +373,11 @@ _REQUIRED = (
 )
 
 
-def _warn_missing(meta: PhotoMetadata, warnings: list) -> None:
+def _warn_missing(values: dict, warnings: list) -> None:
     """One warning per missing field that the geometry needs."""
     for name, label in _REQUIRED:
-        if getattr(meta, name) is None:
+        if values[name] is None:
             warnings.append("missing %s" % label)
-    if meta.focal_mm is None and meta.focal35_mm is None and meta.calibrated_focal_px is None \
-            and meta.dewarp is None:
+    if all(values[name] is None for name in ("focal_mm", "focal35_mm", "calibrated_focal_px",
+                                              "dewarp")):
         warnings.append("missing focal length")

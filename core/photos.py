@@ -23,21 +23,24 @@ def photo_key(name: str) -> str:
 
 def list_photos(path: str, recursive: bool = False) -> List[str]:
     """JPEG files of a folder (sorted, optionally with sub-folders), or
-    ``[path]`` when ``path`` is one file.  Raises ``FileNotFoundError`` naming
-    the path when it does not exist."""
-    if os.path.isfile(path):
+    ``[path]`` when ``path`` is not a folder.  Every entry named like a JPEG
+    that is not a folder is listed, also one that cannot be a photo (a broken
+    link, a pipe): reading it then says why, instead of the photo silently
+    missing.  Raises ``FileNotFoundError`` naming the path when it does not
+    exist."""
+    if os.path.isdir(path):
+        found = []
+        if recursive:
+            for root, dirs, files in os.walk(path):
+                dirs.sort()
+                found.extend(os.path.join(root, f) for f in sorted(files) if _is_photo(f))
+        else:
+            with os.scandir(path) as entries:
+                found = sorted(e.path for e in entries if _is_photo(e.name) and not e.is_dir())
+        return found
+    if os.path.lexists(path):
         return [path]
-    if not os.path.isdir(path):
-        raise FileNotFoundError("no such photo or folder: %s" % path)
-    found = []
-    if recursive:
-        for root, dirs, files in os.walk(path):
-            dirs.sort()
-            found.extend(os.path.join(root, f) for f in sorted(files) if _is_photo(f))
-    else:
-        with os.scandir(path) as entries:
-            found = sorted(e.path for e in entries if _is_photo(e.name) and e.is_file())
-    return found
+    raise FileNotFoundError("no such photo or folder: %s" % path)
 
 
 def _is_photo(name: str) -> bool:

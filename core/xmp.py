@@ -7,9 +7,15 @@ read.  The packet comes from files of unknown origin, so the parser (expat)
 refuses any document type declaration: no entity is ever declared, expanded
 or loaded from outside ("billion laughs", external entities), and a packet
 that tries is rejected as a whole.
+
+XMP in JPEG is UTF-8.  A packet with bytes that are not (a Latin-1 model
+name) or with control characters XML forbids (stray NULs) is read a second
+time with those bytes replaced or dropped, with a warning, so that one bad
+byte in an unused property does not cost the photo its angles.
 """
 
-from typing import Dict
+import re
+from typing import Dict, List, Optional
 from xml.parsers import expat
 
 DJI_NS = "http://www.dji.com/drone-dji/1.0/"
@@ -20,24 +26,50 @@ RDF_NS = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 # Namespace of a property -> prefix used for its key in the result.
 _KEPT = {DJI_NS: "drone-dji", TIFF_NS: "tiff", XMP_NS: "xmp"}
 
+# Characters XML 1.0 does not allow anywhere in a document.
+_INVALID_XML_CHARS = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
+_ROOT_END = b"</x:xmpmeta>"
+
 
 class XmpError(ValueError):
     """The XMP packet is malformed or unsafe; the message says why."""
 
 
-def parse_xmp(packet: bytes) -> Dict[str, str]:
+def parse_xmp(packet: bytes, warnings: Optional[List[str]] = None) -> Dict[str, str]:
     """Properties of an XMP packet as ``{"prefix:Name": "text"}``.
 
     Keys use fixed prefixes (``drone-dji``, ``tiff``, ``xmp``) whatever the
     packet declares, so ``drone-dji:GimbalYawDegree`` is found even when a
     writer bound the DJI namespace to another prefix.  Values are the raw
     strings, stripped of surrounding white space.  The first occurrence wins.
+    Raises ``XmpError``; a packet read only after repairing its text adds a
+    line to ``warnings`` (when given).
     """
+    body = _packet_body(packet)
+    try:
+        return _parse(body)
+    except expat.ExpatError as err:
+        text = body.decode("utf-8", "replace")
+        repaired = _INVALID_XML_CHARS.sub("", text)
+        if repaired == text and text.encode("utf-8") == body:
+            raise XmpError("malformed XMP packet: %s" % _message(err)) from None
+    try:
+        props = _parse(repaired)
+    except expat.ExpatError as err:
+        raise XmpError("malformed XMP packet: %s" % _message(err)) from None
+    if warnings is not None:
+        warnings.append("XMP packet is not clean UTF-8 text; bad bytes were replaced")
+    return props
+
+
+def _parse(data) -> Dict[str, str]:
+    """One expat pass over ``data`` (bytes as UTF-8, or str)."""
     props: Dict[str, str] = {}
     stack = []  # per open element: [key or None, collected text parts]
 
     parser = expat.ParserCreate(namespace_separator=" ")
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    parser.buffer_text = True
 
     def refuse_dtd(*_args):
         raise XmpError("XMP packet declares a document type (entities are refused)")
@@ -48,20 +80,24 @@ def parse_xmp(packet: bytes) -> Dict[str, str]:
     def key_of(name: str):
         ns, _, local = name.rpartition(" ")
         prefix = _KEPT.get(ns)
-        return "%s:%s" % (prefix, local) if prefix else None
+        return prefix + ":" + local if prefix else None
 
     def start(name, attrs):
         for attr, value in attrs.items():
-            key = key_of(attr)
-            if key and key not in props:
-                props[key] = value.strip()
+            ns, _, local = attr.rpartition(" ")  # key_of, inlined: DJI writes ~40 attributes
+            prefix = _KEPT.get(ns)
+            if prefix:
+                key = prefix + ":" + local
+                if key not in props:
+                    props[key] = value.strip()
         stack.append([key_of(name), []])
 
     def end(_name):
         key, parts = stack.pop()
-        text = "".join(parts).strip()
-        if key and text and key not in props:
-            props[key] = text
+        if key and key not in props:
+            text = "".join(parts).strip()
+            if text:
+                props[key] = text
 
     def chars(data):
         if stack:
@@ -73,19 +109,20 @@ def parse_xmp(packet: bytes) -> Dict[str, str]:
     parser.StartElementHandler = start
     parser.EndElementHandler = end
     parser.CharacterDataHandler = chars
-
-    text = _packet_body(packet)
-    try:
-        parser.Parse(text, True)
-    except expat.ExpatError as err:
-        raise XmpError("malformed XMP packet: %s" % expat.errors.messages.get(err.code, err))
-    except RecursionError:
-        raise XmpError("XMP packet is nested too deeply")
+    parser.Parse(data, True)
     return props
 
 
+def _message(err: expat.ExpatError) -> str:
+    return expat.errors.messages.get(err.code, str(err))
+
+
 def _packet_body(packet: bytes) -> bytes:
-    """The packet from its first tag on, without the NUL or blank padding
-    some writers leave around it (expat rejects a NUL)."""
+    """The packet from its first tag to the end of its ``x:xmpmeta`` root
+    (after it come only padding and the closing processing instruction), or
+    to its end without the NUL or blank padding some writers leave."""
     start = packet.find(b"<")
+    end = packet.rfind(_ROOT_END)
+    if end > start >= 0:
+        return packet[start:end + len(_ROOT_END)]
     return packet[max(start, 0):].rstrip(b"\x00 \r\n\t")

@@ -7,8 +7,12 @@ about 80 kB), with a real EXIF block (TIFF IFD0, EXIF and GPS sub-IFDs, GPS as
 degree/minute/second rationals with N/S/E/W refs) and a real DJI XMP packet
 (``drone-dji`` properties as attributes, or as elements).  Fields left
 ``None`` are simply not written, so every fallback of the reader can be
-exercised; ``tiff_block`` and ``xmp_packet`` are public so hostile variants
-can be assembled from them.
+exercised; ``tiff_block``, ``xmp_packet`` and ``patched`` (one entry of a
+block rewritten) are public so hostile variants can be assembled from them.  ``PhotoSpec(dji_full=True)`` writes the whole
+header a DJI camera writes (the Phantom 4 Pro/RTK layout: some fifty EXIF
+tags with a maker note, interoperability IFD and thumbnail, the full
+``drone-dji`` XMP packet padded to 8 kB, an MPF segment), for benchmarks and
+for tests that need a realistic header.
 """
 
 from dataclasses import dataclass, field
@@ -62,6 +66,7 @@ class PhotoSpec:
     exif: bool = True
     xmp: bool = True
     grey: Optional[np.ndarray] = None   # grey level per 8 × 8 block (rows, cols)
+    dji_full: bool = False              # everything else a DJI camera writes, too
 
 
 def write_photo(path, spec: PhotoSpec) -> str:
@@ -72,13 +77,37 @@ def write_photo(path, spec: PhotoSpec) -> str:
     return str(path)
 
 
-def photo_bytes(spec: PhotoSpec) -> bytes:
+def photo_bytes(spec: PhotoSpec, tiff: Optional[bytes] = None,
+                xmp: Optional[bytes] = None) -> bytes:
+    """The JPEG of ``spec``; ``tiff`` and ``xmp``, when given, are written as
+    its EXIF block and XMP packet instead of the spec's (hostile variants)."""
+    return jpeg(spec.width, spec.height, header_segments(spec, tiff, xmp), spec.grey)
+
+
+def header_segments(spec: PhotoSpec, tiff: Optional[bytes] = None,
+                    xmp: Optional[bytes] = None) -> List[bytes]:
+    """The metadata segments (APP1 EXIF, APP1 XMP, APP2 MPF) that
+    ``photo_bytes`` puts after SOI: many photos of one frame size can share
+    the rest of the file (``jpeg(width, height)[2:]``)."""
     segments = []
-    if spec.exif:
-        segments.append(app1(b"Exif\x00\x00" + tiff_block(exif_ifds(spec))))
-    if spec.xmp:
-        segments.append(app1(b"http://ns.adobe.com/xap/1.0/\x00" + xmp_packet(spec)))
-    return jpeg(spec.width, spec.height, segments, spec.grey)
+    if spec.exif or tiff is not None:
+        tiff = tiff_block(exif_ifds(spec)) if tiff is None else tiff
+        segments.append(app1(b"Exif\x00\x00" + tiff))
+    if spec.xmp or xmp is not None:
+        xmp = xmp_packet(spec) if xmp is None else xmp
+        segments.append(app1(b"http://ns.adobe.com/xap/1.0/\x00" + xmp))
+    if spec.dji_full:
+        segments.append(segment(0xE2, _MPF_PAYLOAD))
+    return segments
+
+
+# An MPF (multi-picture) APP2 as DJI writes it ahead of its preview image; the
+# preview itself is left out (its offset points past this small file's end).
+_MPF_PAYLOAD = (b"MPF\x00II*\x00\x08\x00\x00\x00\x03\x00"
+                b"\x00\xb0\x07\x00\x04\x00\x00\x000100"
+                b"\x01\xb0\x04\x00\x01\x00\x00\x00\x02\x00\x00\x00"
+                b"\x02\xb0\x07\x00\x20\x00\x00\x00\x32\x00\x00\x00"
+                b"\x00\x00\x00\x00" + bytes(32))
 
 
 # -- EXIF -------------------------------------------------------------------
@@ -123,6 +152,9 @@ def exif_ifds(spec: PhotoSpec) -> Dict[str, List[Entry]]:
         exif.append((0xA210, SHORT, [spec.focal_plane_res[1]]))
     if spec.focal35_mm is not None:
         exif.append((0xA405, SHORT, [int(spec.focal35_mm)]))
+    ifds: Dict[str, object] = {"ifd0": ifd0, "exif": exif}
+    if spec.dji_full:
+        _add_dji_exif(spec, ifds)
     gps: List[Entry] = []
     if spec.exif_gps and spec.lat is not None and spec.lon is not None:
         gps.append((0x0000, BYTE, [2, 3, 0, 0]))
@@ -133,11 +165,55 @@ def exif_ifds(spec: PhotoSpec) -> Dict[str, List[Entry]]:
         if spec.abs_alt is not None:
             gps.append((0x0005, BYTE, [0 if spec.abs_alt >= 0 else 1]))
             gps.append((0x0006, RATIONAL, _rational(abs(spec.abs_alt), 1000)))
-    return {"ifd0": ifd0, "exif": exif, "gps": gps}
+    ifds["gps"] = gps
+    return ifds
 
 
-def _encode_value(kind: int, value) -> Tuple[bytes, int]:
-    """(bytes, count) of a TIFF value, little-endian."""
+def _utf16(text: str) -> List[int]:
+    return list(text.encode("utf-16-le") + b"\x00\x00")
+
+
+def _dji_maker_note() -> bytes:
+    """A DJI maker note: an IFD of FLOAT speeds and angles (values inline)."""
+    values = [(0x0001, 2, 4, b"DJI\x00")] + [(tag, 11, 1, struct.pack("<f", v)) for tag, v in (
+        (0x0003, 7.8), (0x0004, 0.0), (0x0005, 0.0), (0x0006, 3.3), (0x0007, -104.6),
+        (0x0008, 10.7), (0x0009, -89.9), (0x000A, -111.3), (0x000B, 0.0))]
+    body = struct.pack("<H", len(values)) + b"".join(
+        struct.pack("<HHI", tag, kind, count) + raw for tag, kind, count, raw in values)
+    return body + struct.pack("<I", 0)
+
+
+def _add_dji_exif(spec: PhotoSpec, ifds: Dict[str, object]) -> None:
+    """The rest of what a DJI camera writes into EXIF (values of a Phantom 4
+    Pro photo), including its 0/0 "undefined" rationals and a thumbnail."""
+    ifds["ifd0"] += [
+        (0x010E, ASCII, "default"), (0x011A, RATIONAL, [(72, 1)]),
+        (0x011B, RATIONAL, [(72, 1)]), (0x0128, SHORT, [2]), (0x0131, ASCII, "v01.08.1719"),
+        (0x0213, SHORT, [1]), (0x9C9C, BYTE, _utf16("Type=N, Mode=P, DE=None")),
+        (0x9C9E, BYTE, _utf16("v01.08.1719;1.3.0;v1.0.0"))]
+    ifds["exif"] += [
+        (0x829A, RATIONAL, [(1, 200)]), (0x829D, RATIONAL, [(45, 10)]), (0x8822, SHORT, [2]),
+        (0x8827, SHORT, [100]), (0x9000, UNDEFINED, b"0230"),
+        (0x9004, ASCII, spec.time or "2019:04:11 11:01:21"), (0x9101, UNDEFINED, b"\x00\x03\x02\x01"),
+        (0x9102, RATIONAL, [(3225411, 1000000)]), (0x9201, SRATIONAL, [(-7643, 1000)]),
+        (0x9202, RATIONAL, [(448, 100)]), (0x9204, SRATIONAL, [(0, 10)]),
+        (0x9205, RATIONAL, [(280, 100)]), (0x9206, RATIONAL, [(0, 1)]), (0x9207, SHORT, [2]),
+        (0x9208, SHORT, [0]), (0x9209, SHORT, [32]), (0x927C, UNDEFINED, _dji_maker_note()),
+        (0xA000, UNDEFINED, b"0010"), (0xA001, SHORT, [1]), (0xA215, RATIONAL, [(0, 0)]),
+        (0xA300, UNDEFINED, b"\x03"), (0xA301, UNDEFINED, b"\x01"), (0xA401, SHORT, [0]),
+        (0xA402, SHORT, [0]), (0xA403, SHORT, [0]), (0xA404, RATIONAL, [(0, 0)]),
+        (0xA406, SHORT, [0]), (0xA407, SHORT, [0]), (0xA408, SHORT, [0]), (0xA409, SHORT, [0]),
+        (0xA40A, SHORT, [0]), (0xA40C, SHORT, [0]), (0xA431, ASCII, "0000")]
+    ifds["interop"] = [(0x0001, ASCII, "R98"), (0x0002, UNDEFINED, b"0100")]
+    ifds["ifd1"] = [(0x0103, SHORT, [6]), (0x011A, RATIONAL, [(72, 1)]),
+                    (0x011B, RATIONAL, [(72, 1)]), (0x0128, SHORT, [2])]
+    # A 10 kB thumbnail, as DJI's: blocks of varied grey cost about 12 bits each.
+    pattern = (np.arange(60 * 80).reshape(60, 80) * 37) % 256
+    ifds["thumbnail"] = jpeg(640, 480, grey=pattern)
+
+
+def _encode_value(kind: int, value, byte_order: str = "<") -> Tuple[bytes, int]:
+    """(bytes, count) of a TIFF value in ``byte_order`` ("<" or ">")."""
     if kind == ASCII:
         raw = value.encode("utf-8") + b"\x00"
         return raw, len(raw)
@@ -145,57 +221,113 @@ def _encode_value(kind: int, value) -> Tuple[bytes, int]:
         return bytes(value), len(value)
     fmt = {BYTE: "B", SHORT: "H", LONG: "I"}.get(kind)
     if fmt:
-        return struct.pack("<%d%s" % (len(value), fmt), *value), len(value)
+        return struct.pack("%s%d%s" % (byte_order, len(value), fmt), *value), len(value)
     if kind in (RATIONAL, SRATIONAL):
-        fmt = "<2I" if kind == RATIONAL else "<2i"
+        fmt = byte_order + ("2I" if kind == RATIONAL else "2i")
         return b"".join(struct.pack(fmt, num, den) for num, den in value), len(value)
     raise ValueError("unsupported TIFF type %d" % kind)
 
 
-def tiff_block(ifds: Dict[str, List[Entry]]) -> bytes:
-    """A little-endian TIFF structure: IFD0 with pointers to the EXIF and GPS
-    sub-IFDs when they have entries.  Offsets are from the TIFF header, as
-    EXIF requires."""
-    ifd0 = list(ifds["ifd0"])
-    subs = [(0x8769, ifds.get("exif") or []), (0x8825, ifds.get("gps") or [])]
-    subs = [(tag, entries) for tag, entries in subs if entries]
-    ifd0 += [(tag, LONG, [0]) for tag, _ in subs]  # patched below
-    ifd0.sort(key=lambda e: e[0])
-    order = [("ifd0", ifd0)] + [(tag, sorted(e, key=lambda x: x[0])) for tag, e in subs]
+# Where each sub-IFD hangs: (parent IFD, pointer tag, sub-IFD), in layout order.
+_SUB_IFDS = (("ifd0", 0x8769, "exif"), ("ifd0", 0x8825, "gps"), ("exif", 0xA005, "interop"))
+_IFD_ORDER = ("ifd0", "exif", "gps", "interop", "ifd1")
 
-    # Layout: header (8), then each IFD followed by its out-of-line values.
+
+def tiff_block(ifds: Dict[str, object], byte_order: str = "<") -> bytes:
+    """A TIFF structure (little-endian unless ``byte_order`` is ">"): IFD0
+    with pointers to the EXIF and GPS sub-IFDs when they have entries, the
+    EXIF IFD with one to the interoperability IFD (``"interop"``), and when
+    ``"ifd1"`` has entries, IFD1 chained after IFD0 with ``ifds["thumbnail"]``
+    (JPEG bytes, optional) as its JPEGInterchangeFormat data.  Each IFD is
+    followed by its out-of-line values.  Offsets are from the TIFF header, as
+    EXIF requires."""
+    tables = {name: list(ifds.get(name) or []) for name in _IFD_ORDER}
+    tables["ifd0"] = list(ifds["ifd0"])
+    present = {name for name, entries in tables.items() if entries or name == "ifd0"}
+    for parent, tag, child in _SUB_IFDS:
+        if child in present and parent in present:
+            tables[parent].append((tag, LONG, [0]))  # patched below
+    thumbnail = ifds.get("thumbnail") if "ifd1" in present else None
+    if thumbnail is not None:
+        tables["ifd1"] += [(0x0201, LONG, [0]), (0x0202, LONG, [len(thumbnail)])]
+    order = [(name, sorted(tables[name], key=lambda e: e[0]))
+             for name in _IFD_ORDER if name in present]
+
     sizes = []
     for _, entries in order:
         extra = 0
-        for kind_tag, kind, value in entries:
-            raw, _ = _encode_value(kind, value)
+        for _tag, kind, value in entries:
+            raw, _ = _encode_value(kind, value, byte_order)
             if len(raw) > 4:
                 extra += len(raw) + (len(raw) & 1)
         sizes.append(2 + 12 * len(entries) + 4 + extra)
-    offsets = []
+    offsets = {}
     pos = 8
-    for size in sizes:
-        offsets.append(pos)
+    for (name, _), size in zip(order, sizes):
+        offsets[name] = pos
         pos += size
-    sub_offset = {tag: offsets[i + 1] for i, (tag, _) in enumerate(subs)}
+    patch = {(parent, tag): offsets[child] for parent, tag, child in _SUB_IFDS
+             if child in offsets and parent in offsets}
+    if thumbnail is not None:
+        patch[("ifd1", 0x0201)] = pos
 
-    out = bytearray(b"II*\x00" + struct.pack("<I", 8))
-    for (name, entries), start in zip(order, offsets):
-        data_pos = start + 2 + 12 * len(entries) + 4
-        table = bytearray(struct.pack("<H", len(entries)))
+    magic = b"II*\x00" if byte_order == "<" else b"MM\x00*"
+    out = bytearray(magic + struct.pack(byte_order + "I", 8))
+    for name, entries in order:
+        data_pos = offsets[name] + 2 + 12 * len(entries) + 4
+        table = bytearray(struct.pack(byte_order + "H", len(entries)))
         data = bytearray()
         for tag, kind, value in entries:
-            if name == "ifd0" and tag in sub_offset:
-                value = [sub_offset[tag]]
-            raw, count = _encode_value(kind, value)
+            if (name, tag) in patch:
+                value = [patch[(name, tag)]]
+            raw, count = _encode_value(kind, value, byte_order)
             if len(raw) <= 4:
                 field_bytes = raw.ljust(4, b"\x00")
             else:
-                field_bytes = struct.pack("<I", data_pos + len(data))
+                field_bytes = struct.pack(byte_order + "I", data_pos + len(data))
                 data += raw + (b"\x00" if len(raw) & 1 else b"")
-            table += struct.pack("<HHI", tag, kind, count) + field_bytes
-        table += struct.pack("<I", 0)  # no next IFD
+            table += struct.pack(byte_order + "HHI", tag, kind, count) + field_bytes
+        next_ifd = offsets.get("ifd1", 0) if name == "ifd0" else 0
+        table += struct.pack(byte_order + "I", next_ifd)
         out += table + data
+    if thumbnail is not None:
+        out += thumbnail
+    return bytes(out)
+
+
+def ifd_offset(tiff: bytes, name: str) -> int:
+    """Offset of IFD ``name`` ("ifd0", "exif", "gps", "interop", "ifd1") in a
+    little-endian block as ``tiff_block`` writes it (a KeyError when absent)."""
+    if name == "ifd0":
+        return struct.unpack_from("<I", tiff, 4)[0]
+    if name == "ifd1":
+        ifd0 = ifd_offset(tiff, "ifd0")
+        count = struct.unpack_from("<H", tiff, ifd0)[0]
+        return struct.unpack_from("<I", tiff, ifd0 + 2 + 12 * count)[0]
+    parent, tag = {child: (parent, tag) for parent, tag, child in _SUB_IFDS}[name]
+    return struct.unpack_from("<I", tiff, entry_offset(tiff, parent, tag) + 8)[0]
+
+
+def entry_offset(tiff: bytes, name: str, tag: int) -> int:
+    """Offset of the 12-byte entry of ``tag`` in IFD ``name`` (see ``ifd_offset``)."""
+    start = ifd_offset(tiff, name)
+    for i in range(struct.unpack_from("<H", tiff, start)[0]):
+        at = start + 2 + 12 * i
+        if struct.unpack_from("<H", tiff, at)[0] == tag:
+            return at
+    raise KeyError("no tag 0x%04X in %s" % (tag, name))
+
+
+def patched(tiff: bytes, name: str, tag: int, kind: Optional[int] = None,
+            count: Optional[int] = None, value: Optional[int] = None) -> bytes:
+    """A copy of a little-endian ``tiff`` block with the type, count and/or
+    4-byte value field (an offset for values that do not fit) of one entry
+    replaced by the given raw numbers: corrupt blocks for hostile tests."""
+    out = bytearray(tiff)
+    at = entry_offset(tiff, name, tag)
+    for field_at, fmt, new in ((2, "<H", kind), (4, "<I", count), (8, "<I", value)):
+        if new is not None:
+            struct.pack_into(fmt, out, at + field_at, new)
     return bytes(out)
 
 
@@ -206,7 +338,8 @@ def _signed(value: float, digits: int = 2) -> str:
 
 def dji_properties(spec: PhotoSpec) -> Dict[str, str]:
     """The drone-dji properties of a spec, as DJI formats them."""
-    props: Dict[str, str] = {}
+    props: Dict[str, str] = {"Version": "7.0", "GpsStatus": "RTK", "AltitudeType": "RtkAlt"} \
+        if spec.dji_full else {}
     if spec.abs_alt is not None:
         props["AbsoluteAltitude"] = _signed(spec.abs_alt, 3)
     if spec.rel_alt is not None:
@@ -221,6 +354,9 @@ def dji_properties(spec: PhotoSpec) -> Dict[str, str]:
                         ("FlightPitchDegree", spec.flight_pitch)):
         if value is not None:
             props[name] = _signed(value)
+    if spec.dji_full:
+        props.update(FlightXSpeed="-0.30", FlightYSpeed="+7.00", FlightZSpeed="+0.00",
+                     CamReverse="0", GimbalReverse="0", SelfData="Undefined")
     if spec.calibrated_focal_px is not None:
         props["CalibratedFocalLength"] = "%.6f" % spec.calibrated_focal_px
     if spec.calibrated_center is not None:
@@ -234,6 +370,8 @@ def dji_properties(spec: PhotoSpec) -> Dict[str, str]:
     if spec.dewarp is not None:
         props["DewarpData"] = "%s;%s" % (spec.dewarp_date,
                                          ",".join("%.12f" % v for v in spec.dewarp))
+        if spec.dji_full:
+            props["DewarpFlag"] = "0"
     props.update(spec.extra_xmp)
     return props
 
@@ -252,6 +390,18 @@ def xmp_packet(spec: PhotoSpec, props: Optional[Dict[str, str]] = None,
         tiff.append('   tiff:Make="%s"\n' % _xml_attr(spec.make))
     if spec.model is not None:
         tiff.append('   tiff:Model="%s"\n' % _xml_attr(spec.model))
+    namespaces = head = tail = ""
+    padding = " " * 200
+    if spec.dji_full:
+        namespaces = ('    xmlns:exif="http://ns.adobe.com/exif/1.0/"\n'
+                      '    xmlns:xmpMM="http://ns.adobe.com/xap/1.0/mm/"\n'
+                      '    xmlns:dc="http://purl.org/dc/elements/1.1/"\n'
+                      '    xmlns:crs="http://ns.adobe.com/camera-raw-settings/1.0/"\n')
+        date = (spec.time or "2019:04:11")[:10].replace(":", "-")
+        head = '   xmp:ModifyDate="%s"\n   xmp:CreateDate="%s"\n' % (date, date)
+        tail = ('   crs:Version="7.0"\n   crs:HasSettings="False"\n   crs:HasCrop="False"\n'
+                '   crs:AlreadyApplied="False"\n')
+        padding = "\n".join([" " * 100] * 60)  # DJI pads its packet to about 8 kB
     if spec.xmp_as_elements:
         attrs = ""
         body = "".join("   <drone-dji:%s>%s</drone-dji:%s>\n" % (k, _xml_attr(v), k)
@@ -265,10 +415,10 @@ def xmp_packet(spec: PhotoSpec, props: Optional[Dict[str, str]] = None,
         ' <rdf:RDF xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#">\n'
         '  <rdf:Description rdf:about="DJI Meta Data"\n'
         '    xmlns:tiff="http://ns.adobe.com/tiff/1.0/"\n'
-        '    xmlns:xmp="http://ns.adobe.com/xap/1.0/"\n'
+        '    xmlns:xmp="http://ns.adobe.com/xap/1.0/"\n' + namespaces +
         '    xmlns:drone-dji="http://www.dji.com/drone-dji/1.0/"\n'
-        + "".join(tiff) + attrs + "   >\n" + body +
-        '  </rdf:Description>\n </rdf:RDF>\n</x:xmpmeta>\n' + " " * 200 +
+        + head + "".join(tiff) + attrs + tail + "   >\n" + body +
+        '  </rdf:Description>\n </rdf:RDF>\n</x:xmpmeta>\n' + padding +
         '\n<?xpacket end="w"?>')
     return xml.encode("utf-8")
 

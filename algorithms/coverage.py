@@ -113,10 +113,9 @@ class CoverageAlgorithm(MappingAlgorithm):
                 all_fields.append(f)
         count_at = all_fields.lookupField("photo_count")
         names_at = all_fields.lookupField("photos")
-        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, all_fields,
-                                             source.wkbType(), source.sourceCrs())
-        if sink is None:
-            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
+        # Made once everything is computed: a cancelled run leaves no output.
+        sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, all_fields,
+                                         source.wkbType(), source.sourceCrs())
         for feature, names in zip(features, seen_by):
             out = QgsFeature(all_fields)
             out.setGeometry(feature.geometry())

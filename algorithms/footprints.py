@@ -25,7 +25,7 @@ BASE_FIELDS = (
     ("photo", "string"), ("time", "datetime"), ("method", "string"), ("gsd_cm", "double"),
     ("area_m2", "double"), ("abs_alt", "double"), ("rel_alt", "double"), ("yaw", "double"),
     ("pitch", "double"), ("roll", "double"), ("flags", "string"),
-    ("cam_x", "double"), ("cam_y", "double"), ("cam_z", "double"),
+    ("cam_x", "double"), ("cam_y", "double"), ("cam_z", "double"), ("path", "string"),
 )
 PAPER_FIELDS = tuple((name, "double") for name in (
     "x0", "y0", "gamma_rad", "theta_rad", "psi_rad", "tx_rad", "ty_rad",
@@ -114,7 +114,8 @@ class FootprintsAlgorithm(MappingAlgorithm):
             values = [meta.photo, qdatetime(meta.time), mapper.method,
                       gsd * 100.0 if math.isfinite(gsd) else None, area,
                       meta.abs_alt, meta.rel_alt, meta.yaw, meta.pitch, meta.roll,
-                      ",".join(flags) or None, float(cam[0]), float(cam[1]), float(cam[2])]
+                      ",".join(flags) or None, float(cam[0]), float(cam[1]), float(cam[2]),
+                      meta.path]
             if paper:
                 basis = mapper.attributes()
                 values += [basis.get(name) for name, _ in PAPER_FIELDS]

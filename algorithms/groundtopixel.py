@@ -113,11 +113,6 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             fields.append(source.fields()[i])
         for f in own:
             fields.append(f)
-        sink, dest_id = self.parameterAsSink(parameters, self.OUTPUT, context, fields,
-                                             source.wkbType(), source.sourceCrs())
-        if sink is None:
-            raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
-
         wanted = None
         if photo_field:
             index = source.fields().lookupField(photo_field)
@@ -150,6 +145,10 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
                 if wanted is not None or visible[j]:
                     rows[i].append((meta.photo, col[j], row[j], rng[j], bool(visible[j])))
 
+        # The sink is made once everything is computed: a cancelled run
+        # leaves no output at all.
+        sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
+                                         source.wkbType(), source.sourceCrs())
         count = 0
         for feature, found in zip(features, rows):
             attrs = feature.attributes()

@@ -96,7 +96,8 @@ def intrinsics_from_metadata(meta) -> Optional[Intrinsics]:
 
     The numbers refer to the size the metadata describes (``width``/``height``)
     and are scaled to the file's pixels when a resized copy differs from it.
-    ``None`` when nothing gives a focal length or the size is unknown.
+    ``None`` when nothing gives a usable (finite, positive) focal length or
+    the size is unknown.
     """
     width, height = meta.width, meta.height
     if not width or not height:
@@ -107,7 +108,12 @@ def intrinsics_from_metadata(meta) -> Optional[Intrinsics]:
     if intr is None:
         return None
     frame_w, frame_h = meta.frame_width or width, meta.frame_height or height
-    return intr.scaled(frame_w, frame_h)
+    intr = intr.scaled(frame_w, frame_h)
+    values = (intr.fx, intr.fy, intr.cx, intr.cy, intr.k1, intr.k2, intr.k3, intr.p1, intr.p2)
+    # Metadata from anywhere: a focal that overflows is no focal at all.
+    if not all(math.isfinite(v) for v in values) or intr.fx <= 0 or intr.fy <= 0:
+        return None
+    return intr
 
 
 def _reference_intrinsics(meta, width: int, height: int) -> Optional[Intrinsics]:

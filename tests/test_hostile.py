@@ -2,6 +2,7 @@
 ``read_photo``, the Processing algorithms in-process and ``qgis_process``;
 and cancelled runs, which must leave no half-written output."""
 
+import json
 import math
 import os
 import sqlite3
@@ -357,3 +358,26 @@ def test_cancelled_calibrate_leaves_no_file(run_alg, tmp_path, after):
                               "REFERENCE": os.path.join(SAMPLE, "reference.geojson")},
                 CancelAfter(after))
     assert os.listdir(str(tmp_path)) == []
+
+
+@pytest.mark.parametrize("after", [3, 14, 20])
+def test_cancelled_groundtopixel_and_coverage_leave_no_file(run_alg, flight, tmp_path, after):
+    points = tmp_path / "points.geojson"
+    points.write_text(json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"id": i},
+         "geometry": {"type": "Point", "coordinates": [GOOD.lon + 5e-4, GOOD.lat + 2e-4 * i]}}
+        for i in range(12)]}))
+    for name in ("groundtopixel", "coverage"):
+        out = str(tmp_path / (name + ".gpkg"))
+        with pytest.raises(QgsProcessingException):
+            run_alg(name, {"INPUT": str(points), "PHOTOS": str(flight), "OUTPUT": out},
+                    CancelAfter(after))
+        assert leftovers(out) == []
+
+
+def test_cancelled_georeference_leaves_no_partial_geotiff(run_alg, flight, tmp_path):
+    out = tmp_path / "tifs"
+    with pytest.raises(QgsProcessingException):
+        run_alg("georeference", {"PHOTOS": str(flight), "GSD": 0.5, "OUTPUT": str(out)},
+                CancelAfter(14))
+    assert not [f for f in os.listdir(out) if f.endswith(".part")]

@@ -149,8 +149,8 @@ def distort(intr: Intrinsics, x, y):
 
 # From this many points on, undistortion starts from a table of the inverse
 # map (computed once per lens) and needs two Newton steps instead of six.
-TABLE_MIN_POINTS = 20_000
-TABLE_NODES = (129, 97)
+TABLE_MIN_POINTS = 100_000
+TABLE_NODES = (193, 145)
 
 
 def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12):
@@ -160,8 +160,8 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
     the whole frame even for the strong barrel of small drone lenses, where
     the usual fixed-point iteration is slow at the corners.  Many points at
     once start from ``Intrinsics.undistortion_table`` (bilinear in the
-    inverse map, a few pixels off in the corners), where two steps reach
-    1e-9 (a few 1e-6 px).
+    inverse map, a few pixels off in the corners, 0.06 px typically), where
+    one step reaches 1e-9 (4e-6 px) and the rare larger steps get more.
     """
     xd = np.asarray(xd, dtype=float)
     yd = np.asarray(yd, dtype=float)
@@ -170,16 +170,23 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
     if xd.size >= TABLE_MIN_POINTS and isinstance(intr, Intrinsics):
         table = intr.undistortion_table
         x, y, covered = table.start(xd, yd)
-        x, y = _newton(intr, xd, yd, x, y, 2, 0.0)
+        x, y, step = _newton(intr, xd, yd, x, y, 1, 0.0)
+        # Newton converges quadratically: after a step of 3e-5 (0.1 px) the
+        # error is about 1e-9 (4e-6 px).  Only the strongly curved corners,
+        # where the table is poorest, need more.
+        again = step > 3e-5
+        if again.any():
+            x[again], y[again], _ = _newton(intr, xd[again], yd[again], x[again], y[again],
+                                            iterations, tol)
         if covered.all():
             return x, y
         # Points off the table (outside the image) take the full iteration.
         rest = ~covered
-        x[rest], y[rest] = _newton(intr, xd[rest], yd[rest], *_radial_start(intr, xd[rest],
-                                                                          yd[rest]),
-                                   iterations, tol)
+        x[rest], y[rest], _ = _newton(intr, xd[rest], yd[rest],
+                                      *_radial_start(intr, xd[rest], yd[rest]), iterations, tol)
         return x, y
-    return _newton(intr, xd, yd, *_radial_start(intr, xd, yd), iterations, tol)
+    x, y, _ = _newton(intr, xd, yd, *_radial_start(intr, xd, yd), iterations, tol)
+    return x, y
 
 
 def _radial_start(intr, xd, yd):
@@ -193,7 +200,8 @@ def _radial_start(intr, xd, yd):
 
 def _newton(intr, xd, yd, x, y, iterations, tol):
     """Newton iterations of ``distort(x, y) = (xd, yd)`` from (x, y); stops
-    early when every step is below ``tol``."""
+    early when every step is below ``tol``.  Returns (x, y, size of each
+    point's last step, |dx| + |dy|)."""
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
     x = np.array(x, dtype=float)
     y = np.array(y, dtype=float)
@@ -211,9 +219,10 @@ def _newton(intr, xd, yd, x, y, iterations, tol):
         dy = (fy * j11 - fx * j12) / det
         x -= dx
         y -= dy
-        if tol and np.all(np.abs(dx) + np.abs(dy) < tol):
+        step = np.abs(dx) + np.abs(dy)
+        if tol and np.all(step < tol):
             break
-    return x, y
+    return x, y, step
 
 
 class UndistortionTable:
@@ -228,7 +237,7 @@ class UndistortionTable:
         self.xs = np.linspace(x_lo - pad_x, x_hi + pad_x, nodes[0])
         self.ys = np.linspace(y_lo - pad_y, y_hi + pad_y, nodes[1])
         gx, gy = np.meshgrid(self.xs, self.ys)
-        ux, uy = _newton(intr, gx, gy, *_radial_start(intr, gx, gy), 30, 1e-14)
+        ux, uy, _ = _newton(intr, gx, gy, *_radial_start(intr, gx, gy), 10, 1e-13)
         # One complex array, so that a bilinear lookup gathers 4 values, not 8.
         self.table = (ux + 1j * uy).ravel()
         self.step = (self.xs[1] - self.xs[0], self.ys[1] - self.ys[0])

@@ -7,6 +7,7 @@ work happens in the WGS 84 / UTM zone of the photos (EPSG 326zz north,
 """
 
 from functools import lru_cache
+import math
 
 import numpy as np
 from pyproj import CRS, Transformer
@@ -14,9 +15,24 @@ from pyproj import CRS, Transformer
 WGS84_EPSG = 4326
 
 
+def _zone_of(lon: float, lat: float) -> int:
+    """``utm_zone`` for one position, in plain Python (per photo, numpy's
+    call overhead would cost more than the arithmetic)."""
+    lon = (lon + 180.0) % 360.0 - 180.0
+    if 56.0 <= lat < 64.0 and 3.0 <= lon < 12.0:
+        return 32
+    if 72.0 <= lat <= 84.0:
+        for lo, hi, z in ((0.0, 9.0, 31), (9.0, 21.0, 33), (21.0, 33.0, 35), (33.0, 42.0, 37)):
+            if lo <= lon < hi:
+                return z
+    return int(math.floor((lon + 180.0) / 6.0)) % 60 + 1
+
+
 def utm_zone(lon_deg, lat_deg):
     """UTM zone number (1..60) of a position, with the Norway and Svalbard
     exceptions of the zone grid.  Vectorised; returns an int array (or int)."""
+    if isinstance(lon_deg, (int, float)) and isinstance(lat_deg, (int, float)):
+        return _zone_of(float(lon_deg), float(lat_deg))
     lon = np.asarray(lon_deg, dtype=float)
     lat = np.asarray(lat_deg, dtype=float)
     lon = (lon + 180.0) % 360.0 - 180.0  # the antimeridian belongs to zone 1
@@ -32,6 +48,8 @@ def utm_zone(lon_deg, lat_deg):
 def utm_epsg(lon_deg, lat_deg):
     """EPSG code of the WGS 84 / UTM zone of a position (326zz north of the
     equator, 327zz south).  Vectorised like ``utm_zone``."""
+    if isinstance(lon_deg, (int, float)) and isinstance(lat_deg, (int, float)):
+        return (32700 if lat_deg < 0.0 else 32600) + _zone_of(float(lon_deg), float(lat_deg))
     zone = np.asarray(utm_zone(lon_deg, lat_deg))
     south = np.asarray(lat_deg, dtype=float) < 0.0
     epsg = np.where(south, 32700, 32600) + zone
@@ -53,6 +71,15 @@ def lonlat_to_utm(lon_deg, lat_deg, epsg: int):
 def utm_to_lonlat(x_m, y_m, epsg: int):
     """Easting/northing (m) in ``epsg`` to WGS 84 longitude/latitude (degrees)."""
     return transformer(epsg, WGS84_EPSG).transform(x_m, y_m)
+
+
+def utm_and_convergence(lon_deg: float, lat_deg: float, epsg: int):
+    """(x, y, convergence in degrees) of one position, with one projection
+    call for both (see ``meridian_convergence_deg``)."""
+    step = 1e-4 if lat_deg <= 0.0 else -1e-4
+    x, y = transformer(WGS84_EPSG, epsg).transform([lon_deg, lon_deg], [lat_deg, lat_deg + step])
+    dx, dy = (x[1] - x[0]) * np.sign(step), (y[1] - y[0]) * np.sign(step)
+    return float(x[0]), float(y[0]), -math.degrees(math.atan2(dx, dy))
 
 
 def meridian_convergence_deg(lon_deg, lat_deg, epsg: int):

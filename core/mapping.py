@@ -63,6 +63,7 @@ class RigorousMapper:
         self.surface = surface
         self.model = projection.photo_model(meta, correction, epsg=epsg, takeoff_z=takeoff_z)
         self.epsg = self.model.epsg
+        self._gsd = None
 
     @property
     def position(self):
@@ -98,10 +99,16 @@ class RigorousMapper:
         return col, row, in_front, inside, visible, rng
 
     def footprint(self, max_range_m=DEFAULT_FOOTPRINT_RANGE_M, per_edge=8):
-        return projection.footprint(self.model, self.surface, per_edge, max_range_m)
+        vertices, clipped, self._gsd = projection.footprint_and_gsd(
+            self.model, self.surface, per_edge, max_range_m)
+        return vertices, clipped
 
     def gsd_m(self) -> float:
-        return projection.ground_sample_distance_m(self.model, self.surface)
+        """Ground size of a pixel at the image centre (m): from the rays of the
+        last ``footprint`` when there was one (the same rays)."""
+        if self._gsd is None:
+            self._gsd = projection.ground_sample_distance_m(self.model, self.surface)
+        return self._gsd
 
     def attributes(self) -> dict:
         """Method-specific attributes for the footprint layer."""

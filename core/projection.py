@@ -98,8 +98,7 @@ def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int]
     if intr is None:
         raise ModelError("no focal length or image size in the metadata")
     epsg = epsg or meta.utm_epsg or geodesy.utm_epsg(meta.lon, meta.lat)
-    x, y = geodesy.lonlat_to_utm(meta.lon, meta.lat, epsg)
-    gamma = float(geodesy.meridian_convergence_deg(meta.lon, meta.lat, epsg))
+    x, y, gamma = geodesy.utm_and_convergence(meta.lon, meta.lat, epsg)
     position = np.array([x, y, z], dtype=float) + np.asarray(correction.position_offset_m)
     mount = rotation.mountings()[correction.mounting]
     r = rotation.enu_from_cam(yaw, pitch, roll, gamma, mount)
@@ -175,9 +174,22 @@ def footprint(model: PhotoModel, ground, per_edge: int = 8,
     corner (``image_outline``); a camera looking down sees the ground
     unmirrored, so they run clockwise on the map too.
     """
-    col, row = image_outline(model.intrinsics, per_edge)
+    vertices, clipped, _ = footprint_and_gsd(model, ground, per_edge, max_range_m)
+    return vertices, clipped
+
+
+def footprint_and_gsd(model: PhotoModel, ground, per_edge: int = 8,
+                      max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
+    """``footprint`` and ``ground_sample_distance_m`` from one batch of
+    rays (the border and the image centre): (vertices, clipped, gsd_m)."""
+    intr = model.intrinsics
+    col, row = image_outline(intr, per_edge)
+    col = np.append(col, intr.width / 2.0)
+    row = np.append(row, intr.height / 2.0)
     rays = pixel_rays(model, col, row)
-    points, ok, _ = terrain.intersect(ground, model.position, rays, max_range_m)
+    points, ok, rng = terrain.intersect(ground, model.position, rays, max_range_m)
+    gsd = _gsd(model, points[-1], ok[-1], rng[-1])
+    rays, points, ok = rays[:-1], points[:-1], ok[:-1]
     clipped = not ok.all()
     if clipped:
         horizontal = rays[:, :2]
@@ -189,18 +201,23 @@ def footprint(model: PhotoModel, ground, per_edge: int = 8,
             base_z = np.nanmin(points[:, 2]) if ok.any() else model.position[2]
         far = np.column_stack([far_xy, np.full(len(far_xy), float(base_z))])
         points = np.where(ok[:, None], points, far)
-    return points, clipped
+    return points, clipped, gsd
 
 
 def ground_sample_distance_m(model: PhotoModel, ground) -> float:
     """Ground size of one pixel at the image centre (m), NaN when the centre
-    ray misses the ground: range / focal, divided by the square root of the
-    cosine of the incidence on a level ground (the geometric mean of the
-    across- and along-look sizes)."""
+    ray misses the ground: see ``_gsd``."""
     intr = model.intrinsics
     points, ok, rng = pixel_to_ground(model, [intr.width / 2.0], [intr.height / 2.0], ground)
-    if not ok[0]:
+    return _gsd(model, points[0], ok[0], rng[0])
+
+
+def _gsd(model: PhotoModel, point, ok: bool, range_m: float) -> float:
+    """range / focal, divided by the square root of the cosine of the
+    incidence on a level ground (the geometric mean of the across- and
+    along-look sizes of a pixel); NaN when the ray missed."""
+    if not ok:
         return math.nan
-    cos_incidence = max(abs(points[0, 2] - model.position[2]) / rng[0], 1e-6)
-    f = 0.5 * (intr.fx + intr.fy)
-    return float(rng[0] / f / math.sqrt(cos_incidence))
+    cos_incidence = max(abs(point[2] - model.position[2]) / range_m, 1e-6)
+    intr = model.intrinsics
+    return float(range_m / (0.5 * (intr.fx + intr.fy)) / math.sqrt(cos_incidence))

@@ -101,6 +101,7 @@ class PhotoDock(QDockWidget):
         self.writer = PointsWriter(self.tr("DirectGeo points"))
         self.current = None          # path of the open photo
         self.points = []             # GroundPoint, in click order
+        self._saved = {}             # destination (GeoPackage path or None) → points saved
         self.closed_polygon = False
         self.target = None           # (x, y) in the grid: the last map → photo click
         self.gpkg_path = None        # GeoPackage the points go to (None: a memory layer)
@@ -834,13 +835,18 @@ class PhotoDock(QDockWidget):
         self.save_points(path)
 
     def save_points(self, gpkg_path=None):
-        """Append the points to the GeoPackage ``gpkg_path`` (remembered in the
-        project for the next saves) or, when None, to a memory layer; returns
-        the layer, or None (the reason said)."""
+        """Append the points not yet saved there to the GeoPackage
+        ``gpkg_path`` (remembered in the project for the next saves) or, when
+        None, to a memory layer; returns the layer, or None (the reason said)."""
         if not self.points:
             return
+        saved = self._saved.setdefault(gpkg_path, set())
+        new = [p for p in self.points if p not in saved]
+        if not new:
+            self._say(self.tr("These points are saved already."))
+            return
         try:
-            layer = self.writer.append(self.points, gpkg_path)
+            layer = self.writer.append(new, gpkg_path)
         except PointsError as err:
             self._say(str(err), "error")
             return
@@ -849,8 +855,8 @@ class PhotoDock(QDockWidget):
             project = QgsProject.instance()
             project.writeEntry(PROJECT_SCOPE, "points_gpkg",
                                project.writePath(gpkg_path) if gpkg_path else "")
-        self._say(self.tr("{0} point(s) appended to {1}.").format(len(self.points),
-                                                                 layer.name()))
+        saved.update(new)
+        self._say(self.tr("{0} point(s) appended to {1}.").format(len(new), layer.name()))
         return layer
 
     # -- dock life ------------------------------------------------------------

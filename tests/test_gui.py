@@ -577,11 +577,16 @@ def test_save_points_to_a_memory_layer_and_a_geopackage(dock, canvas, flight, tm
         assert (f["lat"], f["lon"], f["range_m"]) == pytest.approx((p.lat, p.lon, p.range_m))
         g = f.geometry().constGet()
         assert (g.x(), g.y(), g.z()) == pytest.approx((p.x, p.y, p.z))
-    assert dock.save_points(None) is layer and layer.featureCount() == 4  # appended
+    # Saving again appends only the points not saved there yet.
+    assert dock.save_points(None) is None and layer.featureCount() == 2
+    assert "saved already" in dock.message
+    click_photo(dock, 1200.0, 900.0)
+    assert dock.save_points(None) is layer and layer.featureCount() == 3
 
     gpkg = str(tmp_path / "points.gpkg")
     saved = dock.save_points(gpkg)
-    assert saved.providerType() == "ogr" and saved.featureCount() == 2
+    assert saved.providerType() == "ogr" and saved.featureCount() == 3
+    click_photo(dock, 500.0, 400.0)
     dock.save_button.click()  # the GeoPackage chosen once stays the target
     entry, _ = QgsProject.instance().readEntry("DirectGeo", "points_gpkg", "")
     assert QgsProject.instance().readPath(entry) == gpkg

@@ -251,6 +251,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
 
     PHOTOS = "PHOTOS"
     RECURSIVE = "RECURSIVE"
+    MAX_RANGE = "MAX_RANGE"
     CALIBRATION = "CALIBRATION"
     DEM = "DEM"
     TARGET_CRS = "TARGET_CRS"
@@ -307,6 +308,13 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             defaultValue=0),
             "Which yaw the rigorous model uses: the calibration's choice, the gimbal's "
             "(GimbalYawDegree) or the aircraft's (FlightYawDegree).", advanced=True)
+
+    def add_max_range(self, default_m: float, help_text: str):
+        """The advanced MAX_RANGE parameter (metres)."""
+        self.add(QgsProcessingParameterNumber(
+            self.MAX_RANGE, self.tr("Maximum range (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, minValue=1.0,
+            defaultValue=default_m), help_text, advanced=True)
 
     def mapping_setup(self, parameters, context, feedback, known=None, value=None,
                       dem_required=False) -> MappingSetup:

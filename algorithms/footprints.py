@@ -11,7 +11,6 @@ from qgis.core import (
     QgsProcessing,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
-    QgsProcessingParameterNumber,
     QgsWkbTypes,
 )
 
@@ -34,7 +33,6 @@ PAPER_FIELDS = tuple((name, "double") for name in (
 
 class FootprintsAlgorithm(MappingAlgorithm):
     OUTPUT = "OUTPUT"
-    MAX_RANGE = "MAX_RANGE"
     COUNT = "COUNT"
     SKIPPED = "SKIPPED"
 
@@ -53,12 +51,9 @@ class FootprintsAlgorithm(MappingAlgorithm):
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.add_photo_parameters()
-        self.add(QgsProcessingParameterNumber(
-            self.MAX_RANGE, self.tr("Maximum range (m)"),
-            type=QgsProcessingParameterNumber.Type.Double, minValue=1.0,
-            defaultValue=mapping.DEFAULT_FOOTPRINT_RANGE_M),
-            "Footprint edges whose rays reach farther (or above the horizon) are cut at "
-            "this horizontal distance from the camera.", advanced=True)
+        self.add_max_range(mapping.DEFAULT_FOOTPRINT_RANGE_M,
+                           "Footprint edges whose rays reach farther (or above the horizon) "
+                           "are cut at this horizontal distance from the camera.")
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Footprints"), QgsProcessing.SourceType.TypeVectorPolygon),
             "Polygon layer, one feature per photo.")

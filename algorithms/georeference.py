@@ -35,7 +35,6 @@ def read_image(path):
 
 class GeoreferenceAlgorithm(MappingAlgorithm):
     GSD = "GSD"
-    MAX_RANGE = "MAX_RANGE"
     OUTPUT = "OUTPUT"
     COUNT = "COUNT"
     SKIPPED = "SKIPPED"
@@ -60,12 +59,9 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, defaultValue=0.0),
             "Ground size of the output cells in metres; 0 uses each photo's ground sample "
             "distance at its centre.")
-        self.add(QgsProcessingParameterNumber(
-            self.MAX_RANGE, self.tr("Maximum range (m)"),
-            type=QgsProcessingParameterNumber.Type.Double, minValue=1.0,
-            defaultValue=mapping.DEFAULT_FOOTPRINT_RANGE_M),
-            "Ground farther from the camera than this (oblique photos) is left out.",
-            advanced=True)
+        self.add_max_range(mapping.DEFAULT_FOOTPRINT_RANGE_M,
+                           "Ground farther from the camera than this (oblique photos) is "
+                           "left out.")
         self.add(QgsProcessingParameterFolderDestination(
             self.OUTPUT, self.tr("Output folder")),
             "Folder for the GeoTIFFs (created if needed).")

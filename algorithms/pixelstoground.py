@@ -45,7 +45,6 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
     PIXELS = "PIXELS"
     KNOWN = "KNOWN"
     VALUE = "VALUE"
-    MAX_RANGE = "MAX_RANGE"
     OUTPUT = "OUTPUT"
     COUNT = "COUNT"
     SKIPPED = "SKIPPED"
@@ -87,12 +86,9 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         self.add(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM"), optional=True),
                  "Terrain or surface model for KNOWN 1 (any CRS; heights in the vertical "
                  "reference of the photos' altitudes).")
-        self.add(QgsProcessingParameterNumber(
-            self.MAX_RANGE, self.tr("Maximum range (m)"),
-            type=QgsProcessingParameterNumber.Type.Double, minValue=1.0,
-            defaultValue=terrain.DEFAULT_MAX_RANGE_M),
-            "Rays that do not meet the ground within this distance are flagged.",
-            advanced=True)
+        self.add_max_range(terrain.DEFAULT_MAX_RANGE_M,
+                           "Rays that do not meet the ground within this distance are "
+                           "flagged.")
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Ground points"), QgsProcessing.SourceType.TypeVectorPoint),
             "Point layer: photo, col, row, x, y, z, lat, lon, range_m, method, flags and the "

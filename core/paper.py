@@ -163,8 +163,23 @@ def principal_direction(angles_rad):
 # Step II: the primary basis
 # --------------------------------------------------------------------------
 
+class _Station:
+    """What a basis says of the camera station (Table 2, rows 4–5)."""
+
+    @property
+    def ground_z_m(self) -> float:
+        """D = Z_S − Z'_S: the ground plane of step III and the default known
+        Z of formula (9)."""
+        return self.z_m - self.rel_alt_m
+
+    @property
+    def camera_utm(self) -> np.ndarray:
+        """R_S = (X_S, Y_S, Z_S) of formula (2)."""
+        return np.array([self.x_utm, self.y_utm, self.z_m])
+
+
 @dataclass(frozen=True, eq=False)
-class PrimaryBasis:
+class PrimaryBasis(_Station):
     """Primary basis B of one photo (step II, Table 2).
 
     ``x0_px, y0_px``: principal point, (0, 0) until step V.  ``s_x_px``:
@@ -196,16 +211,6 @@ class PrimaryBasis:
     A: np.ndarray
     epsg: int
     zone: int
-
-    @property
-    def ground_z_m(self) -> float:
-        """D = Z_S − Z'_S, the height of the ground plane (step III)."""
-        return self.z_m - self.rel_alt_m
-
-    @property
-    def camera_utm(self) -> np.ndarray:
-        """R_S = (X_S, Y_S, Z_S) of formula (2)."""
-        return np.array([self.x_utm, self.y_utm, self.z_m])
 
     @classmethod
     def from_values(cls, *, lat_deg, lon_deg, abs_alt_m, rel_alt_m, yaw_deg, pitch_deg,
@@ -521,7 +526,7 @@ def principal_point(basis: PrimaryBasis, angles_prime_rad, t_x_rad, t_y_rad):
 
 
 @dataclass(frozen=True, eq=False)
-class CalibratedBasis:
+class CalibratedBasis(_Station):
     """Calibrated basis B' of one photo (step V; step VI for a test photo).
 
     What differs from the primary basis (Table 7): ``x0_px, y0_px`` the
@@ -552,15 +557,6 @@ class CalibratedBasis:
     A: np.ndarray
     epsg: int
     zone: int
-
-    @property
-    def ground_z_m(self) -> float:
-        """D = Z_S − Z'_S, the default known Z of formula (9)."""
-        return self.z_m - self.rel_alt_m
-
-    @property
-    def camera_utm(self) -> np.ndarray:
-        return np.array([self.x_utm, self.y_utm, self.z_m])
 
     @property
     def principal_point_colrow(self) -> Tuple[float, float]:

@@ -212,3 +212,30 @@ def test_georeferenced_photo_matches_its_footprint_and_pixels(run_alg, tmp_path)
     expect = image[(row[centre] - 0.5).astype(int), (col[centre] - 0.5).astype(int)]
     got = value[rows[picks][centre], cols[picks][centre]]
     assert np.abs(got - expect).max() <= 2
+
+
+def test_a_survey_across_the_antimeridian(run_alg, tmp_path):
+    # Photos either side of 180° (Fiji, Taveuni): one UTM zone for the run
+    # (that of the first photo), compact footprints, longitudes wrapped.
+    folder = tmp_path / "photos"
+    folder.mkdir()
+    for i, lon in enumerate((179.9999, -179.9993)):
+        write_photo(folder / ("DJI_%04d.JPG" % i), PhotoSpec(
+            lat=-16.8, lon=lon, pitch=-90.0, yaw=0.0, abs_alt=150.0, rel_alt=100.0,
+            width=4000, height=3000, calibrated_focal_px=3000.0,
+            calibrated_center=(2000.0, 1500.0)))
+    out = run_alg("footprints", {"PHOTOS": str(folder), "OUTPUT": "memory:"})["OUTPUT"]
+    assert out.crs().authid() == "EPSG:32760"
+    for f in out.getFeatures():
+        box = f.geometry().boundingBox()  # turned by the convergence, 0.9° here
+        assert 133.0 < box.width() < 136.0 and 99.0 < box.height() < 103.0
+        assert f["area_m2"] == pytest.approx(4000 / 3000 * 100 * 100, rel=0.01)
+    csv = tmp_path / "px.csv"
+    csv.write_text("photo,col,row\nDJI_0001,2000,1500\nDJI_0000,4000,1500\n")
+    pts = run_alg("pixelstoground", {"PHOTOS": str(folder), "PIXELS": str(csv),
+                                     "OUTPUT": "memory:"})["OUTPUT"]
+    got = sorted(pts.getFeatures(), key=lambda f: f["photo"])
+    # The right edge of the photo 11 m west of 180° lies 56 m east of it.
+    assert got[0]["lon"] == pytest.approx(179.9999 + 66.7 / 106.5e3 - 360.0, abs=2e-5)
+    assert got[1]["lon"] == pytest.approx(-179.9993, abs=1e-6)
+    assert all(-180.0 <= f["lon"] <= 180.0 for f in got)

@@ -94,7 +94,6 @@ class Problem:
     def __init__(self, base_models, observations, mounting: int = 0):
         models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ mounting_swap(mounting))
                   for m in base_models]
-        self.models = models
         self.n_photos = len(models)
         idx = np.concatenate([np.full(len(o.col), o.photo_index) for o in observations])
         self.obs_photo = idx
@@ -132,7 +131,6 @@ class Problem:
         other = copy.copy(self)
         swap = mounting_swap(mounting)
         other.R = self.R @ swap
-        other.models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ swap) for m in self.models]
         if ground is not None:
             other.ground = np.asarray(ground, dtype=float)
             other._set_sigma()
@@ -177,6 +175,70 @@ class Problem:
         col = np.where(front, cx + fx * xd, cx + 1e4)
         row = np.where(front, cy + fy * yd, cy + 1e4)
         return col, row
+
+    def jacobians(self, p, e=None):
+        """Analytic d residuals / d p (2N, len(NAMES)), per unit of each
+        shared parameter, and d residuals / d e (2N, 6), per unit of each
+        photo error component of the residual's own photo.
+
+        With M = (E·R·B)ᵀ and d = X − centre the camera coordinates are
+        c = M·d.  A shift s of the camera (a photo's own or the shared
+        offset) gives ∂c/∂s = −M; a small grid-frame rotation δ on the left of
+        E gives ∂c/∂δ = M·[d]×; a small camera-frame rotation on the right of
+        B gives ∂c/∂δ = [c]×.  The rotations are parameterised by rotation
+        vectors, whose exponential map's Jacobian differs from the identity by
+        O(|angle|) — a fraction of a per cent here, nothing for the steps or
+        the covariance.  Then c → (x, y) = (c₀, c₁)/c₂ → Brown distortion →
+        pixels."""
+        v, bore, own, centre = self._pose(p, e)
+        r = self.R if own is None else own @ self.R
+        m = np.transpose(r @ bore, (0, 2, 1))              # M = (E·R·B)ᵀ, (N, 3, 3)
+        d = self.ground - centre
+        cam = np.einsum("nij,nj->ni", m, d)
+        z = np.where(cam[:, 2] > 1e-9, cam[:, 2], 1e-9)
+        x, y = cam[:, 0] / z, cam[:, 1] / z
+        fx, fy, _, _, lens = self._interior(v)
+        k1, k2, k3, p1, p2 = lens.k1, lens.k2, lens.k3, lens.p1, lens.p2
+        r2 = x * x + y * y
+        radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+        dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
+        j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
+        j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
+        j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
+        n = len(x)
+        dxy = np.zeros((n, 2, 3))                           # d(x, y)/dc
+        dxy[:, 0, 0] = 1.0 / z
+        dxy[:, 0, 2] = -x / z
+        dxy[:, 1, 1] = 1.0 / z
+        dxy[:, 1, 2] = -y / z
+        dpix = np.empty_like(dxy)                           # d(col, row)/dc
+        dpix[:, 0] = fx[:, None] * (j11[:, None] * dxy[:, 0] + j12[:, None] * dxy[:, 1])
+        dpix[:, 1] = fy[:, None] * (j12[:, None] * dxy[:, 0] + j22[:, None] * dxy[:, 1])
+
+        def skew(a):
+            out = np.zeros((n, 3, 3))
+            out[:, 0, 1], out[:, 0, 2] = -a[:, 2], a[:, 1]
+            out[:, 1, 0], out[:, 1, 2] = a[:, 2], -a[:, 0]
+            out[:, 2, 0], out[:, 2, 1] = -a[:, 1], a[:, 0]
+            return out
+
+        photo = np.concatenate([m @ skew(d), -m], axis=2)   # dc/de, (N, 3, 6)
+        shared = np.zeros((n, 2, len(NAMES)))
+        shared[:, :, 0:3] = dpix @ skew(cam)                # boresight
+        for k, axis in ((4, 2), (5, 0), (6, 1)):            # offsets: up, east, north
+            shared[:, :, k] = -np.einsum("nij,nj->ni", dpix, m[:, :, axis])
+        xd, yd = camera.distort(lens, x, y)
+        s = 1.0 + v["focal_scale"]
+        shared[:, 0, 3] = fx / s * xd                       # focal scale
+        shared[:, 1, 3] = fy / s * yd
+        shared[:, 0, 7] = self.width / self.ref_size[0]     # principal point
+        shared[:, 1, 8] = self.height / self.ref_size[1]
+        shared[:, 0, 9] = fx * x * r2                       # k1
+        shared[:, 1, 9] = fy * y * r2
+        jac_e = dpix @ photo / self.sigma_px[:, None, None]
+        jac_p = shared / self.sigma_px[:, None, None]
+        return (np.concatenate([jac_p[:, 0], jac_p[:, 1]]),
+                np.concatenate([jac_e[:, 0], jac_e[:, 1]]))
 
     def residuals(self, p, e=None):
         """Reprojection residuals in units of their expected error."""
@@ -348,26 +410,16 @@ def _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol):
     return p, e, cost
 
 
-def _jacobians(problem, p, e, free, sigma, h=1e-6):
-    """Residuals, their IRLS weights and forward-difference Jacobians: by the
-    free shared parameters (units of SCALE; one evaluation each) and by each
-    residual's own photo's errors (units of σ; six evaluations for all
-    photos together, since each residual depends on its own photo's only)."""
+def _jacobians(problem, p, e, free, sigma):
+    """Residuals, their IRLS weights and Jacobians (``Problem.jacobians``):
+    by the free shared parameters in units of SCALE and, with ``sigma``, by
+    each residual's own photo's errors in units of σ."""
     free_idx = np.nonzero(free)[0]
     ee = e if sigma is not None else None
     r = problem.residuals(p, ee)
-    j_p = np.empty((len(r), len(free_idx)))
-    for j, i in enumerate(free_idx):
-        q = p.copy()
-        q[i] += h * SCALE[i]
-        j_p[:, j] = (problem.residuals(q, ee) - r) / h
-    j_e = None
-    if sigma is not None:
-        j_e = np.empty((len(r), 6))
-        for k in range(6):
-            q = e.copy()
-            q[:, k] += h * sigma[:, k]
-            j_e[:, k] = (problem.residuals(p, q) - r) / h
+    jac_p, jac_e = problem.jacobians(p, ee)
+    j_p = jac_p[:, free_idx] * SCALE[free_idx]
+    j_e = jac_e * sigma[problem.res_photo] if sigma is not None else None
     return r, soft_l1_weights(r), j_p, j_e
 
 

@@ -313,7 +313,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             pictures.append(report.PhotoPicture(meta.photo, reference, predicted,
                                                 reference_closed=True, outline=predicted,
                                                 labels=["TL", "BL", "BR", "TR"]))
-            rows.append([meta.photo, "footprint", report.stats_text(dev), "—", "—"])
+            rows.append([meta.photo, "footprint", report.stats_text(dev), "—", "—", "—"])
         doc = {"method": "paper", "view": mapping.view_to_doc(result.view),
                "view_text": str(result.view), "tx_rad": result.t_x_rad,
                "ty_rad": result.t_y_rad, "fov_source": result.fov_source,
@@ -365,7 +365,9 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                 reference_closed=obs.kind == "corner", outline=outline,
                 labels=["TL", "TR", "BR", "BL"] if obs.kind == "corner" else []))
         for p in result.photos:
+            px = np.asarray(p.residuals_px)
             rows.append([p.photo, p.kind, report.stats_text(p.residuals_m),
+                         "rms %.2f px, max %.2f px" % (np.sqrt(np.mean(px ** 2)), px.max()),
                          report.stats_text(p.uncalibrated_m), report.stats_text(p.loo_m)])
         params = []
         for name in calibration.NAMES:
@@ -429,7 +431,8 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                          else "—"], ["RMS residual (pixels)", "%.2f px" % doc["rmse_px"]]]
         page = report.html_report(
             "DirectGeo calibration — %s method" % doc["method"], summary, params, rows,
-            ("photo", "kind", "calibrated", "uncalibrated", "leave-one-out"),
+            ("photo", "kind", "calibrated (ground)", "calibrated (image)", "uncalibrated",
+             "leave-one-out"),
             report.residual_svg(pictures), notes)
         tmp = path + ".tmp"
         with open(tmp, "w", encoding="utf-8") as fh:

@@ -150,7 +150,10 @@ def distort(intr: Intrinsics, x, y):
 # From this many points on, undistortion starts from a table of the inverse
 # map (computed once per lens) and needs two Newton steps instead of six.
 TABLE_MIN_POINTS = 100_000
-TABLE_NODES = (193, 145)
+TABLE_NODES = (289, 217)
+# Newton's last step (normalised units, |dx| + |dy|) below which a point has
+# converged: 4e-5 px on a 4000 px focal, far below any pixel measurement.
+UNDISTORT_CONVERGED = 1e-8
 
 
 def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12):
@@ -162,30 +165,37 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
     once start from ``Intrinsics.undistortion_table`` (bilinear in the
     inverse map, a few pixels off in the corners, 0.06 px typically), where
     one step reaches 1e-9 (4e-6 px) and the rare larger steps get more.
+
+    A distorted radius beyond what the lens polynomial reaches before it
+    folds back (off the image, past the corners) has no inverse: there x and
+    y are NaN, never the point Newton happened to stop at.
     """
     xd = np.asarray(xd, dtype=float)
     yd = np.asarray(yd, dtype=float)
     if not intr.has_distortion:
         return xd.copy(), yd.copy()
     if xd.size >= TABLE_MIN_POINTS and isinstance(intr, Intrinsics):
-        table = intr.undistortion_table
-        x, y, covered = table.start(xd, yd)
+        x, y, covered = intr.undistortion_table.start(xd, yd)
         x, y, step = _newton(intr, xd, yd, x, y, 1, 0.0)
         # Newton converges quadratically: after a step of 3e-5 (0.1 px) the
-        # error is about 1e-9 (4e-6 px).  Only the strongly curved corners,
-        # where the table is poorest, need more.
-        again = step > 3e-5
+        # error is about 1e-9 (4e-6 px).  The rest — near the lens's fold,
+        # where the table is poorest, and off the table (outside the image)
+        # — take the full iteration from the radial start, exactly as fewer
+        # points would: near the fold, Newton from a poor start finds the
+        # wrong root.
+        again = (step > 3e-5) | ~covered
+        step[~again] = 0.0
         if again.any():
-            x[again], y[again], _ = _newton(intr, xd[again], yd[again], x[again], y[again],
-                                            iterations, tol)
-        if covered.all():
-            return x, y
-        # Points off the table (outside the image) take the full iteration.
-        rest = ~covered
-        x[rest], y[rest], _ = _newton(intr, xd[rest], yd[rest],
-                                      *_radial_start(intr, xd[rest], yd[rest]), iterations, tol)
-        return x, y
-    x, y, _ = _newton(intr, xd, yd, *_radial_start(intr, xd, yd), iterations, tol)
+            x[again], y[again], step[again] = _newton(
+                intr, xd[again], yd[again], *_radial_start(intr, xd[again], yd[again]),
+                iterations, tol)
+    else:
+        x, y, step = _newton(intr, xd, yd, *_radial_start(intr, xd, yd), iterations, tol)
+    r_fold = intr.fold_radius if isinstance(intr, Intrinsics) else fold_radius(intr)
+    no_inverse = ~(step < UNDISTORT_CONVERGED) | (x * x + y * y > r_fold * r_fold)
+    if no_inverse.any():
+        x = np.where(no_inverse, np.nan, x)
+        y = np.where(no_inverse, np.nan, y)
     return x, y
 
 
@@ -238,26 +248,32 @@ class UndistortionTable:
         self.ys = np.linspace(y_lo - pad_y, y_hi + pad_y, nodes[1])
         gx, gy = np.meshgrid(self.xs, self.ys)
         ux, uy, _ = _newton(intr, gx, gy, *_radial_start(intr, gx, gy), 10, 1e-13)
-        # One complex array, so that a bilinear lookup gathers 4 values, not 8.
-        self.table = (ux + 1j * uy).ravel()
+        # Per cell the bilinear coefficients of x and y, interleaved
+        # (a_x, a_y, b_x, b_y, c_x, c_y, d_x, d_y) with value
+        # a + b·tx + c·ty + d·tx·ty: a lookup is one gather of 8 rows and a
+        # few multiplications on contiguous arrays.
+        rows = []
+        for a in (ux, uy):
+            c00, c10, c01, c11 = a[:-1, :-1], a[:-1, 1:], a[1:, :-1], a[1:, 1:]
+            rows.append((c00, c10 - c00, c01 - c00, c11 - c10 - c01 + c00))
+        self.coefficients = np.array([term.ravel() for pair in zip(*rows) for term in pair])
         self.step = (self.xs[1] - self.xs[0], self.ys[1] - self.ys[0])
 
     def start(self, xd, yd):
-        """Bilinear (x, y) from the table, and where the table covers."""
-        fx = (xd - self.xs[0]) / self.step[0]
-        fy = (yd - self.ys[0]) / self.step[1]
+        """Bilinear (x, y) from the table, and where the table covers (off
+        it the values are extrapolated from the nearest cell)."""
+        fx = (xd - self.xs[0]) * (1.0 / self.step[0])
+        fy = (yd - self.ys[0]) * (1.0 / self.step[1])
         nx, ny = len(self.xs) - 1, len(self.ys) - 1
         covered = (fx >= 0) & (fx <= nx) & (fy >= 0) & (fy <= ny)
-        i = np.clip(fx.astype(np.intp), 0, nx - 1)
-        j = np.clip(fy.astype(np.intp), 0, ny - 1)
-        tx = np.clip(fx - i, 0.0, 1.0)
-        ty = np.clip(fy - j, 0.0, 1.0)
-        k = j * (nx + 1) + i
-        t = self.table
-        top = t[k] + (t[k + 1] - t[k]) * tx
-        bottom = t[k + nx + 1] + (t[k + nx + 2] - t[k + nx + 1]) * tx
-        z = top + (bottom - top) * ty
-        return z.real, z.imag, covered
+        i = np.clip(fx, 0, nx - 1).astype(np.intp)
+        j = np.clip(fy, 0, ny - 1).astype(np.intp)
+        tx = fx - i
+        ty = fy - j
+        g = np.take(self.coefficients, j * nx + i, axis=1)
+        x = g[0] + g[2] * tx + (g[4] + g[6] * tx) * ty
+        y = g[1] + g[3] * tx + (g[5] + g[7] * tx) * ty
+        return x, y, covered
 
 
 def pixel_to_ray(intr: Intrinsics, col, row):
@@ -265,8 +281,12 @@ def pixel_to_ray(intr: Intrinsics, col, row):
     xd = (np.asarray(col, dtype=float) - intr.cx) / intr.fx
     yd = (np.asarray(row, dtype=float) - intr.cy) / intr.fy
     x, y = undistort(intr, xd, yd)
-    ray = np.stack((x, y, np.ones_like(x)), axis=-1)
-    return ray / np.linalg.norm(ray, axis=-1, keepdims=True)
+    inv_norm = 1.0 / np.sqrt(x * x + y * y + 1.0)
+    ray = np.empty(x.shape + (3,))
+    np.multiply(x, inv_norm, out=ray[..., 0])
+    np.multiply(y, inv_norm, out=ray[..., 1])
+    ray[..., 2] = inv_norm
+    return ray
 
 
 def fold_radius(intr: Intrinsics) -> float:

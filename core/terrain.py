@@ -106,12 +106,18 @@ def intersect(ground, origin, direction, max_range_m=DEFAULT_MAX_RANGE_M):
     """
     direction = np.atleast_2d(np.asarray(direction, dtype=float))
     origin = np.broadcast_to(np.asarray(origin, dtype=float), direction.shape)
+    # A pixel without a ray (beyond the lens model) comes as a NaN direction:
+    # no point, and no NaN inside the marching.
+    defined = np.isfinite(direction).all(axis=1)
+    if not defined.all():
+        direction = np.where(defined[:, None], direction, (0.0, 0.0, -1.0))
     if isinstance(ground, Plane):
         t, ok = _intersect_plane(ground.z_m, origin, direction, max_range_m)
     elif isinstance(ground, VerticalPlane):
         t, ok = _intersect_vertical(ground, origin, direction, max_range_m)
     else:
         t, ok = _intersect_dem(ground, origin, direction, max_range_m)
+    ok &= defined
     t = np.where(ok, t, np.nan)
     points = origin + t[:, None] * direction
     return points, ok, t

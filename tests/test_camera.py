@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from directgeo.core import camera
+from directgeo.core import camera, terrain
 from directgeo.core.metadata import read_photo
 from photofactory import PhotoSpec, write_photo
 
@@ -78,6 +78,46 @@ def test_distortion_round_trip_over_the_whole_frame():
     pinhole = intr.with_changes(k1=0, k2=0, k3=0, p1=0, p2=0)
     assert camera.pixel_to_ray(intr, 0.0, 0.0)[0] < camera.pixel_to_ray(pinhole, 0.0, 0.0)[0]
 
+
+
+def test_many_points_through_the_table_match_the_full_iteration():
+    """From TABLE_MIN_POINTS pixels on, undistortion starts from a table;
+    the rays must be the same as one pixel at a time would give, on the
+    image and off it (pixels beyond the table take the full iteration)."""
+    intr = camera.Intrinsics(5472, 3648, *DEWARP[:2], 2736 - 4.03, 1824 + 23.1,
+                             k1=DEWARP[4], k2=DEWARP[5], p1=DEWARP[6], p2=DEWARP[7],
+                             k3=DEWARP[8])
+    rng = np.random.default_rng(3)
+    n = camera.TABLE_MIN_POINTS
+    col = rng.uniform(-600, 5472 + 600, n)
+    row = rng.uniform(-400, 3648 + 400, n)
+    col[:4], row[:4] = [0, 5472, 0, 5472], [0, 0, 3648, 3648]  # the corners
+    many = camera.pixel_to_ray(intr, col, row)
+    few = np.concatenate([camera.pixel_to_ray(intr, c, r) for c, r in
+                          zip(np.array_split(col, 50), np.array_split(row, 50))])
+    defined = np.isfinite(many).all(axis=1)
+    assert np.array_equal(defined, np.isfinite(few).all(axis=1))
+    assert np.abs(many[defined] - few[defined]).max() < 1e-8
+    on_image = (col >= 0) & (col <= 5472) & (row >= 0) & (row <= 3648)
+    assert defined[on_image].all()
+    back_col, back_row, _ = camera.ray_to_pixel(intr, many[defined])
+    assert np.abs(back_col - col[defined]).max() < 1e-5
+    assert np.abs(back_row - row[defined]).max() < 1e-5
+
+
+def test_pixels_beyond_the_lens_model_have_no_ray():
+    """This barrel lens's polynomial reaches a distorted radius of 0.924 and
+    folds back: a pixel farther out (off the image, past the corners) has no
+    ray — NaN, and no ground point — not whatever Newton stopped at."""
+    intr = camera.Intrinsics(5472, 3648, *DEWARP[:2], 2736 - 4.03, 1824 + 23.1,
+                             k1=DEWARP[4], k2=DEWARP[5], p1=DEWARP[6], p2=DEWARP[7],
+                             k3=DEWARP[8])
+    far_col = intr.cx + 0.95 * intr.fx  # distorted radius 0.95 along the row
+    rays = camera.pixel_to_ray(intr, np.array([intr.cx, far_col]), np.array([intr.cy] * 2))
+    assert np.isfinite(rays[0]).all() and np.isnan(rays[1]).all()
+    points, ok, _ = terrain.intersect(terrain.Plane(0.0), (0.0, 0.0, 100.0), rays @ np.diag(
+        [1.0, -1.0, -1.0]))
+    assert ok.tolist() == [True, False] and np.isnan(points[1]).all()
 
 def test_rays_behind_the_camera_have_no_pixel():
     intr = camera.Intrinsics(100, 80, 50.0, 50.0, 50.0, 40.0)

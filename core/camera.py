@@ -163,7 +163,7 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
     the whole frame even for the strong barrel of small drone lenses, where
     the usual fixed-point iteration is slow at the corners.  Many points at
     once start from ``Intrinsics.undistortion_table`` (bilinear in the
-    inverse map, a few pixels off in the corners, 0.06 px typically), where
+    inverse map, a small fraction of a pixel off but near the corners), where
     one step reaches 1e-9 (4e-6 px) and the rare larger steps get more.
 
     A distorted radius beyond what the lens polynomial reaches before it

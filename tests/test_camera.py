@@ -13,6 +13,12 @@ DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.000
           -0.0331614)
 
 
+def dewarp_lens():
+    """The Phantom 4 RTK lens of DEWARP (strong barrel)."""
+    return camera.Intrinsics(5472, 3648, *DEWARP[:2], 2736 - 4.03, 1824 + 23.1, k1=DEWARP[4],
+                             k2=DEWARP[5], p1=DEWARP[6], p2=DEWARP[7], k3=DEWARP[8])
+
+
 def intrinsics(tmp_path, **kw):
     meta = read_photo(write_photo(tmp_path / "p.jpg", PhotoSpec(**kw)))
     return camera.intrinsics_from_metadata(meta)
@@ -64,9 +70,7 @@ def test_resized_copy_scales_focal_and_centre(tmp_path):
 
 
 def test_distortion_round_trip_over_the_whole_frame():
-    intr = camera.Intrinsics(5472, 3648, *DEWARP[:2], 2736 - 4.03, 1824 + 23.1,
-                             k1=DEWARP[4], k2=DEWARP[5], p1=DEWARP[6], p2=DEWARP[7],
-                             k3=DEWARP[8])
+    intr = dewarp_lens()
     col, row = np.meshgrid(np.linspace(0, 5472, 41), np.linspace(0, 3648, 31))
     rays = camera.pixel_to_ray(intr, col, row)
     assert np.allclose(np.linalg.norm(rays, axis=-1), 1.0)
@@ -84,9 +88,7 @@ def test_many_points_through_the_table_match_the_full_iteration():
     """From TABLE_MIN_POINTS pixels on, undistortion starts from a table;
     the rays must be the same as one pixel at a time would give, on the
     image and off it (pixels beyond the table take the full iteration)."""
-    intr = camera.Intrinsics(5472, 3648, *DEWARP[:2], 2736 - 4.03, 1824 + 23.1,
-                             k1=DEWARP[4], k2=DEWARP[5], p1=DEWARP[6], p2=DEWARP[7],
-                             k3=DEWARP[8])
+    intr = dewarp_lens()
     rng = np.random.default_rng(3)
     n = camera.TABLE_MIN_POINTS
     col = rng.uniform(-600, 5472 + 600, n)
@@ -109,9 +111,7 @@ def test_pixels_beyond_the_lens_model_have_no_ray():
     """This barrel lens's polynomial reaches a distorted radius of 0.924 and
     folds back: a pixel farther out (off the image, past the corners) has no
     ray — NaN, and no ground point — not whatever Newton stopped at."""
-    intr = camera.Intrinsics(5472, 3648, *DEWARP[:2], 2736 - 4.03, 1824 + 23.1,
-                             k1=DEWARP[4], k2=DEWARP[5], p1=DEWARP[6], p2=DEWARP[7],
-                             k3=DEWARP[8])
+    intr = dewarp_lens()
     far_col = intr.cx + 0.95 * intr.fx  # distorted radius 0.95 along the row
     rays = camera.pixel_to_ray(intr, np.array([intr.cx, far_col]), np.array([intr.cy] * 2))
     assert np.isfinite(rays[0]).all() and np.isnan(rays[1]).all()

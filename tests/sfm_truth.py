@@ -86,6 +86,17 @@ class SfmTruth:
     def centre_utm(self, shot):
         return self.enu_to_utm(self.shots[shot][1])[0]
 
+    def grid_from_cam(self, shot, lever_m=1000.0):
+        """The shot's camera axes (x right, y down, z forward) in the UTM grid
+        frame as the columns of a rotation matrix: each axis carried
+        ``lever_m`` from the centre through the map projection, so that the
+        meridian convergence is in it."""
+        r, centre = self.shots[shot]
+        c_utm = self.enu_to_utm(centre)[0]
+        axes = (self.enu_to_utm(centre + lever_m * r) - c_utm).T  # rows of r: axes in ENU
+        u, _, vt = np.linalg.svd(axes)  # the nearest rotation (the projection's scale out)
+        return u @ vt
+
     def ground(self, shot, col, row, max_range=1000.0):
         """Truth ground points (N, 3) of pixels of a shot and an ok mask."""
         r, centre = self.shots[shot]

@@ -5,11 +5,16 @@ camera frame and in the grid frame, and the SfM centre minus the GPS centre.
 
 What it shows is what bounds a calibration there: a part common to all
 frames (learnable: in the grid frame about east, and the position shift) and
-a part that changes frame to frame (not learnable from other frames).
+a part that changes frame to frame (not learnable from other frames).  Then
+the bound on any calibration that carries what it learns from three frames
+to the fourth: each frame corrected by the *true* mean grid-frame rotation
+and centre shift of the other three, its pixels' ground errors against the
+truth (the same pixel grid and DSM as bench/accuracy.py).
 
 Run: ``.venv/bin/python bench/p4rtk_attitudes.py``.
 """
 
+import dataclasses
 import glob
 import os
 import sys
@@ -17,7 +22,7 @@ import sys
 import numpy as np
 
 import benchpath
-from directgeo.core import metadata, projection  # noqa: E402  (after benchpath)
+from directgeo.core import metadata, projection, rotation  # noqa: E402  (after benchpath)
 from sfm_truth import UTM_EPSG, SfmTruth  # noqa: E402
 
 
@@ -35,17 +40,18 @@ def main():
         print("%s not present: nothing to compare" % folder)
         return 0
     truth = SfmTruth(folder)
+    metas = [metadata.read_photo(p) for p in sorted(glob.glob(os.path.join(folder, "*.JPG")))]
+    models = [projection.photo_model(m, projection.Correction(), epsg=UTM_EPSG) for m in metas]
+    shots = [m.photo[:-4] for m in metas]
     in_grid, shifts = [], []
     print("frame              yaw     cam-frame x y z (°)     grid-frame E N U (°)"
           "    SfM − GPS centre E N U (m)")
-    for path in sorted(glob.glob(os.path.join(folder, "*.JPG"))):
-        meta = metadata.read_photo(path)
-        model = projection.photo_model(meta, projection.Correction(), epsg=UTM_EPSG)
-        r_sfm = truth.grid_from_cam(meta.photo[:-4])
+    for meta, model, shot in zip(metas, models, shots):
+        r_sfm = truth.grid_from_cam(shot)
         r_meta = model.R_enu_from_cam
         cam = rotation_vector_deg(r_meta.T @ r_sfm)
         grid = rotation_vector_deg(r_sfm @ r_meta.T)
-        shift = truth.centre_utm(meta.photo[:-4]) - model.position
+        shift = truth.centre_utm(shot) - model.position
         in_grid.append(grid)
         shifts.append(shift)
         print("%-17s %6.1f   %6.2f %6.2f %6.2f    %6.2f %6.2f %6.2f    %6.2f %6.2f %6.2f"
@@ -55,6 +61,23 @@ def main():
           % (np.round(in_grid.mean(axis=0), 2), np.round(in_grid.std(axis=0, ddof=1), 2)))
     print("centre shift mean %s m, scatter (std) %s m"
           % (np.round(shifts.mean(axis=0), 2), np.round(shifts.std(axis=0, ddof=1), 2)))
+
+    col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
+                           np.linspace(0.05, 0.95, 7) * truth.height)
+    errors = []
+    for k, (model, shot) in enumerate(zip(models, shots)):
+        others = [i for i in range(len(models)) if i != k]
+        tilt = rotation.small_rotation(np.radians(in_grid[others].mean(axis=0)))
+        corrected = dataclasses.replace(model, R_enu_from_cam=tilt @ model.R_enu_from_cam,
+                                        position=model.position + shifts[others].mean(axis=0))
+        true_pts, ok_t = truth.ground(shot, col, row)
+        pts, ok, _ = projection.pixel_to_ground(corrected, col.ravel(), row.ravel(), truth.dsm)
+        good = ok & ok_t
+        errors.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
+    errors = np.concatenate(errors)
+    print("bound, the other three frames' true mean rotation and shift: median %.2f m, "
+          "p90 %.2f m, p95 %.2f m" % (np.median(errors), np.percentile(errors, 90),
+                                     np.percentile(errors, 95)))
     return 0
 
 

@@ -202,17 +202,34 @@ class PaperMapper:
 
     def footprint(self, max_range_m=DEFAULT_FOOTPRINT_RANGE_M, per_edge=1):
         """The calibrated polygon P' (step V): the four image corners TL, BL,
-        BR, TR of ``paper.footprint`` on this ground; corners out of range
-        are flagged as clipped (and left at the range limit)."""
-        cols, rows = paper.corner_pixels(self.basis.s_x_px, self.basis.s_y_px)
+        BR, TR of ``paper.footprint`` on this ground.  A corner off the DEM
+        is taken on the metadata plane (formula (9) with its Z), a corner
+        farther than ``max_range_m`` horizontally is pulled in to it; either
+        makes the footprint clipped."""
+        b = self.basis
+        cols, rows = paper.corner_pixels(b.s_x_px, b.s_y_px)
         xyz, ok, _ = self.pixel_to_ground(cols, rows, math.inf)
-        clipped = not ok.all() or bool(np.any(
-            np.linalg.norm(xyz[:, :2] - self.position[:2], axis=1) > max_range_m))
-        if clipped:
-            d = xyz[:, :2] - self.position[:2]
-            norm = np.maximum(np.linalg.norm(d, axis=1), 1e-9)
-            far = self.position[:2] + d / norm[:, None] * np.minimum(norm, max_range_m)[:, None]
-            xyz = np.column_stack([far, np.full(4, self.basis.ground_z_m)])
+        if not ok.all():
+            on_plane = np.stack(paper.pixel_to_ground(b, cols, rows, "Z", b.ground_z_m), -1)
+            xyz = np.where(ok[:, None], xyz, on_plane)
+        d = xyz[:, :2] - self.position[:2]
+        norm = np.linalg.norm(d, axis=1)
+        # A corner whose line meets no plane (inf or NaN) is at the limit
+        # along the image centre's direction rather than nowhere.
+        defined = np.isfinite(norm)
+        if not defined.all():
+            centre = np.ravel(paper.pixel_to_ground(b, [b.y0_px], [b.x0_px], "Z", b.ground_z_m))
+            toward = centre[:2] - self.position[:2]
+            toward = toward if np.all(np.isfinite(toward)) and np.any(toward) else (1.0, 0.0)
+            d[~defined] = toward
+            norm = np.where(defined, norm, math.inf)
+            xyz[~defined, 2] = b.ground_z_m
+        far = norm > max_range_m
+        clipped = bool(not ok.all() or far.any())
+        if far.any():
+            unit = d[far] / np.linalg.norm(d[far], axis=1)[:, None]
+            xyz[far, :2] = self.position[:2] + max_range_m * unit
+            xyz[far, 2] = b.ground_z_m
         return xyz, clipped
 
     def gsd_m(self) -> float:

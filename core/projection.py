@@ -166,11 +166,12 @@ def footprint(model: PhotoModel, ground, per_edge: int = 8,
               max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
     """The ground outline of the photo: ``(vertices (K, 3), clipped)``.
 
-    Border rays that miss the ground within ``max_range_m`` (oblique photos
-    seeing the horizon) are replaced by the point at ``max_range_m``
-    horizontally in their direction, at the ground height below the camera,
-    and ``clipped`` is True: a footprint is bounded, never a sliver to
-    infinity.  Vertices follow the image border clockwise from the top-left
+    Border rays that miss the ground within ``max_range_m`` (off the DEM,
+    no-data, or oblique photos seeing the horizon) are carried on to the
+    horizontal plane at the ground height below the camera, or where they
+    miss that too, replaced by the point at ``max_range_m`` horizontally in
+    their direction at that height; then ``clipped`` is True: a footprint is
+    bounded, never a sliver to infinity.  Vertices follow the image border clockwise from the top-left
     corner (``image_outline``); a camera looking down sees the ground
     unmirrored, so they run clockwise on the map too.
     """
@@ -192,15 +193,21 @@ def footprint_and_gsd(model: PhotoModel, ground, per_edge: int = 8,
     rays, points, ok = rays[:-1], points[:-1], ok[:-1]
     clipped = not ok.all()
     if clipped:
+        base_z = ground.height(model.position[0], model.position[1])
+        if not np.isfinite(base_z):
+            base_z = np.nanmin(points[:, 2]) if ok.any() else model.position[2]
+        base_z = float(base_z)
+        # A ray that leaves a DEM (or meets no-data) goes on to the level
+        # ground below the camera: the footprint's far side stays where the
+        # ground plausibly is, not at the range limit.
+        on_base, ok_base, _ = terrain.intersect(terrain.Plane(base_z), model.position,
+                                                rays, max_range_m)
         horizontal = rays[:, :2]
         norm = np.linalg.norm(horizontal, axis=1)
         norm = np.where(norm > 1e-12, norm, 1.0)
         far_xy = model.position[:2] + max_range_m * horizontal / norm[:, None]
-        base_z = ground.height(model.position[0], model.position[1])
-        if not np.isfinite(base_z):
-            base_z = np.nanmin(points[:, 2]) if ok.any() else model.position[2]
-        far = np.column_stack([far_xy, np.full(len(far_xy), float(base_z))])
-        points = np.where(ok[:, None], points, far)
+        far = np.column_stack([far_xy, np.full(len(far_xy), base_z)])
+        points = np.where(ok[:, None], points, np.where(ok_base[:, None], on_base, far))
     return points, clipped, gsd
 
 

@@ -216,3 +216,23 @@ def test_paper_method_through_qgis_process(tmp_path):
     assert doc["results"]["COUNT"] == 2
     got = {f["point"]: f for f in QgsVectorLayer(out, "ab", "ogr").getFeatures()}
     assert math.hypot(got["A"]["x"] - POINT_A[0], got["A"]["y"] - POINT_A[1]) < 0.25
+
+
+def test_paper_footprint_corners_off_the_dem_fall_back_to_the_plane(paper_calibration):
+    """A DEM covering only part of the test photo's footprint: the corners
+    off it are on the metadata plane (formula (9)), flagged clipped — never
+    NaN."""
+    from directgeo.core import mapping, terrain
+    from directgeo.core.metadata import read_photo
+
+    _, doc = paper_calibration
+    meta = read_photo(os.path.join(SAMPLE, TEST_PHOTO))
+    epsg = meta.utm_epsg
+    on_plane, clipped = mapping.mapper_for(meta, doc, mapping.GroundSpec(), epsg).footprint()
+    assert not clipped
+    x, y = on_plane[0, :2]  # a DEM of 20 m around the first corner only, at the plane's height
+    dem = terrain.Dem(np.full((21, 21), on_plane[0, 2]), x - 10.5, y + 10.5, 1.0, 1.0)
+    spec = mapping.GroundSpec(known=mapping.KNOWN_DEM, dem=dem)
+    on_dem, clipped = mapping.mapper_for(meta, doc, spec, epsg).footprint()
+    assert clipped and np.isfinite(on_dem).all()
+    assert np.abs(on_dem - on_plane).max() < 1e-3

@@ -181,6 +181,23 @@ def test_footprint_of_an_oblique_photo_is_clipped_at_the_horizon(tmp_path):
     assert not clipped
 
 
+
+def test_footprint_edge_off_the_dem_goes_on_to_the_level_ground(tmp_path):
+    """An oblique photo on a DEM that covers only the ground near the
+    camera: the far edge's rays leave the DEM and go on to the level ground
+    below the camera (not to the range limit), flagged clipped."""
+    meta, model = model_for(tmp_path, pitch=-50.0)
+    x, y, _ = model.position
+    cells = np.full((121, 121), float(meta.ground_z))  # 120 m square, 1 m cells
+    dem = terrain.Dem(cells, x - 60.5, y + 60.5, 1.0, 1.0)
+    plane = terrain.Plane(meta.ground_z)
+    on_plane, clipped_plane = projection.footprint(model, plane, per_edge=8)
+    on_dem, clipped_dem = projection.footprint(model, dem, per_edge=8)
+    assert not clipped_plane and clipped_dem
+    assert np.abs(on_dem - on_plane).max() < 1e-6
+    far = np.hypot(on_plane[:, 0] - x, on_plane[:, 1] - y) > 60.0
+    assert far.any() and not far.all()  # some rays did leave the DEM
+
 def test_nadir_footprint_size_and_gsd(tmp_path):
     meta, model = model_for(tmp_path, pitch=-90.0, yaw=0.0, dewarp=None,
                             calibrated_focal_px=3666.0, calibrated_center=(2736.0, 1824.0))

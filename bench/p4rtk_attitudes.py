@@ -9,7 +9,11 @@ a part that changes frame to frame (not learnable from other frames).  Then
 the bound on any calibration that carries what it learns from three frames
 to the fourth: each frame corrected by the *true* mean grid-frame rotation
 and centre shift of the other three, its pixels' ground errors against the
-truth (the same pixel grid and DSM as bench/accuracy.py).
+truth (the same pixel grid and DSM as bench/accuracy.py).  And the same
+with the rotation modelled as the calibration's grid-frame biases do — a
+constant plus a fraction of the aircraft body's lean (gimbal follow),
+fitted to the other three frames' true rotations — which shows how much of
+the frame-to-frame part the body lean explains.
 
 Run: ``.venv/bin/python bench/p4rtk_attitudes.py``.
 """
@@ -62,22 +66,45 @@ def main():
     print("centre shift mean %s m, scatter (std) %s m"
           % (np.round(shifts.mean(axis=0), 2), np.round(shifts.std(axis=0, ddof=1), 2)))
 
+    lean = np.degrees(projection.body_tilts(metas, [m.convergence_deg for m in models]))
+    print("body lean (grid frame E N U, °): %s" % "; ".join(
+        "%s %s" % (shot[-4:], np.round(v, 1)) for shot, v in zip(shots, lean)))
+
+    def mean_rotation(others, k):
+        return in_grid[others].mean(axis=0)
+
+    def lean_model(others, k):
+        # in_grid[j] = constant + follow · lean[j], least squares over the
+        # three components of the other frames.
+        a = np.zeros((3 * len(others), 4))
+        for n, j in enumerate(others):
+            a[3 * n:3 * n + 3, :3] = np.eye(3)
+            a[3 * n:3 * n + 3, 3] = lean[j]
+        x = np.linalg.lstsq(a, in_grid[others].ravel(), rcond=None)[0]
+        return x[:3] + x[3] * lean[k]
+
     col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
                            np.linspace(0.05, 0.95, 7) * truth.height)
-    errors = []
-    for k, (model, shot) in enumerate(zip(models, shots)):
-        others = [i for i in range(len(models)) if i != k]
-        tilt = rotation.small_rotation(np.radians(in_grid[others].mean(axis=0)))
-        corrected = dataclasses.replace(model, R_enu_from_cam=tilt @ model.R_enu_from_cam,
-                                        position=model.position + shifts[others].mean(axis=0))
-        true_pts, ok_t = truth.ground(shot, col, row)
-        pts, ok, _ = projection.pixel_to_ground(corrected, col.ravel(), row.ravel(), truth.dsm)
-        good = ok & ok_t
-        errors.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
-    errors = np.concatenate(errors)
-    print("bound, the other three frames' true mean rotation and shift: median %.2f m, "
-          "p90 %.2f m, p95 %.2f m" % (np.median(errors), np.percentile(errors, 90),
-                                     np.percentile(errors, 95)))
+    for label, predict in (("the other three frames' true mean rotation and shift",
+                            mean_rotation),
+                           ("a constant + gimbal follow fitted to their true rotations, "
+                            "their mean shift", lean_model)):
+        errors = []
+        for k, (model, shot) in enumerate(zip(models, shots)):
+            others = [i for i in range(len(models)) if i != k]
+            tilt = rotation.small_rotation(np.radians(predict(others, k)))
+            corrected = dataclasses.replace(
+                model, R_enu_from_cam=tilt @ model.R_enu_from_cam,
+                position=model.position + shifts[others].mean(axis=0))
+            true_pts, ok_t = truth.ground(shot, col, row)
+            pts, ok, _ = projection.pixel_to_ground(corrected, col.ravel(), row.ravel(),
+                                                    truth.dsm)
+            good = ok & ok_t
+            errors.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
+        errors = np.concatenate(errors)
+        print("bound, %s: median %.2f m, p90 %.2f m, p95 %.2f m"
+              % (label, np.median(errors), np.percentile(errors, 90),
+                 np.percentile(errors, 95)))
     return 0
 
 

@@ -4,7 +4,9 @@ Unknowns:
 
 - shared parameters ``p`` (``NAMES``): boresight (rotation vector, camera
   frame, rad), focal scale − 1, position offset (east, north, up; m),
-  principal-point offset (px), k1 change — the same for every photo;
+  principal-point offset (px), k1 change, level tilt (grid frame, about
+  east and north; rad) and gimbal follow (fraction of the body lean) — the
+  same for every photo; the last three with zero-mean priors;
 - each photo's own errors ``e`` (n_photos × 6, random effects): a small
   rotation of its camera in the grid frame (east tilt, north tilt, heading;
   rad) and a shift of its position (east, north, up; m), with a prior σ.
@@ -38,23 +40,32 @@ from . import camera, rotation
 # normalise them (a typical size) and the σ below which the data are said to
 # determine them.
 PARAMETERS = (
-    # name,             scale,  determined when σ <
-    ("boresight_x_rad", 0.02, 0.005),
-    ("boresight_y_rad", 0.02, 0.005),
-    ("boresight_z_rad", 0.02, 0.005),
-    ("focal_scale", 0.05, 0.01),
-    ("offset_up_m", 5.0, 1.0),
-    ("offset_east_m", 5.0, 1.0),
-    ("offset_north_m", 5.0, 1.0),
-    ("principal_col_px", 20.0, 5.0),
-    ("principal_row_px", 20.0, 5.0),
-    ("k1_delta", 0.05, 0.01),
+    # name,             scale,  determined when σ <, prior σ (None: flat)
+    ("boresight_x_rad", 0.02, 0.005, None),
+    ("boresight_y_rad", 0.02, 0.005, None),
+    ("boresight_z_rad", 0.02, 0.005, None),
+    ("focal_scale", 0.05, 0.01, None),
+    ("offset_up_m", 5.0, 1.0, None),
+    ("offset_east_m", 5.0, 1.0, None),
+    ("offset_north_m", 5.0, 1.0, None),
+    ("principal_col_px", 20.0, 5.0, None),
+    ("principal_row_px", 20.0, 5.0, None),
+    ("k1_delta", 0.05, 0.01, None),
+    # Attitude biases fixed in the grid or following the aircraft, not the
+    # camera: small and often absent, so estimated against a zero-mean prior
+    # (an attitude reference levelled to 0.5°; a gimbal that follows up to
+    # about 5 % of the body's lean) instead of being selected.
+    ("level_east_rad", 0.02, 0.005, math.radians(0.5)),
+    ("level_north_rad", 0.02, 0.005, math.radians(0.5)),
+    ("gimbal_follow", 0.05, 0.02, 0.05),
 )
 NAMES = tuple(p[0] for p in PARAMETERS)
 SCALE = np.array([p[1] for p in PARAMETERS])
 DETERMINED_SIGMA = np.array([p[2] for p in PARAMETERS])
+PRIOR_SIGMA = np.array([np.inf if p[3] is None else p[3] for p in PARAMETERS])
 OFFSETS = ("offset_east_m", "offset_north_m", "offset_up_m")
 INTERIOR = ("focal_scale", "principal_col_px", "principal_row_px", "k1_delta")
+GRID_ATTITUDE = ("level_east_rad", "level_north_rad", "gimbal_follow")
 
 # Expected errors of the observations.
 CORNER_GROUND_SIGMA_M = 0.5   # a footprint corner digitised on a map
@@ -91,7 +102,7 @@ class Problem:
     its photo's metadata rotation and position, interior, ground point,
     observed pixel and expected error."""
 
-    def __init__(self, base_models, observations, mounting: int = 0):
+    def __init__(self, base_models, observations, mounting: int = 0, body_tilt=None):
         models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ mounting_swap(mounting))
                   for m in base_models]
         self.n_photos = len(models)
@@ -104,6 +115,9 @@ class Problem:
         is_gcp = np.concatenate([np.full(len(o.col), o.kind == "gcp") for o in observations])
         self.R = np.stack([models[i].R_enu_from_cam for i in idx])
         self.C = np.stack([models[i].position for i in idx])
+        # Each point's aircraft body lean (projection.body_tilts), for the gimbal follow.
+        self.tilt = np.zeros((len(idx), 3)) if body_tilt is None \
+            else np.asarray(body_tilt, dtype=float)[idx]
         intr = [models[i].intrinsics for i in idx]
         self.fx = np.array([k.fx for k in intr])
         self.fy = np.array([k.fy for k in intr])
@@ -137,18 +151,25 @@ class Problem:
         return other
 
     def _pose(self, p, e):
-        """Per point: the camera's rotation (as the shared R·B and, with
-        ``e``, each photo's own small rotation E: R_enu_from_cam = E·R·B)
-        and centre."""
+        """Per point: the camera's rotation as R_enu_from_cam = E·G·R·B —
+        the metadata's R, the shared boresight B, the shared grid-frame
+        attitude bias G (level tilt and gimbal follow; per point, as the body
+        lean differs) and, with ``e``, each photo's own small rotation E (None
+        without) — and its centre."""
         v = dict(zip(NAMES, p))
         bore = rotation.small_rotation(np.array([v["boresight_x_rad"], v["boresight_y_rad"],
                                                  v["boresight_z_rad"]]))
+        r = self.R
+        if v["level_east_rad"] or v["level_north_rad"] or v["gimbal_follow"]:
+            r = rotation.small_rotation(
+                np.array([v["level_east_rad"], v["level_north_rad"], 0.0])
+                + v["gimbal_follow"] * self.tilt) @ r
         centre = self.C + np.array([v["offset_east_m"], v["offset_north_m"], v["offset_up_m"]])
         own = None
         if e is not None:
             centre = centre + e[self.obs_photo, 3:]
             own = rotation.small_rotation(e[:, :3])[self.obs_photo]
-        return v, bore, own, centre
+        return v, bore, own, r, centre
 
     def _interior(self, v):
         s = 1.0 + v["focal_scale"]
@@ -161,11 +182,11 @@ class Problem:
     def project(self, p, e=None):
         """Pixels (col, row) of the ground points under shared parameters
         ``p`` and per-photo errors ``e`` (n_photos, 6; None: zero)."""
-        v, bore, own, centre = self._pose(p, e)
+        v, bore, own, r, centre = self._pose(p, e)
         d = self.ground - centre
         if own is not None:
             d = np.einsum("nji,nj->ni", own, d)          # Eᵀ d
-        cam = np.einsum("nji,nj->ni", self.R, d) @ bore    # Bᵀ Rᵀ Eᵀ d, as rows
+        cam = np.einsum("nji,nj->ni", r, d) @ bore         # Bᵀ (G R)ᵀ Eᵀ d, as rows
         z = cam[:, 2]
         front = z > 1e-9
         zs = np.where(front, z, 1e-9)
@@ -181,18 +202,21 @@ class Problem:
         shared parameter, and d residuals / d e (2N, 6), per unit of each
         photo error component of the residual's own photo.
 
-        With M = (E·R·B)ᵀ and d = X − centre the camera coordinates are
+        With M = (E·G·R·B)ᵀ and d = X − centre the camera coordinates are
         c = M·d.  A shift s of the camera (a photo's own or the shared
         offset) gives ∂c/∂s = −M; a small grid-frame rotation δ on the left of
-        E gives ∂c/∂δ = M·[d]×; a small camera-frame rotation on the right of
+        E gives ∂c/∂δ = M·[d]× (the level tilt and the gimbal follow are such
+        rotations, δ = (1, 0, 0), (0, 1, 0) and the body lean β per unit; G
+        is on the right of E, which moves them by O(|E|)); a small
+        camera-frame rotation on the right of
         B gives ∂c/∂δ = [c]×.  The rotations are parameterised by rotation
         vectors, whose exponential map's Jacobian differs from the identity by
         O(|angle|) — a fraction of a per cent here, nothing for the steps or
         the covariance.  Then c → (x, y) = (c₀, c₁)/c₂ → Brown distortion →
         pixels."""
-        v, bore, own, centre = self._pose(p, e)
-        r = self.R if own is None else own @ self.R
-        m = np.transpose(r @ bore, (0, 2, 1))              # M = (E·R·B)ᵀ, (N, 3, 3)
+        v, bore, own, r, centre = self._pose(p, e)
+        r = r if own is None else own @ r
+        m = np.transpose(r @ bore, (0, 2, 1))              # M = (E·G·R·B)ᵀ, (N, 3, 3)
         d = self.ground - centre
         cam = np.einsum("nij,nj->ni", m, d)
         z = np.where(cam[:, 2] > 1e-9, cam[:, 2], 1e-9)
@@ -222,8 +246,11 @@ class Problem:
             out[:, 2, 0], out[:, 2, 1] = -a[:, 1], a[:, 0]
             return out
 
-        photo = np.concatenate([m @ skew(d), -m], axis=2)   # dc/de, (N, 3, 6)
+        turn = m @ skew(d)                                  # dc/dδ, grid frame
+        photo = np.concatenate([turn, -m], axis=2)          # dc/de, (N, 3, 6)
         shared = np.zeros((n, 2, len(NAMES)))
+        shared[:, :, 10:12] = dpix @ turn[:, :, :2]         # level tilt
+        shared[:, :, 12] = np.einsum("nij,nj->ni", dpix @ turn, self.tilt)  # gimbal follow
         shared[:, :, 0:3] = dpix @ skew(cam)                # boresight
         for k, axis in ((4, 2), (5, 0), (6, 1)):            # offsets: up, east, north
             shared[:, :, k] = -np.einsum("nij,nj->ni", dpix, m[:, :, axis])
@@ -250,11 +277,11 @@ class Problem:
         """Horizontal distances (m) between where each observed pixel's ray
         meets the horizontal plane through its reference point and that
         point, under ``p`` alone; NaN where it does not meet it."""
-        v, bore, _, centre = self._pose(p, None)
+        v, bore, _, r, centre = self._pose(p, None)
         fx, fy, cx, cy, lens = self._interior(v)
         x, y = camera.undistort(lens, (self.col - cx) / fx, (self.row - cy) / fy)
         ray_cam = np.column_stack([x, y, np.ones_like(x)]) @ bore.T
-        ray = np.einsum("nij,nj->ni", self.R, ray_cam)
+        ray = np.einsum("nij,nj->ni", r, ray_cam)
         with np.errstate(divide="ignore", invalid="ignore"):
             t = (self.ground[:, 2] - centre[:, 2]) / ray[:, 2]
         hit = centre + t[:, None] * ray
@@ -383,7 +410,7 @@ def _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol):
     def cost_of(p, e):
         r = problem.residuals(p, e if random_effects else None)
         prior = float(np.sum((e / sigma) ** 2)) if random_effects else 0.0
-        return soft_l1_cost(r) + prior
+        return soft_l1_cost(r) + prior + float(np.sum(_prior_terms(p, free)[1] ** 2))
 
     cost = cost_of(p, e)
     lam = 1e-3
@@ -423,18 +450,31 @@ def _jacobians(problem, p, e, free, sigma):
     return r, soft_l1_weights(r), j_p, j_e
 
 
+def _prior_terms(p, free):
+    """The zero-mean priors of the free shared parameters (PRIOR_SIGMA) as
+    extra residuals p/σ: their Jacobians by the steps (units of SCALE) and
+    their values, both (n_free,), zero where the prior is flat."""
+    idx = np.nonzero(free)[0]
+    jac = SCALE[idx] / PRIOR_SIGMA[idx]
+    return jac, p[idx] / PRIOR_SIGMA[idx]
+
+
 def _per_photo(photo, n, values):
     """Sums of ``values`` (N,) per photo (n,)."""
     return np.bincount(photo, weights=values, minlength=n)
 
 
-def _normal_blocks(problem, p, e, free, sigma):
+def _normal_blocks(problem, p, e, free, sigma, shared_prior=True):
     """Blocks of the (IRLS-weighted) normal equations: shared × shared (m,
     m), shared × photo (m, n, 6), photo blocks (n, 6, 6), gradients (m,)
-    and (n, 6); photo errors in units of their σ, the prior added."""
+    and (n, 6); photo errors in units of their σ, their prior added, and
+    the shared parameters' priors unless ``shared_prior`` is False."""
     r, w, j_p, j_e = _jacobians(problem, p, e, free, sigma)
-    a_pp = j_p.T @ (j_p * w[:, None])
-    g_p = j_p.T @ (w * r)
+    prior_jac, prior_r = _prior_terms(p, free)
+    if not shared_prior:
+        prior_jac = np.zeros_like(prior_jac)
+    a_pp = j_p.T @ (j_p * w[:, None]) + np.diag(prior_jac ** 2)
+    g_p = j_p.T @ (w * r) + prior_jac * prior_r
     n = problem.n_photos
     if sigma is None:
         return a_pp, np.zeros((j_p.shape[1], n, 6)), None, g_p, None
@@ -488,7 +528,7 @@ def leave_one_photo_out(problem: Problem, solution: Solution, free) -> dict:
         t = np.einsum("nak,nkl->nal", a_pe, inv_ee)                    # (n, m, 6)
         s_i -= np.einsum("nal,nbl->nab", t, a_pe)
         b_i -= np.einsum("nal,nl->na", t, g_e)
-    total = s_i.sum(axis=0)
+    total = s_i.sum(axis=0) + np.diag(_prior_terms(solution.p, free)[0] ** 2)
     out = {}
     for i in np.unique(problem.obs_photo):
         step = np.linalg.solve(total - s_i[i] + 1e-9 * np.eye(m), b_i[i]) if m else np.zeros(0)
@@ -537,9 +577,48 @@ def _marginals(a_pp, a_pe, a_ee):
     return cov, var
 
 
+# χ² quantiles (95 %) by degrees of freedom, for bias_test.
+CHI2_95 = {1: 3.841, 2: 5.991, 3: 7.815}
+NO_INFORMATION = 1e-9  # a parameter's data precision below this: the data say nothing
+
+
+def bias_test(problem: Problem, solution: Solution, free, group) -> tuple:
+    """Whether the parameters ``group`` (mask, within ``free``), fitted
+    against their priors in ``solution``, differ from zero more than chance:
+    a Wald test on the estimates the data alone give, as ``(statistic,
+    degrees of freedom, significant at 95 %)``.
+
+    With the priors' precision P (diagonal, on the group only), the group's
+    posterior precision is Q = S + P, S the data's, and its posterior mean
+    m = Q⁻¹ S p̂ — so the data's estimate p̂ and W = p̂ᵀ S p̂ = (Qm)ᵀ S⁻¹ (Qm)
+    follow from the fit with priors without a second one.  The variance
+    components (the photos' own attitude σ) are those of the fit with the
+    group: fitted without it, they swallow what it explains and the test
+    loses its power.  Parameters the data say nothing about (a gimbal follow
+    without flight attitudes) are not counted."""
+    idx = np.nonzero(free)[0]
+    in_group = group[idx]
+    factor = _variance_factor(problem, solution.p, solution.e if solution.photo_sigma.any()
+                              else None, free)
+    q_all = np.linalg.inv(solution.cov / factor)  # the posterior precision, SCALE units
+    cov_g = np.linalg.inv(q_all)[np.ix_(in_group, in_group)]
+    q = np.linalg.inv(cov_g)
+    prior = np.diag(_prior_terms(solution.p, free)[0][in_group] ** 2)
+    data = q - prior
+    informed = np.diag(data) > NO_INFORMATION * np.diag(q)
+    dof = int(informed.sum())
+    if dof == 0:
+        return 0.0, 0, False
+    m = solution.p[idx[in_group]] / SCALE[idx[in_group]]
+    qm = (q @ m)[informed]
+    stat = float(qm @ np.linalg.solve(data[np.ix_(informed, informed)], qm)) / factor
+    return stat, dof, stat > CHI2_95[dof]
+
+
 def worst_determined(cov, free, p=None, significance=None, max_correlation=0.995):
     """The free parameter (index into NAMES) the data determine worst, or
-    None when all are determined.  A parameter is undetermined when its σ
+    None when all are determined.  Parameters with a prior (PRIOR_SIGMA)
+    are never the worst: the prior holds them.  A parameter is undetermined when its σ
     exceeds DETERMINED_SIGMA, when it is (almost) perfectly correlated with
     a more important one, or — where ``significance`` asks for it — when the
     estimate ``p`` is not that many σ from zero.  The worst is one (almost)
@@ -554,10 +633,13 @@ def worst_determined(cov, free, p=None, significance=None, max_correlation=0.995
         ratio = np.where(weak, np.maximum(ratio, 1.0), ratio)
     d = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
     corr = cov / np.outer(d, d)
+    flat = ~np.isfinite(PRIOR_SIGMA[idx])
     for a in range(len(idx)):
         for b in range(a + 1, len(idx)):
-            if not np.isfinite(corr[a, b]) or abs(corr[a, b]) > max_correlation:
+            if flat[a] and flat[b] and (not np.isfinite(corr[a, b])
+                                        or abs(corr[a, b]) > max_correlation):
                 ratio[b] = np.inf
+    ratio = np.where(flat, ratio, 0.0)
     worst = ratio.max() if len(ratio) else 0.0
     if worst < 1.0:
         return None

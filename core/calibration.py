@@ -9,7 +9,15 @@ and flight:
 - camera: boresight (a small rotation vector, camera frame, rad), focal
   scale, principal-point offset (px), a change of k1;
 - flight: a camera position offset (east, north, up; a GPS or barometric
-  altitude bias).
+  altitude bias);
+- attitude biases that a camera-frame boresight cannot hold when the photos
+  look in different directions: a level tilt of every camera in the grid
+  frame (about east and north: the attitude reference's level is off) and
+  the gimbal's follow of the aircraft body's lean (the camera leans a few
+  per cent of what the aircraft leans to accelerate or hold against the
+  wind, while the gimbal angles say level).  Most flights show neither, so
+  they are fitted against zero-mean priors and kept only when a Wald test
+  (95 %) finds them significant.
 
 Before refining, the 24 axis-aligned camera mountings and both yaw sources
 (gimbal, flight) are tried — the paper's "view" search done right — so a
@@ -33,9 +41,9 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from . import projection, rotation, terrain
-from .adjustment import (ATTITUDE_PRIOR_RAD, NAMES, RTK_FIXED, SCALE, Problem,
-                         leave_one_photo_out, position_prior, soft_l1_cost, solve,
-                         trusted_significance, worst_determined)
+from .adjustment import (ATTITUDE_PRIOR_RAD, GRID_ATTITUDE, NAMES, RTK_FIXED, SCALE,
+                         Problem, leave_one_photo_out, position_prior, bias_test,
+                         soft_l1_cost, solve, trusted_significance, worst_determined)
 from .projection import Correction, ModelError
 
 # A mounting other than DJI's standard must fit clearly better to be chosen:
@@ -100,6 +108,8 @@ class RigorousCalibration:
         the caller adds camera and software."""
         c = self.correction
         return {
+            # Version 1 readers know no attitude biases: files with them are 2.
+            "version": 2 if any(c.level_tilt_rad) or c.gimbal_follow else 1,
             "method": "rigorous",
             "parameters": {
                 "mounting": c.mounting,
@@ -110,6 +120,8 @@ class RigorousCalibration:
                 "principal_offset_px": list(c.principal_offset_px),
                 "k1_delta": c.k1_delta,
                 "position_offset_m": list(c.position_offset_m),
+                "level_tilt_rad": list(c.level_tilt_rad),
+                "gimbal_follow": c.gimbal_follow,
                 "reference_size": list(c.reference_size) if c.reference_size else None,
             },
             "free": self.free,
@@ -146,9 +158,11 @@ def correction_from_doc(doc: dict) -> Correction:
             principal_offset_px=tuple(float(v) for v in p.get("principal_offset_px", (0, 0))),
             k1_delta=float(p.get("k1_delta", 0.0)),
             position_offset_m=tuple(float(v) for v in p.get("position_offset_m", (0, 0, 0))),
+            level_tilt_rad=tuple(float(v) for v in p.get("level_tilt_rad", (0, 0))),
+            gimbal_follow=float(p.get("gimbal_follow", 0.0)),
         )
         if len(values["boresight_rad"]) != 3 or len(values["position_offset_m"]) != 3 \
-                or len(values["principal_offset_px"]) != 2:
+                or len(values["principal_offset_px"]) != 2 or len(values["level_tilt_rad"]) != 2:
             raise ValueError("wrong vector length")
         if not all(math.isfinite(v) for v in _flatten(values.values())) \
                 or values["focal_scale"] <= 0:
@@ -179,6 +193,8 @@ def correction_from_vector(p: np.ndarray, mounting: int, yaw_source: str,
         k1_delta=float(v["k1_delta"]),
         position_offset_m=(float(v["offset_east_m"]), float(v["offset_north_m"]),
                            float(v["offset_up_m"])),
+        level_tilt_rad=(float(v["level_east_rad"]), float(v["level_north_rad"])),
+        gimbal_follow=float(v["gimbal_follow"]),
         reference_size=reference_size)
 
 
@@ -292,6 +308,9 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     # 2. Which parameters to fit: what the observations could hold, then what
     # the data determine (``_select_parameters``).
     allowed = np.ones(len(NAMES), dtype=bool)
+    body_tilt = projection.body_tilts(metas, [m.convergence_deg for m in models])
+    if not body_tilt.any():
+        allowed[NAMES.index("gimbal_follow")] = False  # no flight attitudes: no body lean
     has_lens = any(m.dewarp is not None for m in metas)
     if not has_lens and n_obs < 20:
         allowed[NAMES.index("k1_delta")] = False  # learning a lens needs many points
@@ -300,7 +319,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
     solution, free = _select_parameters(models, observations, mounting, allowed, metas,
-                                        feedback)
+                                        body_tilt, feedback)
     p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
     if not free.any():
@@ -367,29 +386,46 @@ def _model_error(meta, epsg, takeoff_z) -> bool:
         return True
 
 
-def _select_parameters(models, observations, mounting, allowed, metas, feedback):
+def _select_parameters(models, observations, mounting, allowed, metas, body_tilt, feedback):
     """Fit everything allowed, then hold fixed, one at a time and worst
     first (``adjustment.worst_determined``), what the data do not determine.
+    The grid-frame attitude biases (level tilt, gimbal follow: effects of
+    some flights, not of most) are fitted against their priors and kept only
+    when a Wald test finds them significant; else the fit is redone without.
     Returns the final Solution and its free mask."""
-    problem = Problem(models, observations, mounting)
+    problem = Problem(models, observations, mounting, body_tilt)
     photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
                              position_prior(metas)])
     estimate_position = np.array([m.rtk_flag != RTK_FIXED for m in metas])
     significance = trusted_significance(metas)
     free = allowed.copy()
-    p = np.zeros(len(NAMES))
-    e = None
-    rounds = 3  # variance components from scratch, then refined as parameters go
+    sol = _fit_determined(problem, free, np.zeros(len(NAMES)), photo_sigma, None, 3,
+                          estimate_position, significance, feedback)
+    biases = np.isin(NAMES, GRID_ATTITUDE) & free
+    if biases.any() and not bias_test(problem, sol, free, biases)[2]:
+        free = free & ~biases
+        p = np.where(biases, 0.0, sol.p)
+        sol = _fit_determined(problem, free, p, sol.photo_sigma, sol.e, 1,
+                              estimate_position, significance, feedback)
+    return sol, free
+
+
+def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
+                    significance, feedback):
+    """Solve, then hold fixed the worst determined parameter (``free`` is
+    changed in place) and solve again, until all left are determined.  The
+    first solve estimates the variance components in ``rounds``, the
+    others refine them in one."""
     while True:
         if _canceled(feedback):
             raise CalibrationError("cancelled")
         sol = solve(problem, p, free, photo_sigma, estimate_position, rounds=rounds, e0=e)
         photo_sigma, e, rounds = sol.photo_sigma, sol.e, 1
         if not free.any():
-            return sol, free
+            return sol
         drop = worst_determined(sol.cov, free, sol.p, significance)
         if drop is None:
-            return sol, free
+            return sol
         free[drop] = False
         p = sol.p.copy()
         p[drop] = 0.0

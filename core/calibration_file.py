@@ -1,14 +1,20 @@
 """The calibration file: a self-describing, versioned JSON document.
 
-Top level (version 1)::
+Top level::
 
-    {"format": "directgeo-calibration", "version": 1,
+    {"format": "directgeo-calibration", "version": 1 | 2,
      "method": "rigorous" | "paper",
      "software": "DirectGeo x.y.z", "created": "<UTC ISO 8601>",
      "camera": {"make": ..., "model": ..., "width": px, "height": px},
      "rmse_m": <float>,
      "photos": [{"photo": <name>, "residuals_m": [...], ...}, ...],
      ... method-specific keys (see core.paper and core.calibration)}
+
+Version 2 adds the rigorous method's grid-frame attitude biases
+(``parameters.level_tilt_rad``, ``parameters.gimbal_follow``).  A file is
+written at the lowest version that can hold it, so an older DirectGeo reads
+every file it can apply correctly and refuses, with a message, those it
+cannot.
 
 Files are written atomically (a temporary file in the same folder, then an
 atomic rename), so a crash or a cancelled run never leaves half a file; on
@@ -23,7 +29,7 @@ import tempfile
 from typing import Optional
 
 FORMAT = "directgeo-calibration"
-VERSION = 1
+VERSION = 2  # the newest this version reads
 METHODS = ("rigorous", "paper")
 
 # Keys each method must carry, checked on reading.
@@ -41,7 +47,7 @@ def write_calibration(path: str, doc: dict) -> None:
     """Validate ``doc`` and write it to ``path`` atomically."""
     doc = dict(doc)
     doc.setdefault("format", FORMAT)
-    doc.setdefault("version", VERSION)
+    doc.setdefault("version", 1)  # the lowest; a document that needs more says so
     validate(doc, path)
     try:
         text = json.dumps(doc, indent=1, allow_nan=False)

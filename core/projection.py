@@ -35,7 +35,17 @@ class Correction:
       pixels of the calibrated camera's size, scaled for resized copies;
     - ``k1_delta``: added to the metadata's k1;
     - ``position_offset_m``: (east, north, up) added to the camera position —
-      a GPS or altitude bias.
+      a GPS or altitude bias;
+    - ``level_tilt_rad``: (about east, about north) a tilt of every camera in
+      the grid frame, whatever its heading — a bias of the attitude's level
+      reference;
+    - ``gimbal_follow``: the fraction of the aircraft body's lean
+      (``body_tilts``) that the camera follows although the
+      gimbal angles say it is stabilised.
+
+    With them ``R = exp([λ + φ·β]×) · R_metadata · exp([ω]×)``: λ the level
+    tilt (its vertical component zero), φ the follow fraction, β the body
+    lean, ω the boresight.
     """
 
     mounting: int = 0
@@ -45,6 +55,8 @@ class Correction:
     principal_offset_px: Tuple[float, float] = (0.0, 0.0)
     k1_delta: float = 0.0
     position_offset_m: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    level_tilt_rad: Tuple[float, float] = (0.0, 0.0)
+    gimbal_follow: float = 0.0
     reference_size: Optional[Tuple[int, int]] = None  # (width, height) of principal_offset_px
 
 
@@ -104,9 +116,27 @@ def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int]
     r = rotation.enu_from_cam(yaw, pitch, roll, gamma, mount)
     if any(correction.boresight_rad):
         r = r @ rotation.small_rotation(np.asarray(correction.boresight_rad))
+    grid = np.array([*correction.level_tilt_rad, 0.0])
+    if correction.gimbal_follow:
+        grid = grid + correction.gimbal_follow * body_tilts([meta], [gamma])[0]
+    if grid.any():
+        r = rotation.small_rotation(grid) @ r
     return PhotoModel(photo=meta.photo, epsg=int(epsg), position=position, R_enu_from_cam=r,
                       intrinsics=corrected_intrinsics(intr, correction),
                       convergence_deg=gamma)
+
+
+def body_tilts(metas, convergence_deg) -> np.ndarray:
+    """The aircraft body's lean (``rotation.body_tilt_rad``; grid frame, rad)
+    of each photo (n, 3) from its flight attitude, zero where the metadata
+    lack it."""
+    angles = np.array([(m.flight_yaw, m.flight_pitch, m.flight_roll) for m in metas],
+                      dtype=float).reshape(-1, 3)
+    known = np.isfinite(angles).all(axis=1)
+    angles = np.where(known[:, None], angles, 0.0)
+    tilt = rotation.body_tilt_rad(angles[:, 0], angles[:, 1], angles[:, 2],
+                                  np.asarray(convergence_deg, dtype=float))
+    return np.where(known[:, None], tilt, 0.0)
 
 
 def corrected_intrinsics(intr: camera.Intrinsics, correction: Correction) -> camera.Intrinsics:
@@ -171,9 +201,9 @@ def footprint(model: PhotoModel, ground, per_edge: int = 8,
     horizontal plane at the ground height below the camera, or where they
     miss that too, replaced by the point at ``max_range_m`` horizontally in
     their direction at that height; then ``clipped`` is True: a footprint is
-    bounded, never a sliver to infinity.  Vertices follow the image border clockwise from the top-left
-    corner (``image_outline``); a camera looking down sees the ground
-    unmirrored, so they run clockwise on the map too.
+    bounded, never a sliver to infinity.  Vertices follow the image border
+    clockwise from the top-left corner (``image_outline``); a camera looking
+    down sees the ground unmirrored, so they run clockwise on the map too.
     """
     vertices, clipped, _ = footprint_and_gsd(model, ground, per_edge, max_range_m)
     return vertices, clipped

@@ -106,6 +106,32 @@ def small_rotation(omega_rad):
     return out
 
 
+def rotation_vector(r):
+    """The rotation vector ω (..., 3) of rotations (..., 3, 3) with angles
+    below 180°: the inverse of ``small_rotation``."""
+    r = np.asarray(r, dtype=float)
+    cos_theta = np.clip((np.trace(r, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
+    theta = np.arccos(cos_theta)
+    axis = np.stack([r[..., 2, 1] - r[..., 1, 2], r[..., 0, 2] - r[..., 2, 0],
+                     r[..., 1, 0] - r[..., 0, 1]], axis=-1)
+    sin_theta = np.sin(theta)
+    scale = np.where(sin_theta > 1e-12, theta / (2.0 * np.where(sin_theta > 1e-12, sin_theta,
+                                                                   1.0)), 0.5)
+    return scale[..., None] * axis
+
+
+def body_tilt_rad(yaw_deg, pitch_deg, roll_deg, convergence_deg=0.0):
+    """How far the aircraft's body leans: the rotation vector (grid frame,
+    east-north-up, rad) from the level frame of its heading to the body
+    attitude (flight yaw, pitch, roll; DJI's ZYX in NED).  A multirotor leans
+    to accelerate and against the wind, and a gimbal follows a little of
+    that lean (``Correction.gimbal_follow``)."""
+    yaw_grid = np.asarray(yaw_deg, dtype=float) - convergence_deg
+    heading = R_ENU_FROM_NED @ rot_z(np.radians(yaw_grid))
+    lean = rot_y(np.radians(pitch_deg)) @ rot_x(np.radians(roll_deg))
+    return rotation_vector(heading @ lean @ np.swapaxes(heading, -1, -2))
+
+
 @lru_cache(maxsize=1)
 def _mountings():
     found = [R_GIMBAL_FROM_CAM]

@@ -39,7 +39,7 @@ def test_a_failed_write_keeps_the_old_file(tmp_path):
     ("{\"rmse_m\": NaN}", "not a valid calibration file"),
     ("[1, 2]", "not a DirectGeo calibration file"),
     (json.dumps({"format": "other"}), "not a DirectGeo calibration file"),
-    (json.dumps(dict(GOOD, format="directgeo-calibration", version=2)), "newer DirectGeo"),
+    (json.dumps(dict(GOOD, format="directgeo-calibration", version=3)), "newer DirectGeo"),
     (json.dumps(dict(GOOD, format="directgeo-calibration", version="1")), "invalid version"),
     (json.dumps(dict(GOOD, format="directgeo-calibration", version=1, method="magic")),
      "unknown method"),

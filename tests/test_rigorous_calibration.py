@@ -8,7 +8,8 @@ import pytest
 
 import scenarios
 from conftest import shared_path
-from directgeo.core import calibration, metadata, projection, terrain
+from directgeo.core import (adjustment, calibration, calibration_file, metadata, projection,
+                            terrain)
 from directgeo.core.adjustment import NAMES
 from virtualdrone import Flight, make_flight
 
@@ -145,15 +146,96 @@ def test_leave_one_out_and_uncalibrated_errors_are_reported(tmp_path):
 def test_real_p4rtk_frames_leave_one_frame_out():
     """Independent truth (OpenSfM poses cast on the ODM DSM).  The metadata
     alone are off by 3.4 m (median) there; a convention error would be tens
-    of metres.  The calibration must at least halve it to pass here; see the
-    README for the figures and why the per-frame attitude errors of these
-    four frames (up to 2°) bound what three frames can teach."""
+    of metres.  The calibration must better halve it here; see the README
+    for the figures and for what the frames' own attitude errors leave."""
     folder = shared_path("p4rtk-oblique")
     cal, unc, results = scenarios.p4rtk_leave_one_out(folder)
     assert 2.5 < np.median(unc) < 4.5
-    assert np.median(cal) < 0.65 * np.median(unc)
-    assert np.percentile(cal, 90) < np.percentile(unc, 90)
+    assert np.median(cal) < 0.5 * np.median(unc)
+    assert np.percentile(cal, 90) < 0.6 * np.percentile(unc, 90)
+    # The frames share a level tilt and lean with the aircraft: three folds
+    # of four find it significant.
+    assert sum("gimbal_follow" in r.free for r in results) >= 3
     for result in results:
         # The GPS-to-SfM shift (about 1.5 m south-west) is learnt every time.
         assert result.values["offset_east_m"] < -0.8
         assert result.values["offset_north_m"] < -0.8
+
+
+def test_analytic_jacobians_match_finite_differences(tmp_path):
+    flight = Flight(boresight_deg=(0.5, -0.3, 0.2), true_lens=(-0.1, 0.05, 0.001, 0.0005, 0.0),
+                    dewarp=True, body_lean_deg=12.0, rtk=False, gps_noise_m=0.5, seed=22)
+    drone = make_flight(flight, height_agl=90.0, pitch=-60.0, lines=2, per_line=3, hilly=True)
+    metas = photos(drone, tmp_path)
+    models = [projection.photo_model(m, epsg=drone.epsg) for m in metas]
+    lean = projection.body_tilts(metas, [m.convergence_deg for m in models])
+    assert (np.linalg.norm(lean, axis=1) > math.radians(2)).all()
+    problem = adjustment.Problem(models, gcp_observations(drone, range(len(metas)),
+                                                          np.random.default_rng(22)),
+                                 body_tilt=lean)
+    rng = np.random.default_rng(1)
+    p = rng.normal(0.0, 0.2, len(NAMES)) * adjustment.SCALE
+    e = np.column_stack([rng.normal(0.0, 0.005, (len(metas), 3)),
+                         rng.normal(0.0, 0.5, (len(metas), 3))])
+    jac_p, jac_e = problem.jacobians(p, e)
+    for k, name in enumerate(NAMES):
+        h = 1e-6 * adjustment.SCALE[k]
+        dp = np.zeros(len(NAMES))
+        dp[k] = h
+        numeric = (problem.residuals(p + dp, e) - problem.residuals(p - dp, e)) / (2 * h)
+        # Small rotations compose to first order only: O(|angle|) relative.
+        assert np.allclose(jac_p[:, k], numeric, rtol=0.02, atol=0.02 * np.abs(numeric).max()), name
+    for k in range(6):
+        h = 1e-7 if k < 3 else 1e-5
+        de = np.zeros_like(e)
+        de[:, k] = h
+        numeric = (problem.residuals(p, e + de) - problem.residuals(p, e - de)) / (2 * h)
+        assert np.allclose(jac_e[:, k], numeric, rtol=0.02, atol=0.02 * np.abs(numeric).max()), k
+
+
+def lean_flight(tmp_path, **biases):
+    """An oblique RTK flight whose aircraft leans (σ 10°), GCPs on six
+    photos of both headings; the calibration and the held-out errors."""
+    flight = Flight(boresight_deg=(0.3, -0.4, 0.2), focal_error=0.0, dewarp=True,
+                    rtk=True, gps_noise_m=0.02, angle_noise_deg=0.05, body_lean_deg=10.0,
+                    seed=23, **biases)
+    drone = make_flight(flight, height_agl=100.0, pitch=-60.0, hilly=True)
+    metas = photos(drone, tmp_path)
+    ref = [0, 3, 7, 10, 14, 20]
+    rng = np.random.default_rng(23)
+    result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
+                                   drone.epsg, ground=drone.ground)
+    others = [i for i in range(len(metas)) if i not in ref]
+    errors = {}
+    for label, correction in (("calibrated", result.correction),
+                              ("metadata", projection.Correction())):
+        models = [projection.photo_model(metas[i], correction, epsg=drone.epsg) for i in others]
+        errors[label] = drone.evaluate(models, [drone.shots[i] for i in others], drone.ground)
+    return result, errors
+
+
+def test_level_tilt_and_gimbal_follow_are_learnt_when_the_flight_has_them(tmp_path):
+    truth = {"level_east_rad": math.radians(-0.8), "level_north_rad": math.radians(0.4),
+             "gimbal_follow": 0.05}
+    result, errors = lean_flight(tmp_path, level_tilt_deg=(-0.8, 0.4), gimbal_follow=0.05)
+    for name, value in truth.items():
+        assert name in result.free, name
+        assert abs(result.values[name] - value) < 4 * result.sigma[name], name
+    assert math.degrees(result.values["boresight_x_rad"]) == pytest.approx(0.3, abs=0.15)
+    assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])
+    # Older readers know no attitude biases: such a file is version 2.
+    path = str(tmp_path / "cal.json")
+    camera = {"make": "DJI", "model": "FC-VIRTUAL", "width": 4000, "height": 3000}
+    calibration_file.write_calibration(path, dict(result.to_doc(), camera=camera))
+    doc = calibration_file.read_calibration(path)
+    assert doc["version"] == 2
+    assert calibration.correction_from_doc(doc) == result.correction
+
+
+def test_level_tilt_and_gimbal_follow_stay_out_when_the_flight_has_none(tmp_path):
+    result, errors = lean_flight(tmp_path)
+    assert {"level_east_rad", "level_north_rad", "gimbal_follow"} <= set(result.fixed)
+    assert result.correction.level_tilt_rad == (0.0, 0.0)
+    assert result.correction.gimbal_follow == 0.0
+    assert result.to_doc()["version"] == 1
+    assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])

@@ -1,12 +1,13 @@
 """The rigorous camera model: DJI's rotation convention, ground models and
 ray casting, pixel ↔ ground round trips, footprints."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from directgeo.core import camera, geodesy, projection, rotation, terrain
+from directgeo.core import camera, geodesy, metadata, projection, rotation, terrain
 from directgeo.core.metadata import read_photo
 from photofactory import PhotoSpec, write_photo
 
@@ -248,3 +249,34 @@ def test_camera_fold_radius_guards_ground_to_pixel():
     assert 1.0 < r < 2.0
     col, row, ok = camera.ray_to_pixel(intr, np.array([[0.0, 0.0, 1.0], [2.0 * r, 0.0, 1.0]]))
     assert ok.tolist() == [True, False]
+
+
+def test_body_lean_is_the_aircraft_tilt_in_the_grid_frame():
+    # Nose up while heading north turns the body about east; right wing down
+    # about north; heading east, nose up turns it about south.
+    assert np.degrees(rotation.body_tilt_rad(0.0, 10.0, 0.0)) == pytest.approx([10, 0, 0],
+                                                                                abs=1e-9)
+    assert np.degrees(rotation.body_tilt_rad(0.0, 0.0, 10.0)) == pytest.approx([0, 10, 0],
+                                                                                abs=1e-9)
+    assert np.degrees(rotation.body_tilt_rad(90.0, 10.0, 0.0)) == pytest.approx([0, -10, 0],
+                                                                                 abs=1e-9)
+    # Grid north is true north turned by the convergence.
+    assert np.degrees(rotation.body_tilt_rad(2.0, 10.0, 0.0, 2.0)) == pytest.approx(
+        [10, 0, 0], abs=1e-9)
+    omega = np.array([[0.3, -0.2, 0.1], [0.0, 0.0, 0.0], [1e-7, 0.0, 0.0]])
+    assert rotation.rotation_vector(rotation.small_rotation(omega)) == pytest.approx(omega)
+
+
+def test_lean_is_zero_without_flight_attitudes_and_follow_turns_the_camera():
+    meta = metadata.PhotoMetadata(path="a.jpg", photo="a.jpg", lat=24.68, lon=120.95,
+                                  abs_alt=150.0, rel_alt=100.0, yaw=0.0, pitch=-60.0, roll=0.0,
+                                  flight_yaw=0.0, flight_pitch=-20.0, flight_roll=None,
+                                  width=4000, height=3000, focal35_mm=24.0)
+    assert not projection.body_tilts([meta], [0.0]).any()
+    leaning = dataclasses.replace(meta, flight_roll=0.0)
+    plain = projection.photo_model(leaning, epsg=32651)
+    follow = projection.photo_model(leaning, projection.Correction(gimbal_follow=0.05),
+                                    epsg=32651)
+    # 5 % of a 20° nose-down lean heading (grid) north: the camera turns 1° about east.
+    turn = rotation.rotation_vector(follow.R_enu_from_cam @ plain.R_enu_from_cam.T)
+    assert np.degrees(turn) == pytest.approx([-1.0, 0.0, 0.0], abs=0.02)

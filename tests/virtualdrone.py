@@ -5,7 +5,9 @@ The truth: camera centres (UTM), attitudes, a lens (focal, principal point,
 distortion) and a boresight misalignment between what the gimbal reports and
 where the camera looks; a ground that is flat or hilly (a DEM).  The
 metadata: GPS with noise and bias, barometric altitude bias, angle noise, a
-35 mm focal equivalent a few per cent off, optionally DJI's DewarpData.
+35 mm focal equivalent a few per cent off, optionally DJI's DewarpData, and
+optionally the aircraft's lean with a gimbal that follows some of it and a
+grid-frame level tilt of every camera.
 Photos are written as real JPEGs (photofactory); reference footprints and
 ground control points come from the true cameras; ``evaluate`` measures
 ground errors of any model against the truth on pixels of other photos.
@@ -39,6 +41,9 @@ class Flight:
     gimbal_yaw_relative: bool = False       # GimbalYawDegree relative to the aircraft
     flight_yaw_offset_deg: float = 3.0      # FlightYawDegree written this far off
     rtk: bool = True
+    body_lean_deg: float = 0.0              # σ of the aircraft's pitch and roll per photo
+    level_tilt_deg: tuple = (0.0, 0.0)      # hidden grid-frame tilt (about east, north)
+    gimbal_follow: float = 0.0              # hidden fraction of the body lean the camera takes
     origin_lonlat: tuple = (120.95, 24.68)
     ground_z: float = 50.0                  # take-off ground height (flat part)
     seed: int = 1
@@ -59,6 +64,8 @@ class Shot:
     pitch: float
     roll: float
     meta_spec: Optional[PhotoSpec] = None
+    flight_pitch: float = 0.0     # the aircraft's true lean (deg), written as it is
+    flight_roll: float = 0.0
 
 
 @dataclass
@@ -80,8 +87,14 @@ class VirtualDrone:
     def true_model(self, shot: Shot) -> projection.PhotoModel:
         lon, lat = geodesy.utm_to_lonlat(shot.position[0], shot.position[1], self.epsg)
         gamma = float(geodesy.meridian_convergence_deg(lon, lat, self.epsg))
+        f = self.flight
         r = rotation.enu_from_cam(shot.yaw, shot.pitch, shot.roll, gamma)
-        r = r @ rotation.small_rotation(np.radians(self.flight.boresight_deg))
+        r = r @ rotation.small_rotation(np.radians(f.boresight_deg))
+        if f.gimbal_follow or any(f.level_tilt_deg):
+            lean = rotation.body_tilt_rad(shot.yaw + f.flight_yaw_offset_deg, shot.flight_pitch,
+                                          shot.flight_roll, gamma)
+            tilt = np.radians([*f.level_tilt_deg, 0.0]) + f.gimbal_follow * lean
+            r = rotation.small_rotation(tilt) @ r
         return projection.PhotoModel(photo=shot.name, epsg=self.epsg, position=shot.position,
                                      R_enu_from_cam=r, intrinsics=self.true_intrinsics)
 
@@ -177,6 +190,9 @@ def make_flight(flight: Flight, *, height_agl=100.0, pitch=-90.0, lines=4, per_l
             yaw_true = heading + gamma
             shot = Shot(name="%s_%04d" % (prefix, k + 1), position=pos,
                         yaw=_wrap(yaw_true), pitch=pitch, roll=0.0)
+            if flight.body_lean_deg:
+                shot.flight_pitch, shot.flight_roll = (
+                    float(v) for v in np.round(rng.normal(0.0, flight.body_lean_deg, 2), 1))
             shot.meta_spec = metadata_spec(drone, shot, rng, takeoff_z)
             drone.shots.append(shot)
             k += 1
@@ -206,8 +222,8 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
                      pitch=round(shot.pitch + noise[1], 2),
                      roll=round(shot.roll + noise[2], 2),
                      flight_yaw=round(_wrap(shot.yaw + f.flight_yaw_offset_deg + noise[0]), 2),
-                     flight_pitch=0.0,
-                     flight_roll=0.0, focal_mm=None, focal35_mm=f.focal35_mm,
+                     flight_pitch=shot.flight_pitch,
+                     flight_roll=shot.flight_roll, focal_mm=None, focal35_mm=f.focal35_mm,
                      rtk_flag=50 if f.rtk else 16,
                      rtk_std=(0.01, 0.01, 0.02) if f.rtk else None,
                      time="2024:05:01 10:%02d:%02d" % divmod(int(shot.name[-4:]), 60))

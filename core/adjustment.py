@@ -5,8 +5,9 @@ Unknowns:
 - shared parameters ``p`` (``NAMES``): boresight (rotation vector, camera
   frame, rad), focal scale − 1, position offset (east, north, up; m),
   principal-point offset (px), k1 change, level tilt (grid frame, about
-  east and north; rad) and gimbal follow (fraction of the body lean) — the
-  same for every photo; the last three with zero-mean priors;
+  east and north; rad), gimbal follow (fraction of the body lean) and time
+  offset (s, times the velocity) — the same for every photo; the last four
+  with zero-mean priors;
 - each photo's own errors ``e`` (n_photos × 6, random effects): a small
   rotation of its camera in the grid frame (east tilt, north tilt, heading;
   rad) and a shift of its position (east, north, up; m), with a prior σ.
@@ -58,6 +59,8 @@ PARAMETERS = (
     ("level_east_rad", 0.02, 0.005, math.radians(0.5)),
     ("level_north_rad", 0.02, 0.005, math.radians(0.5)),
     ("gimbal_follow", 0.05, 0.02, 0.05),
+    # A camera whose exposure lags its position's time stamp (σ 0.1 s).
+    ("time_offset_s", 0.1, 0.05, 0.1),
 )
 NAMES = tuple(p[0] for p in PARAMETERS)
 SCALE = np.array([p[1] for p in PARAMETERS])
@@ -65,7 +68,9 @@ DETERMINED_SIGMA = np.array([p[2] for p in PARAMETERS])
 PRIOR_SIGMA = np.array([np.inf if p[3] is None else p[3] for p in PARAMETERS])
 OFFSETS = ("offset_east_m", "offset_north_m", "offset_up_m")
 INTERIOR = ("focal_scale", "principal_col_px", "principal_row_px", "k1_delta")
-GRID_ATTITUDE = ("level_east_rad", "level_north_rad", "gimbal_follow")
+# Effects of some flights, not of most, each kept only when significant.
+# Tested apart: a latency that is plain must not carry weak attitude biases in.
+FLIGHT_BIASES = (("level_east_rad", "level_north_rad", "gimbal_follow"), ("time_offset_s",))
 
 # Expected errors of the observations.
 CORNER_GROUND_SIGMA_M = 0.5   # a footprint corner digitised on a map
@@ -102,7 +107,8 @@ class Problem:
     its photo's metadata rotation and position, interior, ground point,
     observed pixel and expected error."""
 
-    def __init__(self, base_models, observations, mounting: int = 0, body_tilt=None):
+    def __init__(self, base_models, observations, mounting: int = 0, body_tilt=None,
+                 velocity=None):
         models = [replace(m, R_enu_from_cam=m.R_enu_from_cam @ mounting_swap(mounting))
                   for m in base_models]
         self.n_photos = len(models)
@@ -115,9 +121,12 @@ class Problem:
         is_gcp = np.concatenate([np.full(len(o.col), o.kind == "gcp") for o in observations])
         self.R = np.stack([models[i].R_enu_from_cam for i in idx])
         self.C = np.stack([models[i].position for i in idx])
-        # Each point's aircraft body lean (projection.body_tilts), for the gimbal follow.
+        # Each point's aircraft body lean and velocity (projection.body_tilts,
+        # projection.velocities), for the gimbal follow and the time offset.
         self.tilt = np.zeros((len(idx), 3)) if body_tilt is None \
             else np.asarray(body_tilt, dtype=float)[idx]
+        self.vel = np.zeros((len(idx), 3)) if velocity is None \
+            else np.asarray(velocity, dtype=float)[idx]
         intr = [models[i].intrinsics for i in idx]
         self.fx = np.array([k.fx for k in intr])
         self.fy = np.array([k.fy for k in intr])
@@ -165,6 +174,8 @@ class Problem:
                 np.array([v["level_east_rad"], v["level_north_rad"], 0.0])
                 + v["gimbal_follow"] * self.tilt) @ r
         centre = self.C + np.array([v["offset_east_m"], v["offset_north_m"], v["offset_up_m"]])
+        if v["time_offset_s"]:
+            centre = centre + v["time_offset_s"] * self.vel
         own = None
         if e is not None:
             centre = centre + e[self.obs_photo, 3:]
@@ -204,7 +215,8 @@ class Problem:
 
         With M = (E·G·R·B)ᵀ and d = X − centre the camera coordinates are
         c = M·d.  A shift s of the camera (a photo's own or the shared
-        offset) gives ∂c/∂s = −M; a small grid-frame rotation δ on the left of
+        offset, or the time offset's velocity v per second: −M·v) gives
+        ∂c/∂s = −M; a small grid-frame rotation δ on the left of
         E gives ∂c/∂δ = M·[d]× (the level tilt and the gimbal follow are such
         rotations, δ = (1, 0, 0), (0, 1, 0) and the body lean β per unit; G
         is on the right of E, which moves them by O(|E|)); a small
@@ -251,6 +263,7 @@ class Problem:
         shared = np.zeros((n, 2, len(NAMES)))
         shared[:, :, 10:12] = dpix @ turn[:, :, :2]         # level tilt
         shared[:, :, 12] = np.einsum("nij,nj->ni", dpix @ turn, self.tilt)  # gimbal follow
+        shared[:, :, 13] = -np.einsum("nij,nj->ni", dpix @ m, self.vel)      # time offset
         shared[:, :, 0:3] = dpix @ skew(cam)                # boresight
         for k, axis in ((4, 2), (5, 0), (6, 1)):            # offsets: up, east, north
             shared[:, :, k] = -np.einsum("nij,nj->ni", dpix, m[:, :, axis])
@@ -578,7 +591,7 @@ def _marginals(a_pp, a_pe, a_ee):
 
 
 # χ² quantiles (95 %) by degrees of freedom, for bias_test.
-CHI2_95 = {1: 3.841, 2: 5.991, 3: 7.815}
+CHI2_95 = {1: 3.841, 2: 5.991, 3: 7.815, 4: 9.488}
 NO_INFORMATION = 1e-9  # a parameter's data precision below this: the data say nothing
 
 

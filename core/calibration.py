@@ -15,9 +15,13 @@ and flight:
   frame (about east and north: the attitude reference's level is off) and
   the gimbal's follow of the aircraft body's lean (the camera leans a few
   per cent of what the aircraft leans to accelerate or hold against the
-  wind, while the gimbal angles say level).  Most flights show neither, so
-  they are fitted against zero-mean priors and kept only when a Wald test
-  (95 %) finds them significant.
+  wind, while the gimbal angles say level);
+- a time offset between the exposure and its position's time stamp (the
+  position moves by it times the velocity the drone reports).
+
+Most flights show none of the last three, so they are fitted against
+zero-mean priors and each kept only when a Wald test (95 %) finds it
+significant.
 
 Before refining, the 24 axis-aligned camera mountings and both yaw sources
 (gimbal, flight) are tried — the paper's "view" search done right — so a
@@ -41,7 +45,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from . import projection, rotation, terrain
-from .adjustment import (ATTITUDE_PRIOR_RAD, GRID_ATTITUDE, NAMES, RTK_FIXED, SCALE,
+from .adjustment import (ATTITUDE_PRIOR_RAD, FLIGHT_BIASES, NAMES, RTK_FIXED, SCALE,
                          Problem, leave_one_photo_out, position_prior, bias_test,
                          soft_l1_cost, solve, trusted_significance, worst_determined)
 from .projection import Correction, ModelError
@@ -109,7 +113,7 @@ class RigorousCalibration:
         c = self.correction
         return {
             # Version 1 readers know no attitude biases: files with them are 2.
-            "version": 2 if any(c.level_tilt_rad) or c.gimbal_follow else 1,
+            "version": 2 if any(c.level_tilt_rad) or c.gimbal_follow or c.time_offset_s else 1,
             "method": "rigorous",
             "parameters": {
                 "mounting": c.mounting,
@@ -122,6 +126,7 @@ class RigorousCalibration:
                 "position_offset_m": list(c.position_offset_m),
                 "level_tilt_rad": list(c.level_tilt_rad),
                 "gimbal_follow": c.gimbal_follow,
+                "time_offset_s": c.time_offset_s,
                 "reference_size": list(c.reference_size) if c.reference_size else None,
             },
             "free": self.free,
@@ -160,6 +165,7 @@ def correction_from_doc(doc: dict) -> Correction:
             position_offset_m=tuple(float(v) for v in p.get("position_offset_m", (0, 0, 0))),
             level_tilt_rad=tuple(float(v) for v in p.get("level_tilt_rad", (0, 0))),
             gimbal_follow=float(p.get("gimbal_follow", 0.0)),
+            time_offset_s=float(p.get("time_offset_s", 0.0)),
         )
         if len(values["boresight_rad"]) != 3 or len(values["position_offset_m"]) != 3 \
                 or len(values["principal_offset_px"]) != 2 or len(values["level_tilt_rad"]) != 2:
@@ -195,6 +201,7 @@ def correction_from_vector(p: np.ndarray, mounting: int, yaw_source: str,
                            float(v["offset_up_m"])),
         level_tilt_rad=(float(v["level_east_rad"]), float(v["level_north_rad"])),
         gimbal_follow=float(v["gimbal_follow"]),
+        time_offset_s=float(v["time_offset_s"]),
         reference_size=reference_size)
 
 
@@ -308,9 +315,12 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     # 2. Which parameters to fit: what the observations could hold, then what
     # the data determine (``_select_parameters``).
     allowed = np.ones(len(NAMES), dtype=bool)
-    body_tilt = projection.body_tilts(metas, [m.convergence_deg for m in models])
-    if not body_tilt.any():
-        allowed[NAMES.index("gimbal_follow")] = False  # no flight attitudes: no body lean
+    convergence = [m.convergence_deg for m in models]
+    motion = (projection.body_tilts(metas, convergence), projection.velocities(metas, convergence))
+    # Without flight attitudes or speeds the data say nothing of these.
+    for name, values in zip(("gimbal_follow", "time_offset_s"), motion):
+        if not values.any():
+            allowed[NAMES.index(name)] = False
     has_lens = any(m.dewarp is not None for m in metas)
     if not has_lens and n_obs < 20:
         allowed[NAMES.index("k1_delta")] = False  # learning a lens needs many points
@@ -319,7 +329,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
     solution, free = _select_parameters(models, observations, mounting, allowed, metas,
-                                        body_tilt, feedback)
+                                        motion, feedback)
     p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
     if not free.any():
@@ -386,14 +396,16 @@ def _model_error(meta, epsg, takeoff_z) -> bool:
         return True
 
 
-def _select_parameters(models, observations, mounting, allowed, metas, body_tilt, feedback):
+def _select_parameters(models, observations, mounting, allowed, metas, motion, feedback):
     """Fit everything allowed, then hold fixed, one at a time and worst
     first (``adjustment.worst_determined``), what the data do not determine.
-    The grid-frame attitude biases (level tilt, gimbal follow: effects of
-    some flights, not of most) are fitted against their priors and kept only
-    when a Wald test finds them significant; else the fit is redone without.
-    Returns the final Solution and its free mask."""
-    problem = Problem(models, observations, mounting, body_tilt)
+    The flight biases (``adjustment.FLIGHT_BIASES``: level tilt, gimbal
+    follow, time offset — effects of some flights, not of most) are fitted
+    against their priors and each kept only when a Wald test finds it
+    significant; the fit is redone without those that are not.  ``motion``
+    is (body lean, velocity) per photo.  Returns the final Solution and its
+    free mask."""
+    problem = Problem(models, observations, mounting, *motion)
     photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
                              position_prior(metas)])
     estimate_position = np.array([m.rtk_flag != RTK_FIXED for m in metas])
@@ -401,12 +413,15 @@ def _select_parameters(models, observations, mounting, allowed, metas, body_tilt
     free = allowed.copy()
     sol = _fit_determined(problem, free, np.zeros(len(NAMES)), photo_sigma, None, 3,
                           estimate_position, significance, feedback)
-    biases = np.isin(NAMES, GRID_ATTITUDE) & free
-    if biases.any() and not bias_test(problem, sol, free, biases)[2]:
-        free = free & ~biases
-        p = np.where(biases, 0.0, sol.p)
-        sol = _fit_determined(problem, free, p, sol.photo_sigma, sol.e, 1,
-                              estimate_position, significance, feedback)
+    drop = np.zeros(len(NAMES), dtype=bool)
+    for group in FLIGHT_BIASES:
+        biases = np.isin(NAMES, group) & free
+        if biases.any() and not bias_test(problem, sol, free, biases)[2]:
+            drop |= biases
+    if drop.any():
+        free = free & ~drop
+        sol = _fit_determined(problem, free, np.where(drop, 0.0, sol.p), sol.photo_sigma,
+                              sol.e, 1, estimate_position, significance, feedback)
     return sol, free
 
 

@@ -10,8 +10,9 @@ Top level::
      "photos": [{"photo": <name>, "residuals_m": [...], ...}, ...],
      ... method-specific keys (see core.paper and core.calibration)}
 
-Version 2 adds the rigorous method's grid-frame attitude biases
-(``parameters.level_tilt_rad``, ``parameters.gimbal_follow``).  A file is
+Version 2 adds the rigorous method's flight biases
+(``parameters.level_tilt_rad``, ``parameters.gimbal_follow``,
+``parameters.time_offset_s``).  A file is
 written at the lowest version that can hold it, so an older DirectGeo reads
 every file it can apply correctly and refuses, with a message, those it
 cannot.

@@ -61,6 +61,7 @@ class PhotoMetadata:
     flight_yaw: Optional[float] = None
     flight_pitch: Optional[float] = None
     flight_roll: Optional[float] = None
+    speed_ned: Optional[Tuple[float, float, float]] = None  # m/s, FlightX/Y/ZSpeed
     focal_mm: Optional[float] = None
     focal35_mm: Optional[float] = None
     focal_plane_px_per_mm: Optional[float] = None
@@ -98,6 +99,9 @@ class PhotoMetadata:
 # round it (DJI: 1e-4 arc seconds, the P1 only 5e-3").  Closer than this they
 # agree and the XMP decimals, which keep more digits, are used.
 GPS_AGREEMENT_DEG = 1e-5
+
+# A ground speed above this (m/s) is a corrupt field, not a drone.
+MAX_SPEED_MPS = 100.0
 
 # Image sides at or above this (pixels) are a corrupt size field.
 MAX_IMAGE_SIDE_PX = 1_000_000
@@ -162,6 +166,7 @@ def read_photo(path: str) -> PhotoMetadata:
         flight_yaw=rec.xmp_float("FlightYawDegree"),
         flight_pitch=rec.xmp_float("FlightPitchDegree"),
         flight_roll=rec.xmp_float("FlightRollDegree"),
+        speed_ned=_speed_ned(rec),
         focal_mm=rec.exif_float("EXIF FocalLength", positive=True),
         focal35_mm=rec.exif_float("EXIF FocalLengthIn35mmFilm", positive=True),
         focal_plane_px_per_mm=rec.focal_plane_resolution(),
@@ -182,6 +187,15 @@ def read_photo(path: str) -> PhotoMetadata:
     _warn_missing(values, warnings)
     return PhotoMetadata(photo=os.path.basename(path), path=os.path.abspath(path),
                          warnings=tuple(warnings), **values)
+
+
+def _speed_ned(rec) -> Optional[Tuple[float, float, float]]:
+    """DJI's FlightXSpeed, FlightYSpeed, FlightZSpeed (m/s, north, east,
+    down), when all three are there and plausible."""
+    speed = tuple(rec.xmp_float("Flight%sSpeed" % axis) for axis in "XYZ")
+    if any(v is None for v in speed) or math.hypot(*speed) > MAX_SPEED_MPS:
+        return None
+    return speed
 
 
 def _finite(value: float) -> Optional[float]:

@@ -41,7 +41,11 @@ class Correction:
       reference;
     - ``gimbal_follow``: the fraction of the aircraft body's lean
       (``body_tilts``) that the camera follows although the
-      gimbal angles say it is stabilised.
+      gimbal angles say it is stabilised;
+    - ``time_offset_s``: how much later than its position's time stamp the
+      photo was taken: the position moves by that times the velocity
+      (``velocities``).  On a flight along its heading at one speed it is
+      also what a forward lever arm would look like.
 
     With them ``R = exp([λ + φ·β]×) · R_metadata · exp([ω]×)``: λ the level
     tilt (its vertical component zero), φ the follow fraction, β the body
@@ -57,6 +61,7 @@ class Correction:
     position_offset_m: Tuple[float, float, float] = (0.0, 0.0, 0.0)
     level_tilt_rad: Tuple[float, float] = (0.0, 0.0)
     gimbal_follow: float = 0.0
+    time_offset_s: float = 0.0
     reference_size: Optional[Tuple[int, int]] = None  # (width, height) of principal_offset_px
 
 
@@ -112,6 +117,8 @@ def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int]
     epsg = epsg or meta.utm_epsg or geodesy.utm_epsg(meta.lon, meta.lat)
     x, y, gamma = geodesy.utm_and_convergence(meta.lon, meta.lat, epsg)
     position = np.array([x, y, z], dtype=float) + np.asarray(correction.position_offset_m)
+    if correction.time_offset_s:
+        position = position + correction.time_offset_s * velocities([meta], [gamma])[0]
     mount = rotation.mountings()[correction.mounting]
     r = rotation.enu_from_cam(yaw, pitch, roll, gamma, mount)
     if any(correction.boresight_rad):
@@ -124,6 +131,17 @@ def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int]
     return PhotoModel(photo=meta.photo, epsg=int(epsg), position=position, R_enu_from_cam=r,
                       intrinsics=corrected_intrinsics(intr, correction),
                       convergence_deg=gamma)
+
+
+def velocities(metas, convergence_deg) -> np.ndarray:
+    """Each photo's velocity (n, 3) in the grid (east, north, up; m/s) from
+    DJI's north-east-down speeds, zero where the metadata lack them."""
+    ned = np.array([m.speed_ned if m.speed_ned is not None else (0.0, 0.0, 0.0)
+                    for m in metas], dtype=float).reshape(-1, 3)
+    enu = ned @ rotation.R_ENU_FROM_NED.T
+    # A true-north azimuth α is the grid azimuth α − γ: turn by +γ about up.
+    turn = rotation.rot_z(np.radians(np.asarray(convergence_deg, dtype=float)))
+    return np.einsum("nij,nj->ni", turn.reshape(-1, 3, 3), enu)
 
 
 def body_tilts(metas, convergence_deg) -> np.ndarray:

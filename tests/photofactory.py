@@ -52,6 +52,7 @@ class PhotoSpec:
     flight_yaw: Optional[float] = 92.8
     flight_pitch: Optional[float] = 0.0
     flight_roll: Optional[float] = 2.3
+    speed_ned: Optional[tuple] = None      # FlightX/Y/ZSpeed (m/s); dji_full writes DJI's sample
     focal_mm: Optional[float] = 8.8
     focal35_mm: Optional[int] = 24
     focal_plane_res: Optional[Tuple[float, int]] = None  # (resolution, EXIF unit)
@@ -357,6 +358,9 @@ def dji_properties(spec: PhotoSpec) -> Dict[str, str]:
     if spec.dji_full:
         props.update(FlightXSpeed="-0.30", FlightYSpeed="+7.00", FlightZSpeed="+0.00",
                      CamReverse="0", GimbalReverse="0", SelfData="Undefined")
+    if spec.speed_ned is not None:
+        props.update(zip(("FlightXSpeed", "FlightYSpeed", "FlightZSpeed"),
+                         (_signed(v) for v in spec.speed_ned)))
     if spec.calibrated_focal_px is not None:
         props["CalibratedFocalLength"] = "%.6f" % spec.calibrated_focal_px
     if spec.calibrated_center is not None:

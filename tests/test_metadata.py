@@ -151,3 +151,12 @@ def test_no_field_is_nan(tmp_path):
     for value in vars(m).values():
         if isinstance(value, float):
             assert math.isfinite(value)
+
+
+def test_flight_speeds_are_read_and_implausible_ones_refused(tmp_path):
+    good = read_photo(write_photo(tmp_path / "a.jpg", PhotoSpec(speed_ned=(-6.8, -0.3, 0.1))))
+    assert good.speed_ned == (-6.8, -0.3, 0.1)
+    wild = read_photo(write_photo(tmp_path / "b.jpg", PhotoSpec(speed_ned=(900.0, 0.0, 0.0))))
+    assert wild.speed_ned is None
+    none = read_photo(write_photo(tmp_path / "c.jpg", PhotoSpec()))
+    assert none.speed_ned is None

@@ -154,8 +154,10 @@ def test_real_p4rtk_frames_leave_one_frame_out():
     assert np.median(cal) < 0.5 * np.median(unc)
     assert np.percentile(cal, 90) < 0.6 * np.percentile(unc, 90)
     # The frames share a level tilt and lean with the aircraft: three folds
-    # of four find it significant.
+    # of four find it significant; the exposure lags the RTK fix (about
+    # 80 ms at 7 m/s) in every fold.
     assert sum("gimbal_follow" in r.free for r in results) >= 3
+    assert all(0.03 < r.values["time_offset_s"] < 0.15 for r in results)
     for result in results:
         # The GPS-to-SfM shift (about 1.5 m south-west) is learnt every time.
         assert result.values["offset_east_m"] < -0.8
@@ -164,15 +166,19 @@ def test_real_p4rtk_frames_leave_one_frame_out():
 
 def test_analytic_jacobians_match_finite_differences(tmp_path):
     flight = Flight(boresight_deg=(0.5, -0.3, 0.2), true_lens=(-0.1, 0.05, 0.001, 0.0005, 0.0),
-                    dewarp=True, body_lean_deg=12.0, rtk=False, gps_noise_m=0.5, seed=22)
+                    dewarp=True, body_lean_deg=12.0, speed_mps=7.0, rtk=False, gps_noise_m=0.5,
+                    seed=22)
     drone = make_flight(flight, height_agl=90.0, pitch=-60.0, lines=2, per_line=3, hilly=True)
     metas = photos(drone, tmp_path)
     models = [projection.photo_model(m, epsg=drone.epsg) for m in metas]
-    lean = projection.body_tilts(metas, [m.convergence_deg for m in models])
+    convergence = [m.convergence_deg for m in models]
+    lean = projection.body_tilts(metas, convergence)
+    velocity = projection.velocities(metas, convergence)
     assert (np.linalg.norm(lean, axis=1) > math.radians(2)).all()
+    assert np.linalg.norm(velocity, axis=1) == pytest.approx(7.0, abs=0.01)
     problem = adjustment.Problem(models, gcp_observations(drone, range(len(metas)),
                                                           np.random.default_rng(22)),
-                                 body_tilt=lean)
+                                 body_tilt=lean, velocity=velocity)
     rng = np.random.default_rng(1)
     p = rng.normal(0.0, 0.2, len(NAMES)) * adjustment.SCALE
     e = np.column_stack([rng.normal(0.0, 0.005, (len(metas), 3)),
@@ -194,11 +200,11 @@ def test_analytic_jacobians_match_finite_differences(tmp_path):
 
 
 def lean_flight(tmp_path, **biases):
-    """An oblique RTK flight whose aircraft leans (σ 10°), GCPs on six
-    photos of both headings; the calibration and the held-out errors."""
+    """An oblique RTK flight at 7 m/s whose aircraft leans (σ 10°), GCPs on
+    six photos of both headings; the calibration and the held-out errors."""
     flight = Flight(boresight_deg=(0.3, -0.4, 0.2), focal_error=0.0, dewarp=True,
                     rtk=True, gps_noise_m=0.02, angle_noise_deg=0.05, body_lean_deg=10.0,
-                    seed=23, **biases)
+                    speed_mps=7.0, seed=23, **biases)
     drone = make_flight(flight, height_agl=100.0, pitch=-60.0, hilly=True)
     metas = photos(drone, tmp_path)
     ref = [0, 3, 7, 10, 14, 20]
@@ -214,10 +220,11 @@ def lean_flight(tmp_path, **biases):
     return result, errors
 
 
-def test_level_tilt_and_gimbal_follow_are_learnt_when_the_flight_has_them(tmp_path):
+def test_level_tilt_gimbal_follow_and_time_offset_are_learnt_when_present(tmp_path):
     truth = {"level_east_rad": math.radians(-0.8), "level_north_rad": math.radians(0.4),
-             "gimbal_follow": 0.05}
-    result, errors = lean_flight(tmp_path, level_tilt_deg=(-0.8, 0.4), gimbal_follow=0.05)
+             "gimbal_follow": 0.05, "time_offset_s": 0.08}
+    result, errors = lean_flight(tmp_path, level_tilt_deg=(-0.8, 0.4), gimbal_follow=0.05,
+                                 time_offset_s=0.08)
     for name, value in truth.items():
         assert name in result.free, name
         assert abs(result.values[name] - value) < 4 * result.sigma[name], name
@@ -232,10 +239,21 @@ def test_level_tilt_and_gimbal_follow_are_learnt_when_the_flight_has_them(tmp_pa
     assert calibration.correction_from_doc(doc) == result.correction
 
 
-def test_level_tilt_and_gimbal_follow_stay_out_when_the_flight_has_none(tmp_path):
-    result, errors = lean_flight(tmp_path)
+def test_a_time_offset_is_learnt_alone_when_the_flight_has_only_that(tmp_path):
+    result, errors = lean_flight(tmp_path, time_offset_s=0.08)
+    assert "time_offset_s" in result.free
+    assert abs(result.values["time_offset_s"] - 0.08) < 4 * result.sigma["time_offset_s"]
+    # Tested on their own, the attitude biases do not ride in on it.
     assert {"level_east_rad", "level_north_rad", "gimbal_follow"} <= set(result.fixed)
+    assert np.median(errors["calibrated"]) < 0.15 * np.median(errors["metadata"])
+
+
+def test_flight_biases_stay_out_when_the_flight_has_none(tmp_path):
+    result, errors = lean_flight(tmp_path)
+    assert {"level_east_rad", "level_north_rad", "gimbal_follow",
+            "time_offset_s"} <= set(result.fixed)
     assert result.correction.level_tilt_rad == (0.0, 0.0)
     assert result.correction.gimbal_follow == 0.0
+    assert result.correction.time_offset_s == 0.0
     assert result.to_doc()["version"] == 1
     assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])

@@ -44,6 +44,8 @@ class Flight:
     body_lean_deg: float = 0.0              # σ of the aircraft's pitch and roll per photo
     level_tilt_deg: tuple = (0.0, 0.0)      # hidden grid-frame tilt (about east, north)
     gimbal_follow: float = 0.0              # hidden fraction of the body lean the camera takes
+    speed_mps: float = 0.0                  # ground speed along the line, written as DJI's
+    time_offset_s: float = 0.0              # hidden: exposure this late after the GPS fix
     origin_lonlat: tuple = (120.95, 24.68)
     ground_z: float = 50.0                  # take-off ground height (flat part)
     seed: int = 1
@@ -208,6 +210,14 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
     f = drone.flight
     e = np.array(f.gps_bias_m) + rng.normal(0.0, f.gps_noise_m, 2) if f.gps_noise_m \
         else np.array(f.gps_bias_m, dtype=float)
+    speed_ned = None
+    if f.speed_mps:
+        # Along the line (grid heading 0 or 180°); the fix is where the
+        # camera was time_offset_s before the exposure.
+        heading = math.radians(shot.yaw - _convergence(drone, shot))
+        north, east = f.speed_mps * math.cos(heading), f.speed_mps * math.sin(heading)
+        speed_ned = (round(north, 2), round(east, 2), 0.0)
+        e = e - f.time_offset_s * np.array([east, north])
     lon, lat = geodesy.utm_to_lonlat(shot.position[0] + e[0], shot.position[1] + e[1],
                                      drone.epsg)
     dz = f.alt_bias_m + (rng.normal(0.0, f.alt_noise_m) if f.alt_noise_m else 0.0)
@@ -225,12 +235,17 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
                      flight_pitch=shot.flight_pitch,
                      flight_roll=shot.flight_roll, focal_mm=None, focal35_mm=f.focal35_mm,
                      rtk_flag=50 if f.rtk else 16,
-                     rtk_std=(0.01, 0.01, 0.02) if f.rtk else None,
+                     rtk_std=(0.01, 0.01, 0.02) if f.rtk else None, speed_ned=speed_ned,
                      time="2024:05:01 10:%02d:%02d" % divmod(int(shot.name[-4:]), 60))
     if f.dewarp:
         k1, k2, p1, p2, k3 = f.true_lens
         spec.dewarp = (f.true_f_px, f.true_f_px, f.true_pp[0], f.true_pp[1], k1, k2, p1, p2, k3)
     return spec
+
+
+def _convergence(drone: VirtualDrone, shot: Shot) -> float:
+    lon, lat = geodesy.utm_to_lonlat(shot.position[0], shot.position[1], drone.epsg)
+    return float(geodesy.meridian_convergence_deg(lon, lat, drone.epsg))
 
 
 def with_flight(drone: VirtualDrone, **changes) -> VirtualDrone:

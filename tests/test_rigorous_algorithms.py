@@ -196,3 +196,35 @@ def test_take_off_altitude_mode_with_a_dem_in_another_datum(run_alg, tmp_path):
     # the same geometry as the truth, so the same horizontal point.
     assert np.hypot(*(got["takeoff"] - truth[:2])) < 0.05
     assert np.hypot(*(got["absolute"] - truth[:2])) == pytest.approx(30.0 / math.tan(math.radians(60)), rel=0.05)
+
+
+@pytest.mark.qgis_process
+def test_flight_biases_are_learnt_and_applied_through_qgis_process(tmp_path):
+    # A leaning aircraft at 7 m/s whose gimbal follows 5 % of the lean, with
+    # a level tilt and an 80 ms lag between the RTK fix and the exposure.
+    flight = Flight(boresight_deg=(0.3, -0.4, 0.2), focal_error=0.0, dewarp=True,
+                    angle_noise_deg=0.05, gps_noise_m=0.02, body_lean_deg=10.0, speed_mps=7.0,
+                    level_tilt_deg=(-0.8, 0.4), gimbal_follow=0.05, time_offset_s=0.08,
+                    seed=25)
+    drone = make_flight(flight, height_agl=100.0, pitch=-60.0)
+    folder = tmp_path / "photos"
+    folder.mkdir()
+    drone.write_photos(folder)
+    gcps = control_points(drone, [drone.shots[i] for i in (0, 3, 7, 10, 14, 20)],
+                          tmp_path / "gcps.geojson", 8, np.random.default_rng(25),
+                          pixel_noise=0.5)
+    cal = str(tmp_path / "cal.json")
+    qgis_process_json("run", "directgeo:calibrate", "--", "PHOTOS=%s" % folder,
+                      "REFERENCE=%s" % gcps, "OUTPUT=%s" % cal)
+    doc = json.load(open(cal))
+    assert doc["version"] == 2
+    assert {"level_east_rad", "level_north_rad", "gimbal_follow",
+            "time_offset_s"} <= set(doc["free"])
+    assert doc["parameters"]["time_offset_s"] == pytest.approx(0.08, abs=0.03)
+    errors = {}
+    for label, extra in (("calibrated", ["CALIBRATION=%s" % cal]), ("metadata", [])):
+        out = str(tmp_path / ("%s.gpkg" % label))
+        qgis_process_json("run", "directgeo:footprints", "--", "PHOTOS=%s" % folder,
+                          "TARGET_CRS=EPSG:%d" % drone.epsg, "OUTPUT=%s" % out, *extra)
+        errors[label] = footprint_errors(drone, layer_rows(out)[1])
+    assert np.median(errors["calibrated"]) < 0.2 * np.median(errors["metadata"])

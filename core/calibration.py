@@ -45,8 +45,8 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from . import projection, rotation, terrain
-from .adjustment import (ATTITUDE_PRIOR_RAD, FLIGHT_BIASES, NAMES, RTK_FIXED, SCALE,
-                         Problem, leave_one_photo_out, position_prior, bias_test,
+from .adjustment import (ATTITUDE_PRIOR_RAD, CHI2_95, FLIGHT_BIASES, NAMES, RTK_FIXED, SCALE,
+                         Problem, bias_test, leave_one_photo_out, position_prior,
                          soft_l1_cost, solve, trusted_significance, worst_determined)
 from .projection import Correction, ModelError
 
@@ -329,7 +329,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
     solution, free = _select_parameters(models, observations, mounting, allowed, metas,
-                                        motion, feedback)
+                                        motion, notes, feedback)
     p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
     if not free.any():
@@ -396,15 +396,16 @@ def _model_error(meta, epsg, takeoff_z) -> bool:
         return True
 
 
-def _select_parameters(models, observations, mounting, allowed, metas, motion, feedback):
+def _select_parameters(models, observations, mounting, allowed, metas, motion, notes,
+                       feedback):
     """Fit everything allowed, then hold fixed, one at a time and worst
     first (``adjustment.worst_determined``), what the data do not determine.
     The flight biases (``adjustment.FLIGHT_BIASES``: level tilt, gimbal
     follow, time offset — effects of some flights, not of most) are fitted
     against their priors and each kept only when a Wald test finds it
     significant; the fit is redone without those that are not.  ``motion``
-    is (body lean, velocity) per photo.  Returns the final Solution and its
-    free mask."""
+    is (body lean, velocity) per photo; the tests' outcomes go to ``notes``.
+    Returns the final Solution and its free mask."""
     problem = Problem(models, observations, mounting, *motion)
     photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
                              position_prior(metas)])
@@ -416,7 +417,15 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, f
     drop = np.zeros(len(NAMES), dtype=bool)
     for group in FLIGHT_BIASES:
         biases = np.isin(NAMES, group) & free
-        if biases.any() and not bias_test(problem, sol, free, biases)[2]:
+        if not biases.any():
+            continue
+        stat, dof, significant = bias_test(problem, sol, free, biases)
+        if dof:
+            notes.append("%s: %s (Wald statistic %.1f, 95 %% bound %.1f)" % (
+                ", ".join(n for n, b in zip(NAMES, biases) if b),
+                "significant, fitted" if significant else "not significant, held at zero",
+                stat, CHI2_95[dof]))
+        if not significant:
             drop |= biases
     if drop.any():
         free = free & ~drop

@@ -255,5 +255,6 @@ def test_flight_biases_stay_out_when_the_flight_has_none(tmp_path):
     assert result.correction.level_tilt_rad == (0.0, 0.0)
     assert result.correction.gimbal_follow == 0.0
     assert result.correction.time_offset_s == 0.0
+    assert any("not significant, held at zero" in n for n in result.notes)
     assert result.to_doc()["version"] == 1
     assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])

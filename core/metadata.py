@@ -193,7 +193,11 @@ def _speed_ned(rec) -> Optional[Tuple[float, float, float]]:
     """DJI's FlightXSpeed, FlightYSpeed, FlightZSpeed (m/s, north, east,
     down), when all three are there and plausible."""
     speed = tuple(rec.xmp_float("Flight%sSpeed" % axis) for axis in "XYZ")
-    if any(v is None for v in speed) or math.hypot(*speed) > MAX_SPEED_MPS:
+    if any(v is None for v in speed):
+        return None
+    if math.hypot(*speed) > MAX_SPEED_MPS:
+        rec.warnings.append("XMP flight speed %.0f m/s is implausible; ignored"
+                            % math.hypot(*speed))
         return None
     return speed
 

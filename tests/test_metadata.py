@@ -158,5 +158,6 @@ def test_flight_speeds_are_read_and_implausible_ones_refused(tmp_path):
     assert good.speed_ned == (-6.8, -0.3, 0.1)
     wild = read_photo(write_photo(tmp_path / "b.jpg", PhotoSpec(speed_ned=(900.0, 0.0, 0.0))))
     assert wild.speed_ned is None
+    assert any("implausible" in w for w in wild.warnings)
     none = read_photo(write_photo(tmp_path / "c.jpg", PhotoSpec()))
     assert none.speed_ned is None

@@ -4,8 +4,9 @@ the metadata's camera to the SfM camera (rotation vector, degrees) in the
 camera frame and in the grid frame, and the SfM centre minus the GPS centre.
 
 What it shows is what bounds a calibration there: a part common to all
-frames (learnable: in the grid frame about east, and the position shift) and
-a part that changes frame to frame (not learnable from other frames).  Then
+frames (learnable: in the grid frame about east, and the position shift), a
+part that follows the flight (the aircraft's lean, the velocity) and a part
+that changes frame to frame at random (not learnable from other frames).  Then
 the bound on any calibration that carries what it learns from three frames
 to the fourth: each frame corrected by the *true* mean grid-frame rotation
 and centre shift of the other three, its pixels' ground errors against the
@@ -66,7 +67,16 @@ def main():
     print("centre shift mean %s m, scatter (std) %s m"
           % (np.round(shifts.mean(axis=0), 2), np.round(shifts.std(axis=0, ddof=1), 2)))
 
-    lean = np.degrees(projection.body_tilts(metas, [m.convergence_deg for m in models]))
+    convergence = [m.convergence_deg for m in models]
+    velocity = projection.velocities(metas, convergence)
+    # What is left of the shift beyond its mean, against the velocity: the
+    # exposure's lag behind the position fix (least squares, horizontal).
+    v = (velocity - velocity.mean(axis=0))[:, :2].ravel()
+    rest = (shifts - shifts.mean(axis=0))[:, :2].ravel()
+    lag = float(v @ rest / (v @ v))
+    print("centre shift beyond its mean = %.3f s × velocity (7 m/s), residual %.2f m rms"
+          % (lag, np.sqrt(np.mean((rest - lag * v) ** 2))))
+    lean = np.degrees(projection.body_tilts(metas, convergence))
     print("body lean (grid frame E N U, °): %s" % "; ".join(
         "%s %s" % (shot[-4:], np.round(v, 1)) for shot, v in zip(shots, lean)))
 

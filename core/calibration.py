@@ -50,6 +50,12 @@ from .adjustment import (ATTITUDE_PRIOR_RAD, CHI2_95, FLIGHT_BIASES, NAMES, RTK_
                          soft_l1_cost, solve, trusted_significance, worst_determined)
 from .projection import Correction, ModelError
 
+# Below these photo-to-photo changes (rms) of the aircraft's lean and
+# velocity, the gimbal follow and the time offset are not told apart from a
+# level tilt and a position offset.
+MIN_LEAN_SPREAD_RAD = math.radians(1.0)
+MIN_VELOCITY_SPREAD_MPS = 1.0
+
 # A mounting other than DJI's standard must fit clearly better to be chosen:
 # rotating the camera 180° about its axis and the reference polygon's corner
 # order together gives the same footprint.
@@ -317,10 +323,21 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     allowed = np.ones(len(NAMES), dtype=bool)
     convergence = [m.convergence_deg for m in models]
     motion = (projection.body_tilts(metas, convergence), projection.velocities(metas, convergence))
-    # Without flight attitudes or speeds the data say nothing of these.
-    for name, values in zip(("gimbal_follow", "time_offset_s"), motion):
-        if not values.any():
+    # The gimbal follow and the time offset are told apart from a level tilt
+    # and a position offset only by how the lean and the velocity change
+    # from photo to photo; without flight attitudes or speeds, or when they
+    # hardly change, they are not fitted.
+    for name, what, values, spread, unit, scale in (
+            ("gimbal_follow", "lean", motion[0], MIN_LEAN_SPREAD_RAD, "°", math.degrees(1.0)),
+            ("time_offset_s", "velocity", motion[1], MIN_VELOCITY_SPREAD_MPS, "m/s", 1.0)):
+        change = values[used] - values[used].mean(axis=0)
+        varies = float(np.sqrt(np.mean(np.sum(change * change, axis=1))))
+        if varies < spread:
             allowed[NAMES.index(name)] = False
+            if values.any():
+                notes.append("%s not fitted: the aircraft's %s changes by %.2g %s (rms) "
+                             "between the reference photos" % (name, what, varies * scale,
+                                                                unit))
     has_lens = any(m.dewarp is not None for m in metas)
     if not has_lens and n_obs < 20:
         allowed[NAMES.index("k1_delta")] = False  # learning a lens needs many points

@@ -199,15 +199,16 @@ def test_analytic_jacobians_match_finite_differences(tmp_path):
         assert np.allclose(jac_e[:, k], numeric, rtol=0.02, atol=0.02 * np.abs(numeric).max()), k
 
 
-def lean_flight(tmp_path, **biases):
+def lean_flight(tmp_path, ref=(0, 3, 7, 10, 14, 20), **biases):
     """An oblique RTK flight at 7 m/s whose aircraft leans (σ 10°), GCPs on
-    six photos of both headings; the calibration and the held-out errors."""
+    the photos ``ref`` (default: six of both headings); the calibration and
+    the held-out errors."""
     flight = Flight(boresight_deg=(0.3, -0.4, 0.2), focal_error=0.0, dewarp=True,
                     rtk=True, gps_noise_m=0.02, angle_noise_deg=0.05, body_lean_deg=10.0,
                     speed_mps=7.0, seed=23, **biases)
     drone = make_flight(flight, height_agl=100.0, pitch=-60.0, hilly=True)
     metas = photos(drone, tmp_path)
-    ref = [0, 3, 7, 10, 14, 20]
+    ref = list(ref)
     rng = np.random.default_rng(23)
     result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
                                    drone.epsg, ground=drone.ground)
@@ -246,6 +247,13 @@ def test_a_time_offset_is_learnt_alone_when_the_flight_has_only_that(tmp_path):
     # Tested on their own, the attitude biases do not ride in on it.
     assert {"level_east_rad", "level_north_rad", "gimbal_follow"} <= set(result.fixed)
     assert np.median(errors["calibrated"]) < 0.15 * np.median(errors["metadata"])
+
+
+def test_no_time_offset_is_fitted_from_photos_at_one_velocity(tmp_path):
+    # One flight line: one velocity, so a time offset would be a position offset.
+    result, _ = lean_flight(tmp_path, ref=range(6), time_offset_s=0.08)
+    assert "time_offset_s" in result.fixed
+    assert any("time_offset_s not fitted" in n and "velocity" in n for n in result.notes)
 
 
 def test_flight_biases_stay_out_when_the_flight_has_none(tmp_path):

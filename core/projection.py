@@ -49,7 +49,8 @@ class Correction:
 
     With them ``R = exp([λ + φ·β]×) · R_metadata · exp([ω]×)``: λ the level
     tilt (its vertical component zero), φ the follow fraction, β the body
-    lean, ω the boresight.
+    lean, ω the boresight; and ``C = C_metadata + offset + τ·v``: τ the time
+    offset, v the velocity.
     """
 
     mounting: int = 0
@@ -135,7 +136,9 @@ def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int]
 
 def velocities(metas, convergence_deg) -> np.ndarray:
     """Each photo's velocity (n, 3) in the grid (east, north, up; m/s) from
-    DJI's north-east-down speeds, zero where the metadata lack them."""
+    DJI's FlightXSpeed, FlightYSpeed, FlightZSpeed — north, east, down (on
+    the P4RTK frames the horizontal speeds point along each heading) — zero
+    where the metadata lack them."""
     ned = np.array([m.speed_ned if m.speed_ned is not None else (0.0, 0.0, 0.0)
                     for m in metas], dtype=float).reshape(-1, 3)
     enu = ned @ rotation.R_ENU_FROM_NED.T

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 from qgis.core import (
     QgsCsException,
     QgsFeature,
@@ -83,7 +84,7 @@ class FootprintsAlgorithm(MappingAlgorithm):
                 skipped += 1
                 feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, err), False)
                 continue
-            if not all(math.isfinite(v) for v in vertices.ravel()):
+            if not np.isfinite(vertices).all():
                 skipped += 1
                 feedback.reportError(self.tr("Skipped {0}: its footprint misses the ground")
                                      .format(meta.photo), False)
@@ -91,11 +92,13 @@ class FootprintsAlgorithm(MappingAlgorithm):
             ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
             geometry = QgsGeometry.fromPolygonXY([ring + ring[:1]])
             area = geometry.area()
-            try:
-                geometry.transform(to_target)
-                usable = math.isfinite(area) and finite_geometry(geometry)
-            except QgsCsException:
-                usable = False
+            usable = math.isfinite(area)
+            if usable and not to_target.isShortCircuited():
+                try:
+                    geometry.transform(to_target)
+                    usable = finite_geometry(geometry)
+                except QgsCsException:
+                    usable = False
             if not usable:
                 skipped += 1
                 feedback.reportError(self.tr("Skipped {0}: its footprint has no finite "

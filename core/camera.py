@@ -17,7 +17,7 @@ Conventions (used everywhere in DirectGeo):
 """
 
 from dataclasses import dataclass, replace
-from functools import cached_property
+from functools import cached_property, lru_cache
 import math
 from typing import Optional
 
@@ -156,12 +156,14 @@ TABLE_NODES = (289, 217)
 UNDISTORT_CONVERGED = 1e-8
 
 
-def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12):
+def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-9):
     """Distorted normalised (xd, yd) → undistorted (x, y) by Newton's method.
 
     Newton on the 2 × 2 Jacobian of ``distort`` converges in a few steps over
     the whole frame even for the strong barrel of small drone lenses, where
-    the usual fixed-point iteration is slow at the corners.  Many points at
+    the usual fixed-point iteration is slow at the corners.  It stops when
+    every step is below ``tol``: convergence is quadratic, so after a step
+    of 1e-9 the error is far below double precision's.  Many points at
     once start from ``Intrinsics.undistortion_table`` (bilinear in the
     inverse map, a small fraction of a pixel off but near the corners), where
     one step reaches 1e-9 (4e-6 px) and the rare larger steps get more.
@@ -199,13 +201,30 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-12
     return x, y
 
 
+# Newton steps on the radial polynomial alone (1-D, a sixth of a 2-D step's
+# cost) before the 2-D Newton, which then has only the small tangential part
+# and the last digits left.
+RADIAL_STEPS = 3
+
+
 def _radial_start(intr, xd, yd):
-    """The radial inverse at the distorted radius: one or two Newton steps
-    fewer than starting at the distorted point itself."""
-    rd2 = xd * xd + yd * yd
-    start = 1.0 + rd2 * (intr.k1 + rd2 * (intr.k2 + rd2 * intr.k3))
-    start = np.where(start > 0.2, start, 1.0)
-    return xd / start, yd / start
+    """A start for the 2-D Newton: the inverse of the radial part alone at
+    the distorted radius, by a few 1-D Newton steps from ``rd / f(rd)``.
+    Where the 1-D slope vanishes (at the lens's fold) its steps are bounded;
+    whatever root the 2-D Newton then finds beyond the fold is refused by
+    ``undistort``."""
+    k1, k2, k3 = intr.k1, intr.k2, intr.k3
+    rd = np.sqrt(xd * xd + yd * yd)
+    rd2 = rd * rd
+    f = 1.0 + rd2 * (k1 + rd2 * (k2 + rd2 * k3))
+    r = rd / np.where(f > 0.2, f, 1.0)
+    for _ in range(RADIAL_STEPS):
+        r2 = r * r
+        g = r * (1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))) - rd
+        slope = 1.0 + r2 * (3.0 * k1 + r2 * (5.0 * k2 + r2 * 7.0 * k3))
+        r = np.maximum(r - g / np.maximum(slope, 0.2), 0.0)
+    scale = r / np.where(rd > 0.0, rd, 1.0)
+    return xd * scale, yd * scale
 
 
 def _newton(intr, xd, yd, x, y, iterations, tol):
@@ -294,11 +313,18 @@ def fold_radius(intr: Intrinsics) -> float:
     monotonic.  Beyond it a polynomial lens model folds back and would put a
     direction far outside the field of view onto the image, so such
     directions have no pixel.  Infinite for a lens without radial terms."""
-    if not (intr.k1 or intr.k2 or intr.k3):
+    return _fold_radius(float(intr.k1), float(intr.k2), float(intr.k3))
+
+
+@lru_cache(maxsize=64)
+def _fold_radius(k1: float, k2: float, k3: float) -> float:
+    # By coefficients, not per Intrinsics: a folder of photos from one
+    # camera makes as many equal Intrinsics as photos.
+    if not (k1 or k2 or k3):
         return math.inf
     r = np.linspace(0.0, 4.0, 4001)[1:]
     r2 = r * r
-    slope = 1.0 + r2 * (3.0 * intr.k1 + r2 * (5.0 * intr.k2 + r2 * 7.0 * intr.k3))
+    slope = 1.0 + r2 * (3.0 * k1 + r2 * (5.0 * k2 + r2 * 7.0 * k3))
     bad = np.nonzero(slope <= 0.0)[0]
     return float(r[bad[0] - 1]) if bad.size else math.inf
 

@@ -280,3 +280,12 @@ def test_lean_is_zero_without_flight_attitudes_and_follow_turns_the_camera():
     # 5 % of a 20° nose-down lean heading (grid) north: the camera turns 1° about east.
     turn = rotation.rotation_vector(follow.R_enu_from_cam @ plain.R_enu_from_cam.T)
     assert np.degrees(turn) == pytest.approx([-1.0, 0.0, 0.0], abs=0.02)
+
+
+def test_one_photo_rotation_equals_the_array_path():
+    rng = np.random.default_rng(3)
+    angles = rng.uniform(-180.0, 180.0, (50, 3))
+    batch = rotation.ned_from_gimbal(angles[:, 0], angles[:, 1], angles[:, 2])
+    for a, r in zip(angles, batch):
+        assert rotation.ned_from_gimbal(*a) == pytest.approx(r, abs=1e-14)
+        assert rotation.ned_from_gimbal(*map(float, a)) == pytest.approx(r, abs=1e-14)

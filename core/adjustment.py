@@ -52,10 +52,11 @@ PARAMETERS = (
     ("principal_col_px", 20.0, 5.0, None),
     ("principal_row_px", 20.0, 5.0, None),
     ("k1_delta", 0.05, 0.01, None),
-    # Attitude biases fixed in the grid or following the aircraft, not the
-    # camera: small and often absent, so estimated against a zero-mean prior
-    # (an attitude reference levelled to 0.5°; a gimbal that follows up to
-    # about 5 % of the body's lean) instead of being selected.
+    # Flight biases (FLIGHT_BIASES) — attitude biases fixed in the grid or
+    # following the aircraft, not the camera: small and often absent, so
+    # estimated against a zero-mean prior (an attitude reference levelled to
+    # 0.5°; a gimbal that follows up to about 5 % of the body's lean) and
+    # kept only when significant; the prior, not the σ bound, holds them.
     ("level_east_rad", 0.02, 0.005, math.radians(0.5)),
     ("level_north_rad", 0.02, 0.005, math.radians(0.5)),
     ("gimbal_follow", 0.05, 0.02, 0.05),
@@ -215,13 +216,12 @@ class Problem:
 
         With M = (E·G·R·B)ᵀ and d = X − centre the camera coordinates are
         c = M·d.  A shift s of the camera (a photo's own or the shared
-        offset, or the time offset's velocity v per second: −M·v) gives
-        ∂c/∂s = −M; a small grid-frame rotation δ on the left of
-        E gives ∂c/∂δ = M·[d]× (the level tilt and the gimbal follow are such
+        offset) gives ∂c/∂s = −M, so the time offset τ (a shift τ·v) gives
+        ∂c/∂τ = −M·v; a small grid-frame rotation δ on the left of E gives
+        ∂c/∂δ = M·[d]× (the level tilt and the gimbal follow are such
         rotations, δ = (1, 0, 0), (0, 1, 0) and the body lean β per unit; G
         is on the right of E, which moves them by O(|E|)); a small
-        camera-frame rotation on the right of
-        B gives ∂c/∂δ = [c]×.  The rotations are parameterised by rotation
+        camera-frame rotation on the right of B gives ∂c/∂δ = [c]×.  The rotations are parameterised by rotation
         vectors, whose exponential map's Jacobian differs from the identity by
         O(|angle|) — a fraction of a per cent here, nothing for the steps or
         the covariance.  Then c → (x, y) = (c₀, c₁)/c₂ → Brown distortion →

@@ -266,3 +266,18 @@ def test_flight_biases_stay_out_when_the_flight_has_none(tmp_path):
     assert any("not significant, held at zero" in n for n in result.notes)
     assert result.to_doc()["version"] == 1
     assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])
+
+
+@pytest.mark.parametrize("change, reason", [
+    ({"level_tilt_rad": [0.01, 0.0, 0.0]}, "wrong vector length"),
+    ({"gimbal_follow": float("nan")}, "non-finite"),
+    ({"time_offset_s": "soon"}, "could not convert|invalid"),
+    ({"boresight_rad": [0.0, 0.0]}, "wrong vector length"),
+])
+def test_bad_rigorous_parameters_are_refused_with_the_reason(change, reason):
+    doc = {"method": "rigorous", "parameters": dict({"mounting": 0}, **change)}
+    with pytest.raises(calibration.CalibrationError, match=reason):
+        calibration.correction_from_doc(doc)
+    older = {"method": "rigorous", "parameters": {"mounting": 0, "focal_scale": 1.01}}
+    correction = calibration.correction_from_doc(older)  # version 1: no flight biases
+    assert correction.level_tilt_rad == (0.0, 0.0) and correction.time_offset_s == 0.0

@@ -63,7 +63,15 @@ def preview_denominator(width: int, height: int, max_px: int = PREVIEW_MAX_PX) -
     return denom
 
 
+# Qt 6 refuses to decode images over 256 MB (a 64 MP photo as RGB32) unless
+# told more; a 150 MP medium-format frame is 600 MB.  Qt 5 has no limit.
+ALLOCATION_LIMIT_MB = 1024
+
+
 def _reader(path: str) -> QImageReader:
+    if hasattr(QImageReader, "setAllocationLimit") \
+            and QImageReader.allocationLimit() < ALLOCATION_LIMIT_MB:
+        QImageReader.setAllocationLimit(ALLOCATION_LIMIT_MB)
     reader = QImageReader(path)
     reader.setAutoTransform(False)  # the file's pixels: the camera model's convention
     return reader

@@ -108,6 +108,7 @@ class PhotoDock(QDockWidget):
         self.message = ""
         self._dem = None             # ((layer id, epsg), Dem): the DEM last read
         self._fixed_z_set = False
+        self._loading_ground = False  # the project's ground is being applied
         self._build_ui()
         self.toggleViewAction().triggered.connect(self._on_view_action)
         project = QgsProject.instance()
@@ -277,8 +278,20 @@ class PhotoDock(QDockWidget):
 
     # -- project and settings -------------------------------------------------
     def _load_project_settings(self, *_):
-        """The calibration file and GeoPackage the project remembers."""
+        """The calibration file, GeoPackage and ground the project remembers."""
         project = QgsProject.instance()
+        mode, _ = project.readNumEntry(PROJECT_SCOPE, "ground_mode", GROUND_PLANE)
+        dem_id, _ = project.readEntry(PROJECT_SCOPE, "ground_dem", "")
+        z, has_z = project.readDoubleEntry(PROJECT_SCOPE, "ground_z", 0.0)
+        layer = project.mapLayer(dem_id) if dem_id else None
+        if mode not in (GROUND_PLANE, GROUND_DEM, GROUND_Z) \
+                or (mode == GROUND_DEM and layer is None):
+            mode = GROUND_PLANE  # a DEM layer since removed: the metadata plane
+        self._loading_ground = True
+        try:
+            self.set_ground(mode, layer=layer, z=z if has_z and mode == GROUND_Z else None)
+        finally:
+            self._loading_ground = False
         calibration, _ = project.readEntry(PROJECT_SCOPE, "calibration", "")
         gpkg, _ = project.readEntry(PROJECT_SCOPE, "points_gpkg", "")
         self.gpkg_path = project.readPath(gpkg) if gpkg else None
@@ -486,6 +499,21 @@ class PhotoDock(QDockWidget):
         if spec != self.session.ground:
             self.session.set_ground(spec)
             self._mapping_changed()
+        if not self._loading_ground:
+            self._remember_ground()
+
+    def _remember_ground(self):
+        """The ground choice goes into the project, like the calibration."""
+        project = QgsProject.instance()
+        mode = self.ground_combo.currentIndex()
+        layer = self.dem_combo.currentLayer()
+        project.writeEntry(PROJECT_SCOPE, "ground_mode", mode)
+        project.writeEntry(PROJECT_SCOPE, "ground_dem",
+                           layer.id() if mode == GROUND_DEM and layer is not None else "")
+        if mode == GROUND_Z:
+            project.writeEntryDouble(PROJECT_SCOPE, "ground_z", float(self.z_spin.value()))
+        else:
+            project.removeEntry(PROJECT_SCOPE, "ground_z")
 
     def _ground_spec(self) -> mapping.GroundSpec:
         """The ground the widgets choose; the metadata plane (with the reason

@@ -32,7 +32,7 @@ import directgeo
 from directgeo.algorithms.pixelstoground import OWN_FIELDS
 from directgeo.core import geodesy, mapping, measure, terrain
 from directgeo.core.metadata import read_photo
-from directgeo.gui.photo_dock import GROUND_DEM, GROUND_Z, PhotoDock
+from directgeo.gui.photo_dock import GROUND_DEM, GROUND_PLANE, GROUND_Z, PhotoDock
 from conftest import ROOT
 from photofactory import PhotoSpec, photo_bytes, write_photo
 from virtualdrone import Flight, make_flight, write_dem
@@ -559,6 +559,24 @@ def test_dem_and_fixed_z_grounds(dock, canvas, flight, tmp_path):
     dock.set_ground(GROUND_Z, z=42.5)
     assert dock.points[0].z == pytest.approx(42.5)
     assert "fixed Z = 42.50 m" in dock.info.toPlainText()
+
+    # The project remembers the ground, as it does the calibration.
+    project = QgsProject.instance()
+    project_file = str(tmp_path / "grounds.qgs")
+    assert project.write(project_file)
+    canvas.stopRendering()
+    project.clear()
+    assert dock.ground_combo.currentIndex() == GROUND_PLANE
+    assert project.read(project_file)
+    assert dock.ground_combo.currentIndex() == GROUND_Z
+    assert dock.z_spin.value() == pytest.approx(42.5)
+    dock.set_ground(GROUND_DEM, layer=project.mapLayersByName("dem")[0])
+    assert project.write(project_file)
+    canvas.stopRendering()
+    project.clear()
+    assert project.read(project_file)
+    assert dock.ground_combo.currentIndex() == GROUND_DEM
+    assert dock.dem_combo.currentLayer().name() == "dem"
 
 
 def test_save_points_to_a_memory_layer_and_a_geopackage(dock, canvas, flight, tmp_path):

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from qgis.core import QgsVectorLayer
 
-from conftest import qgis_process_json
+from conftest import qgis_process_json, shared_path
 from virtualdrone import (Flight, control_points, make_flight, reference_polygons,
-                          write_dem)
+                          write_dem, write_geojson)
 
 
 @pytest.fixture(scope="module")
@@ -228,3 +228,51 @@ def test_flight_biases_are_learnt_and_applied_through_qgis_process(tmp_path):
                           "TARGET_CRS=EPSG:%d" % drone.epsg, "OUTPUT=%s" % out, *extra)
         errors[label] = footprint_errors(drone, layer_rows(out)[1])
     assert np.median(errors["calibrated"]) < 0.2 * np.median(errors["metadata"])
+
+
+@pytest.mark.qgis_process
+@pytest.mark.shared_data
+def test_real_p4rtk_frames_through_qgis_process(tmp_path):
+    """As a user would: control points on three of the real frames, the DSM,
+    calibrate; then pixels of the fourth frame to ground, against the SfM
+    truth (OpenSfM poses cast on the DSM)."""
+    from sfm_truth import SfmTruth
+    folder = shared_path("p4rtk-oblique")
+    dsm = os.path.join(folder, "dsm.tif")
+    truth = SfmTruth(folder)
+    held = "100_0005_0142"
+    rng = np.random.default_rng(0)
+    features = []
+    for shot in ("100_0005_0018", "100_0005_0136", "100_0005_0140"):
+        col = rng.uniform(300, truth.width - 300, 12)
+        row = rng.uniform(300, truth.height - 300, 12)
+        pts, ok = truth.ground(shot, col, row)
+        features += [({"type": "Point", "coordinates": [float(p[0]), float(p[1])]},
+                      {"photo": shot + ".JPG", "col": float(c), "row": float(r), "z": float(p[2])})
+                     for c, r, p in zip(col[ok], row[ok], pts[ok])]
+    gcps = write_geojson(tmp_path / "gcps.geojson", features, 32651)
+    cal = str(tmp_path / "cal.json")
+    qgis_process_json("run", "directgeo:calibrate", "--", "PHOTOS=%s" % folder,
+                      "REFERENCE=%s" % gcps, "DEM=%s" % dsm, "OUTPUT=%s" % cal)
+    doc = json.load(open(cal))
+    assert doc["version"] == 2 and "time_offset_s" in doc["free"]
+    col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
+                           np.linspace(0.05, 0.95, 7) * truth.height)
+    pixels = tmp_path / "pixels.csv"
+    pixels.write_text("photo,col,row\n" + "".join(
+        "%s.JPG,%.2f,%.2f\n" % (held, c, r) for c, r in zip(col.ravel(), row.ravel())))
+    errors = {}
+    for label, extra in (("calibrated", ["CALIBRATION=%s" % cal]), ("metadata", [])):
+        out = str(tmp_path / ("%s.gpkg" % label))
+        qgis_process_json("run", "directgeo:pixelstoground", "--", "PHOTOS=%s" % folder,
+                          "PIXELS=%s" % pixels, "KNOWN=1", "DEM=%s" % dsm,
+                          "TARGET_CRS=EPSG:32651", "OUTPUT=%s" % out, *extra)
+        layer, _ = layer_rows(out)
+        got = [(f["col"], f["row"], f["x"], f["y"]) for f in layer.getFeatures()
+               if isinstance(f["x"], float)]  # a pixel that misses the DSM has NULL
+        c, r, x, y = np.array(got, dtype=float).T
+        true_pts, ok = truth.ground(held, c, r)
+        errors[label] = np.hypot(x[ok] - true_pts[ok, 0], y[ok] - true_pts[ok, 1])
+        assert ok.sum() >= 50
+    assert np.median(errors["calibrated"]) < 0.5 * np.median(errors["metadata"])
+    assert np.percentile(errors["calibrated"], 90) < 0.5 * np.percentile(errors["metadata"], 90)

@@ -48,8 +48,8 @@ class FootprintsAlgorithm(MappingAlgorithm):
             "Ground sample distance at the image centre and area are in the output; an "
             "edge whose rays leave the DEM (or meet no-data) goes on to the level ground below "
             "the camera, an oblique photo's edge that sees the horizon is cut at the maximum "
-            "range; both are flagged 'clipped'. Photos whose metadata cannot give a camera model are "
-            "named in the log and skipped.")
+            "range; both are flagged 'clipped'. Photos whose metadata cannot give a camera "
+            "model are named in the log and skipped.")
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.add_photo_parameters()

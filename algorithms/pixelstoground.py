@@ -58,13 +58,14 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
     GROUP_ID = "mapping"
     ICON = "pixelstoground.svg"
     HELP = ("Ground coordinates (x, y in the output CRS — the UTM zone of the photos unless "
-            "TARGET_CRS is given —, z and lat/lon) of pixels given as rows 'photo, col, row' of a table, a layer or a CSV "
-            "file. col goes right and row down from the photo's top-left corner (the centre "
-            "of the top-left pixel is 0.5, 0.5). The ground is the metadata plane, a DEM, "
-            "or a known Z, X or Y (the paper's formulas 9, 7, 8; X and Y in the photos' UTM "
-            "zone). A pixel outside the image or whose ray misses the ground (above the "
-            "horizon, off the DEM) is kept with an empty geometry and a 'flags' text; rows "
-            "naming a photo that is not in the folder are skipped and counted.")
+            "TARGET_CRS is given —, z and lat/lon) of pixels given as rows 'photo, col, row' "
+            "of a table, a layer or a CSV file. col goes right and row down from the photo's "
+            "top-left corner (the centre of the top-left pixel is 0.5, 0.5). The ground is "
+            "the metadata plane, a DEM, or a known Z, X or Y (the paper's formulas 9, 7, 8; "
+            "X and Y in the photos' UTM zone). A pixel outside the image or whose ray misses "
+            "the ground (above the horizon, off the DEM) is kept with an empty geometry and a "
+            "'flags' text; rows naming a photo that is not in the folder are skipped and "
+            "counted.")
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.add_photo_parameters(dem=False)

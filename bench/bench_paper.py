@@ -8,31 +8,19 @@ view under which a DJI nadir yaw turns the image about its axis), so views
 survive.  Run from the repository root: ``.venv/bin/python bench/bench_paper.py``.
 """
 
-import os
 import statistics
 import sys
 import time
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PLUGINS = os.path.join(ROOT, ".build", "plugins")
+import numpy as np
+
+import benchpath  # noqa: F401  (the plugin on the path)
+from directgeo.core import paper  # noqa: E402
+
 BUDGET_S = 0.5
 
 
-def _import_paper():
-    """``directgeo.core.paper`` imported as QGIS imports the plugin, from
-    ``.build/plugins`` (linked to the repository root as tests/conftest.py
-    does when ``make setup`` has not)."""
-    os.makedirs(PLUGINS, exist_ok=True)
-    if not os.path.exists(os.path.join(PLUGINS, "directgeo")):
-        os.symlink(os.path.join("..", ".."), os.path.join(PLUGINS, "directgeo"))
-    if PLUGINS not in sys.path:
-        sys.path.insert(0, PLUGINS)
-    os.environ.setdefault("PROJ_DATA", "/usr/share/proj")  # pyproj in a venv
-    from directgeo.core import paper
-    return paper
-
-
-def synthetic_samples(paper, rng, count):
+def synthetic_samples(rng, count):
     """``count`` primary bases and their footprints (UTM, (4, 2) each)."""
     view = paper.enumerate_views()[0]  # Table 6 no. 1, the first view enumerated
     bases, polygons = [], []
@@ -61,10 +49,7 @@ def time_call(func, repeats):
 
 
 def main(count=100, repeats=7):
-    import numpy as np
-
-    paper = _import_paper()
-    bases, polygons = synthetic_samples(paper, np.random.default_rng(2024), count)
+    bases, polygons = synthetic_samples(np.random.default_rng(2024), count)
     slow = False
     for label, d_values in (("7 d values", paper.D_VALUES_TABLE6),
                             ("9 d values", paper.D_VALUES_PAPER)):

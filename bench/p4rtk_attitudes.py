@@ -31,14 +31,6 @@ from directgeo.core import metadata, projection, rotation  # noqa: E402  (after 
 from sfm_truth import UTM_EPSG, SfmTruth  # noqa: E402
 
 
-def rotation_vector_deg(r):
-    """The rotation vector (degrees) of a rotation matrix (angle < 180°)."""
-    angle = np.arccos(np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0))
-    axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    scale = angle / (2.0 * np.sin(angle)) if angle > 1e-12 else 0.5
-    return np.degrees(scale * axis)
-
-
 def main():
     folder = os.path.join(benchpath.SHARED_DATA, "p4rtk-oblique")
     if not os.path.isdir(folder):
@@ -54,8 +46,8 @@ def main():
     for meta, model, shot in zip(metas, models, shots):
         r_sfm = truth.grid_from_cam(shot)
         r_meta = model.R_enu_from_cam
-        cam = rotation_vector_deg(r_meta.T @ r_sfm)
-        grid = rotation_vector_deg(r_sfm @ r_meta.T)
+        cam = np.degrees(rotation.rotation_vector(r_meta.T @ r_sfm))
+        grid = np.degrees(rotation.rotation_vector(r_sfm @ r_meta.T))
         shift = truth.centre_utm(shot) - model.position
         in_grid.append(grid)
         shifts.append(shift)
@@ -93,8 +85,7 @@ def main():
         x = np.linalg.lstsq(a, in_grid[others].ravel(), rcond=None)[0]
         return x[:3] + x[3] * lean[k]
 
-    col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
-                           np.linspace(0.05, 0.95, 7) * truth.height)
+    col, row = truth.evaluation_pixels()
     for label, predict in (("the other three frames' true mean rotation and shift",
                             mean_rotation),
                            ("a constant + gimbal follow fitted to their true rotations, "
@@ -107,8 +98,7 @@ def main():
                 model, R_enu_from_cam=tilt @ model.R_enu_from_cam,
                 position=model.position + shifts[others].mean(axis=0))
             true_pts, ok_t = truth.ground(shot, col, row)
-            pts, ok, _ = projection.pixel_to_ground(corrected, col.ravel(), row.ravel(),
-                                                    truth.dsm)
+            pts, ok, _ = projection.pixel_to_ground(corrected, col, row, truth.dsm)
             good = ok & ok_t
             errors.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
         errors = np.concatenate(errors)

@@ -67,6 +67,7 @@ NAMES = tuple(p[0] for p in PARAMETERS)
 SCALE = np.array([p[1] for p in PARAMETERS])
 DETERMINED_SIGMA = np.array([p[2] for p in PARAMETERS])
 PRIOR_SIGMA = np.array([np.inf if p[3] is None else p[3] for p in PARAMETERS])
+_COLUMN = {name: k for k, name in enumerate(NAMES)}  # index in p and the Jacobians
 OFFSETS = ("offset_east_m", "offset_north_m", "offset_up_m")
 INTERIOR = ("focal_scale", "principal_col_px", "principal_row_px", "k1_delta")
 # Effects of some flights, not of most, each kept only when significant.
@@ -221,11 +222,11 @@ class Problem:
         ∂c/∂δ = M·[d]× (the level tilt and the gimbal follow are such
         rotations, δ = (1, 0, 0), (0, 1, 0) and the body lean β per unit; G
         is on the right of E, which moves them by O(|E|)); a small
-        camera-frame rotation on the right of B gives ∂c/∂δ = [c]×.  The rotations are parameterised by rotation
-        vectors, whose exponential map's Jacobian differs from the identity by
-        O(|angle|) — a fraction of a per cent here, nothing for the steps or
-        the covariance.  Then c → (x, y) = (c₀, c₁)/c₂ → Brown distortion →
-        pixels."""
+        camera-frame rotation on the right of B gives ∂c/∂δ = [c]×.  The
+        rotations are parameterised by rotation vectors, whose exponential
+        map's Jacobian differs from the identity by O(|angle|) — a fraction of
+        a per cent here, nothing for the steps or the covariance.  Then
+        c → (x, y) = (c₀, c₁)/c₂ → Brown distortion → pixels."""
         v, bore, own, r, centre = self._pose(p, e)
         r = r if own is None else own @ r
         m = np.transpose(r @ bore, (0, 2, 1))              # M = (E·G·R·B)ᵀ, (N, 3, 3)
@@ -261,20 +262,25 @@ class Problem:
         turn = m @ skew(d)                                  # dc/dδ, grid frame
         photo = np.concatenate([turn, -m], axis=2)          # dc/de, (N, 3, 6)
         shared = np.zeros((n, 2, len(NAMES)))
-        shared[:, :, 10:12] = dpix @ turn[:, :, :2]         # level tilt
-        shared[:, :, 12] = np.einsum("nij,nj->ni", dpix @ turn, self.tilt)  # gimbal follow
-        shared[:, :, 13] = -np.einsum("nij,nj->ni", dpix @ m, self.vel)      # time offset
-        shared[:, :, 0:3] = dpix @ skew(cam)                # boresight
-        for k, axis in ((4, 2), (5, 0), (6, 1)):            # offsets: up, east, north
-            shared[:, :, k] = -np.einsum("nij,nj->ni", dpix, m[:, :, axis])
+        c = _COLUMN
+        bore = dpix @ skew(cam)
+        for k, name in enumerate(("boresight_x_rad", "boresight_y_rad", "boresight_z_rad")):
+            shared[:, :, c[name]] = bore[:, :, k]
+        for axis, name in enumerate(OFFSETS):               # east, north, up
+            shared[:, :, c[name]] = -np.einsum("nij,nj->ni", dpix, m[:, :, axis])
+        grid_turn = dpix @ turn
+        shared[:, :, c["level_east_rad"]] = grid_turn[:, :, 0]
+        shared[:, :, c["level_north_rad"]] = grid_turn[:, :, 1]
+        shared[:, :, c["gimbal_follow"]] = np.einsum("nij,nj->ni", grid_turn, self.tilt)
+        shared[:, :, c["time_offset_s"]] = -np.einsum("nij,nj->ni", dpix @ m, self.vel)
         xd, yd = camera.distort(lens, x, y)
         s = 1.0 + v["focal_scale"]
-        shared[:, 0, 3] = fx / s * xd                       # focal scale
-        shared[:, 1, 3] = fy / s * yd
-        shared[:, 0, 7] = self.width / self.ref_size[0]     # principal point
-        shared[:, 1, 8] = self.height / self.ref_size[1]
-        shared[:, 0, 9] = fx * x * r2                       # k1
-        shared[:, 1, 9] = fy * y * r2
+        shared[:, 0, c["focal_scale"]] = fx / s * xd
+        shared[:, 1, c["focal_scale"]] = fy / s * yd
+        shared[:, 0, c["principal_col_px"]] = self.width / self.ref_size[0]
+        shared[:, 1, c["principal_row_px"]] = self.height / self.ref_size[1]
+        shared[:, 0, c["k1_delta"]] = fx * x * r2
+        shared[:, 1, c["k1_delta"]] = fy * y * r2
         jac_e = dpix @ photo / self.sigma_px[:, None, None]
         jac_p = shared / self.sigma_px[:, None, None]
         return (np.concatenate([jac_p[:, 0], jac_p[:, 1]]),
@@ -477,15 +483,13 @@ def _per_photo(photo, n, values):
     return np.bincount(photo, weights=values, minlength=n)
 
 
-def _normal_blocks(problem, p, e, free, sigma, shared_prior=True):
+def _normal_blocks(problem, p, e, free, sigma):
     """Blocks of the (IRLS-weighted) normal equations: shared × shared (m,
     m), shared × photo (m, n, 6), photo blocks (n, 6, 6), gradients (m,)
-    and (n, 6); photo errors in units of their σ, their prior added, and
-    the shared parameters' priors unless ``shared_prior`` is False."""
+    and (n, 6); photo errors in units of their σ; the priors (the photos'
+    errors', the shared parameters') added."""
     r, w, j_p, j_e = _jacobians(problem, p, e, free, sigma)
     prior_jac, prior_r = _prior_terms(p, free)
-    if not shared_prior:
-        prior_jac = np.zeros_like(prior_jac)
     a_pp = j_p.T @ (j_p * w[:, None]) + np.diag(prior_jac ** 2)
     g_p = j_p.T @ (w * r) + prior_jac * prior_r
     n = problem.n_photos
@@ -591,7 +595,7 @@ def _marginals(a_pp, a_pe, a_ee):
 
 
 # χ² quantiles (95 %) by degrees of freedom, for bias_test.
-CHI2_95 = {1: 3.841, 2: 5.991, 3: 7.815, 4: 9.488}
+CHI2_95 = {1: 3.841, 2: 5.991, 3: 7.815}  # enough for FLIGHT_BIASES' groups
 NO_INFORMATION = 1e-9  # a parameter's data precision below this: the data say nothing
 
 
@@ -613,9 +617,8 @@ def bias_test(problem: Problem, solution: Solution, free, group) -> tuple:
     in_group = group[idx]
     factor = _variance_factor(problem, solution.p, solution.e if solution.photo_sigma.any()
                               else None, free)
-    q_all = np.linalg.inv(solution.cov / factor)  # the posterior precision, SCALE units
-    cov_g = np.linalg.inv(q_all)[np.ix_(in_group, in_group)]
-    q = np.linalg.inv(cov_g)
+    # The group's posterior precision (SCALE units, before the variance factor).
+    q = np.linalg.inv((solution.cov / factor)[np.ix_(in_group, in_group)])
     prior = np.diag(_prior_terms(solution.p, free)[0][in_group] ** 2)
     data = q - prior
     informed = np.diag(data) > NO_INFORMATION * np.diag(q)
@@ -631,8 +634,8 @@ def bias_test(problem: Problem, solution: Solution, free, group) -> tuple:
 def worst_determined(cov, free, p=None, significance=None, max_correlation=0.995):
     """The free parameter (index into NAMES) the data determine worst, or
     None when all are determined.  Parameters with a prior (PRIOR_SIGMA)
-    are never the worst: the prior holds them.  A parameter is undetermined when its σ
-    exceeds DETERMINED_SIGMA, when it is (almost) perfectly correlated with
+    are never the worst: the prior holds them.  A parameter is undetermined
+    when its σ exceeds DETERMINED_SIGMA, when it is (almost) perfectly correlated with
     a more important one, or — where ``significance`` asks for it — when the
     estimate ``p`` is not that many σ from zero.  The worst is one (almost)
     perfectly correlated, else the largest σ / DETERMINED_SIGMA (not the

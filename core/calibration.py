@@ -322,22 +322,23 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     # the data determine (``_select_parameters``).
     allowed = np.ones(len(NAMES), dtype=bool)
     convergence = [m.convergence_deg for m in models]
-    motion = (projection.body_tilts(metas, convergence), projection.velocities(metas, convergence))
+    lean = projection.body_tilts(metas, convergence)
+    velocity = projection.velocities(metas, convergence)
     # The gimbal follow and the time offset are told apart from a level tilt
     # and a position offset only by how the lean and the velocity change
     # from photo to photo; without flight attitudes or speeds, or when they
     # hardly change, they are not fitted.
-    for name, what, values, spread, unit, scale in (
-            ("gimbal_follow", "lean", motion[0], MIN_LEAN_SPREAD_RAD, "°", math.degrees(1.0)),
-            ("time_offset_s", "velocity", motion[1], MIN_VELOCITY_SPREAD_MPS, "m/s", 1.0)):
-        change = values[used] - values[used].mean(axis=0)
-        varies = float(np.sqrt(np.mean(np.sum(change * change, axis=1))))
-        if varies < spread:
+    for name, values, bound, change_text, scale in (
+            ("gimbal_follow", lean, MIN_LEAN_SPREAD_RAD, "lean changes by %.2g°",
+             math.degrees(1.0)),
+            ("time_offset_s", velocity, MIN_VELOCITY_SPREAD_MPS,
+             "velocity changes by %.2g m/s", 1.0)):
+        change = _rms_change(values[used])
+        if change < bound:
             allowed[NAMES.index(name)] = False
             if values.any():
-                notes.append("%s not fitted: the aircraft's %s changes by %.2g %s (rms) "
-                             "between the reference photos" % (name, what, varies * scale,
-                                                                unit))
+                notes.append("%s not fitted: the aircraft's %s (rms) between the reference "
+                             "photos" % (name, change_text % (change * scale)))
     has_lens = any(m.dewarp is not None for m in metas)
     if not has_lens and n_obs < 20:
         allowed[NAMES.index("k1_delta")] = False  # learning a lens needs many points
@@ -346,7 +347,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
     solution, free = _select_parameters(models, observations, mounting, allowed, metas,
-                                        motion, notes, feedback)
+                                        (lean, velocity), notes, feedback)
     p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
     if not free.any():
@@ -479,6 +480,12 @@ def _progress(feedback, fraction, text):
 
 def _canceled(feedback) -> bool:
     return feedback is not None and feedback.canceled()
+
+
+def _rms_change(vectors) -> float:
+    """The rms distance of vectors (n, 3) from their mean."""
+    change = vectors - vectors.mean(axis=0)
+    return float(np.sqrt(np.mean(np.sum(change * change, axis=1))))
 
 
 def _rms(values) -> float:

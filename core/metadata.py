@@ -61,7 +61,8 @@ class PhotoMetadata:
     flight_yaw: Optional[float] = None
     flight_pitch: Optional[float] = None
     flight_roll: Optional[float] = None
-    speed_ned: Optional[Tuple[float, float, float]] = None  # m/s, FlightX/Y/ZSpeed
+    # DJI's FlightXSpeed, FlightYSpeed, FlightZSpeed: m/s north, east, down.
+    speed_ned: Optional[Tuple[float, float, float]] = None
     focal_mm: Optional[float] = None
     focal35_mm: Optional[float] = None
     focal_plane_px_per_mm: Optional[float] = None

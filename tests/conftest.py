@@ -1,27 +1,18 @@
 """Shared fixtures.  pytest-qgis starts a headless QgsApplication for the
 session; the plugin is imported as the package ``directgeo`` from
-``.build/plugins`` (a link to the repository root), as QGIS imports it."""
+``.build/plugins`` (a link to the repository root), as QGIS imports it
+(``pluginpath``)."""
 
 import json
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 
 import pytest
 from qgis.core import QgsProcessingFeedback
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PLUGINS = os.path.join(ROOT, ".build", "plugins")
-SHARED_DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data"))
-
-os.makedirs(PLUGINS, exist_ok=True)
-if not os.path.exists(os.path.join(PLUGINS, "directgeo")):
-    os.symlink(os.path.join("..", ".."), os.path.join(PLUGINS, "directgeo"))
-if PLUGINS not in sys.path:
-    sys.path.insert(0, PLUGINS)
-os.environ.setdefault("PROJ_DATA", "/usr/share/proj")
+from pluginpath import PLUGINS, ROOT, SHARED_DATA  # noqa: F401  (ROOT for the tests)
 
 
 def shared_path(*parts):

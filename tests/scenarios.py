@@ -15,7 +15,8 @@ from directgeo.core import calibration, metadata, projection, terrain
 from virtualdrone import Flight, make_flight
 
 
-def _read(drone, folder):
+def read_photos(drone, folder):
+    """The drone's photos written as JPEGs into ``folder`` and read back."""
     os.makedirs(folder, exist_ok=True)
     return [metadata.read_photo(p) for p in drone.write_photos(folder)]
 
@@ -28,7 +29,7 @@ def nadir_rtk_footprints(folder, seed=11):
                     gps_noise_m=0.02, alt_noise_m=0.03, angle_noise_deg=0.1, seed=seed)
     drone = make_flight(flight, height_agl=100.0, pitch=-90.0, lines=4, per_line=6,
                         spacing_m=60.0)
-    metas = _read(drone, folder)
+    metas = read_photos(drone, folder)
     ref = [1, 8, 15, 22]
     obs = []
     for k, i in enumerate(ref):
@@ -36,9 +37,8 @@ def nadir_rtk_footprints(folder, seed=11):
         corners[:, :2] += rng.normal(0.0, 0.3, (4, 2))
         obs.append(calibration.corner_observation(k, corners, flight.width, flight.height))
     result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg)
-    others = [i for i in range(len(metas)) if i not in ref]
     ground = terrain.Plane(flight.ground_z)
-    return _errors(drone, metas, others, result.correction, ground) + (result,)
+    return held_out_errors(drone, metas, ref, result.correction, ground) + (result,)
 
 
 def oblique_hills_gcps(folder, seed=12):
@@ -51,7 +51,7 @@ def oblique_hills_gcps(folder, seed=12):
                     seed=seed)
     drone = make_flight(flight, height_agl=100.0, pitch=-50.0, lines=4, per_line=6,
                         spacing_m=70.0, hilly=True)
-    metas = _read(drone, folder)
+    metas = read_photos(drone, folder)
     ref = [0, 5, 9, 14, 20]
     obs = []
     for k, i in enumerate(ref):
@@ -61,11 +61,14 @@ def oblique_hills_gcps(folder, seed=12):
         obs.append(calibration.Observation(k, col, row, g[:, 2:], "gcp"))
     result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg,
                                    ground=drone.ground)
+    return held_out_errors(drone, metas, ref, result.correction, drone.ground) + (result,)
+
+
+def held_out_errors(drone, metas, ref, correction, ground):
+    """Ground errors (m, ``VirtualDrone.evaluate``) of the photos not in
+    ``ref`` (indices into ``metas``, the calibration's references) under
+    ``correction`` and under the metadata alone."""
     others = [i for i in range(len(metas)) if i not in ref]
-    return _errors(drone, metas, others, result.correction, drone.ground) + (result,)
-
-
-def _errors(drone, metas, others, correction, ground):
     shots = [drone.shots[i] for i in others]
     cal = [projection.photo_model(metas[i], correction, epsg=drone.epsg) for i in others]
     unc = [projection.photo_model(metas[i], epsg=drone.epsg) for i in others]
@@ -81,17 +84,13 @@ def p4rtk_leave_one_out(folder, seed=0, gcps_per_photo=12):
     truth = SfmTruth(folder)
     metas = [metadata.read_photo(p) for p in sorted(glob.glob(os.path.join(folder, "*.JPG")))]
     rng = np.random.default_rng(seed)
-    col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
-                           np.linspace(0.05, 0.95, 7) * truth.height)
+    col, row = truth.evaluation_pixels()
     cal_err, unc_err, results = [], [], []
     for k, held in enumerate(metas):
         train = [m for m in metas if m is not held]
-        obs = []
-        for j, meta in enumerate(train):
-            c = rng.uniform(300, truth.width - 300, gcps_per_photo)
-            r = rng.uniform(300, truth.height - 300, gcps_per_photo)
-            pts, ok = truth.ground(meta.photo[:-4], c, r)
-            obs.append(calibration.Observation(j, c[ok], r[ok], pts[ok], "gcp"))
+        obs = [calibration.Observation(
+                   j, *truth.control_points(meta.photo[:-4], gcps_per_photo, rng), "gcp")
+               for j, meta in enumerate(train)]
         result = calibration.calibrate(train, obs, 32651, ground=truth.dsm,
                                        leave_one_out=False)
         results.append(result)
@@ -99,7 +98,7 @@ def p4rtk_leave_one_out(folder, seed=0, gcps_per_photo=12):
         for correction, sink in ((result.correction, cal_err),
                                  (projection.Correction(), unc_err)):
             model = projection.photo_model(held, correction, epsg=32651)
-            pts, ok, _ = projection.pixel_to_ground(model, col.ravel(), row.ravel(), truth.dsm)
+            pts, ok, _ = projection.pixel_to_ground(model, col, row, truth.dsm)
             good = ok & ok_t
             sink.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
     return np.concatenate(cal_err), np.concatenate(unc_err), results

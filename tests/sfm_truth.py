@@ -97,6 +97,23 @@ class SfmTruth:
         u, _, vt = np.linalg.svd(axes)  # the nearest rotation (the projection's scale out)
         return u @ vt
 
+    def evaluation_pixels(self):
+        """The pixels errors are measured on (flat col, row arrays): a 9 × 7
+        grid from 5 % to 95 % of the frame, col right and row down from the
+        image corner."""
+        col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * self.width,
+                               np.linspace(0.05, 0.95, 7) * self.height)
+        return col.ravel(), row.ravel()
+
+    def control_points(self, shot, n, rng, margin_px=300.0):
+        """``n`` random pixels of a shot at least ``margin_px`` from its edges
+        with their truth ground points: (col, row, points (N, 3)), those whose
+        ray misses the DSM left out."""
+        col = rng.uniform(margin_px, self.width - margin_px, n)
+        row = rng.uniform(margin_px, self.height - margin_px, n)
+        points, ok = self.ground(shot, col, row)
+        return col[ok], row[ok], points[ok]
+
     def ground(self, shot, col, row, max_range=1000.0):
         """Truth ground points (N, 3) of pixels of a shot and an ok mask."""
         r, centre = self.shots[shot]

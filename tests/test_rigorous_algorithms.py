@@ -244,23 +244,18 @@ def test_real_p4rtk_frames_through_qgis_process(tmp_path):
     rng = np.random.default_rng(0)
     features = []
     for shot in ("100_0005_0018", "100_0005_0136", "100_0005_0140"):
-        col = rng.uniform(300, truth.width - 300, 12)
-        row = rng.uniform(300, truth.height - 300, 12)
-        pts, ok = truth.ground(shot, col, row)
         features += [({"type": "Point", "coordinates": [float(p[0]), float(p[1])]},
                       {"photo": shot + ".JPG", "col": float(c), "row": float(r), "z": float(p[2])})
-                     for c, r, p in zip(col[ok], row[ok], pts[ok])]
+                     for c, r, p in zip(*truth.control_points(shot, 12, rng))]
     gcps = write_geojson(tmp_path / "gcps.geojson", features, 32651)
     cal = str(tmp_path / "cal.json")
     qgis_process_json("run", "directgeo:calibrate", "--", "PHOTOS=%s" % folder,
                       "REFERENCE=%s" % gcps, "DEM=%s" % dsm, "OUTPUT=%s" % cal)
     doc = json.load(open(cal))
     assert doc["version"] == 2 and "time_offset_s" in doc["free"]
-    col, row = np.meshgrid(np.linspace(0.05, 0.95, 9) * truth.width,
-                           np.linspace(0.05, 0.95, 7) * truth.height)
     pixels = tmp_path / "pixels.csv"
     pixels.write_text("photo,col,row\n" + "".join(
-        "%s.JPG,%.2f,%.2f\n" % (held, c, r) for c, r in zip(col.ravel(), row.ravel())))
+        "%s.JPG,%.2f,%.2f\n" % (held, c, r) for c, r in zip(*truth.evaluation_pixels())))
     errors = {}
     for label, extra in (("calibrated", ["CALIBRATION=%s" % cal]), ("metadata", [])):
         out = str(tmp_path / ("%s.gpkg" % label))

@@ -14,10 +14,6 @@ from directgeo.core.adjustment import NAMES
 from virtualdrone import Flight, make_flight
 
 
-def photos(drone, tmp_path):
-    return [metadata.read_photo(p) for p in drone.write_photos(tmp_path)]
-
-
 def gcp_observations(drone, indices, rng, per_photo=8, pixel_noise=0.5):
     obs = []
     for k, i in enumerate(indices):
@@ -51,7 +47,7 @@ def test_injected_parameters_are_recovered_within_their_sigma(tmp_path):
     flight = Flight(boresight_deg=(0.7, -0.4, 0.9), focal_error=0.05, alt_bias_m=2.0,
                     rtk=False, gps_noise_m=0.05, angle_noise_deg=0.02, seed=5)
     drone = make_flight(flight, height_agl=90.0, pitch=-55.0, hilly=True)
-    metas = photos(drone, tmp_path)
+    metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(5)
     ref = [0, 4, 8, 13, 17, 21]
     result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
@@ -70,17 +66,15 @@ def test_reversed_camera_is_found_among_the_24_mountings(tmp_path):
     flight = Flight(boresight_deg=(0.0, 0.0, 180.0), focal_error=0.0, angle_noise_deg=0.02,
                     seed=6)
     drone = make_flight(flight, height_agl=80.0, pitch=-70.0)
-    metas = photos(drone, tmp_path)
+    metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(6)
     ref = [0, 7, 12, 19]
     result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
                                    drone.epsg)
     assert result.correction.mounting != 0
     assert any("mounting" in n for n in result.notes)
-    others = [i for i in range(len(metas)) if i not in ref]
-    models = [projection.photo_model(metas[i], result.correction, epsg=drone.epsg)
-              for i in others]
-    errors = drone.evaluate(models, [drone.shots[i] for i in others], terrain.Plane(50.0))
+    errors, _ = scenarios.held_out_errors(drone, metas, ref, result.correction,
+                                          terrain.Plane(50.0))
     assert np.median(errors) < 0.3
 
 
@@ -91,7 +85,7 @@ def test_flight_yaw_is_chosen_when_the_gimbal_yaw_is_relative(tmp_path):
     flight = Flight(gimbal_yaw_relative=True, flight_yaw_offset_deg=-2.0, focal_error=0.0,
                     angle_noise_deg=0.02, seed=7)
     drone = make_flight(flight, height_agl=80.0, pitch=-60.0)
-    metas = photos(drone, tmp_path)
+    metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(7)
     ref = [1, 6, 13, 18]
     result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
@@ -105,7 +99,7 @@ def test_undetermined_parameters_are_held_fixed_and_reported(tmp_path):
     # scale the footprint alike; only the focal (more important) is fitted.
     flight = Flight(focal_error=0.05, rtk=False, gps_noise_m=0.05, angle_noise_deg=0.02, seed=8)
     drone = make_flight(flight, height_agl=100.0, pitch=-90.0)
-    metas = photos(drone, tmp_path)
+    metas = scenarios.read_photos(drone, tmp_path)
     ref = [0, 7, 14, 21]
     obs = [calibration.corner_observation(k, drone.footprint_polygon(drone.shots[i]),
                                           flight.width, flight.height)
@@ -120,7 +114,7 @@ def test_undetermined_parameters_are_held_fixed_and_reported(tmp_path):
 def test_too_few_observations_fit_fewer_parameters_and_say_so(tmp_path):
     flight = Flight(seed=9)
     drone = make_flight(flight, height_agl=100.0, pitch=-60.0)
-    metas = photos(drone, tmp_path)
+    metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(9)
     obs = gcp_observations(drone, [3], rng, per_photo=2)
     result = calibration.calibrate([metas[3]], obs, drone.epsg)
@@ -169,7 +163,7 @@ def test_analytic_jacobians_match_finite_differences(tmp_path):
                     dewarp=True, body_lean_deg=12.0, speed_mps=7.0, rtk=False, gps_noise_m=0.5,
                     seed=22)
     drone = make_flight(flight, height_agl=90.0, pitch=-60.0, lines=2, per_line=3, hilly=True)
-    metas = photos(drone, tmp_path)
+    metas = scenarios.read_photos(drone, tmp_path)
     models = [projection.photo_model(m, epsg=drone.epsg) for m in metas]
     convergence = [m.convergence_deg for m in models]
     lean = projection.body_tilts(metas, convergence)
@@ -207,18 +201,13 @@ def lean_flight(tmp_path, ref=(0, 3, 7, 10, 14, 20), **biases):
                     rtk=True, gps_noise_m=0.02, angle_noise_deg=0.05, body_lean_deg=10.0,
                     speed_mps=7.0, seed=23, **biases)
     drone = make_flight(flight, height_agl=100.0, pitch=-60.0, hilly=True)
-    metas = photos(drone, tmp_path)
-    ref = list(ref)
+    metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(23)
     result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
                                    drone.epsg, ground=drone.ground)
-    others = [i for i in range(len(metas)) if i not in ref]
-    errors = {}
-    for label, correction in (("calibrated", result.correction),
-                              ("metadata", projection.Correction())):
-        models = [projection.photo_model(metas[i], correction, epsg=drone.epsg) for i in others]
-        errors[label] = drone.evaluate(models, [drone.shots[i] for i in others], drone.ground)
-    return result, errors
+    calibrated, uncalibrated = scenarios.held_out_errors(drone, metas, ref, result.correction,
+                                                         drone.ground)
+    return result, {"calibrated": calibrated, "metadata": uncalibrated}
 
 
 def test_level_tilt_gimbal_follow_and_time_offset_are_learnt_when_present(tmp_path):

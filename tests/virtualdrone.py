@@ -86,9 +86,14 @@ class VirtualDrone:
                                  f.width / 2.0 + f.true_pp[0], f.height / 2.0 + f.true_pp[1],
                                  k1=k1, k2=k2, k3=k3, p1=p1, p2=p2, source="truth")
 
+    def convergence_deg(self, xy) -> float:
+        """The meridian convergence at a grid point (grid azimuth = true
+        azimuth − convergence)."""
+        lon, lat = geodesy.utm_to_lonlat(xy[0], xy[1], self.epsg)
+        return float(geodesy.meridian_convergence_deg(lon, lat, self.epsg))
+
     def true_model(self, shot: Shot) -> projection.PhotoModel:
-        lon, lat = geodesy.utm_to_lonlat(shot.position[0], shot.position[1], self.epsg)
-        gamma = float(geodesy.meridian_convergence_deg(lon, lat, self.epsg))
+        gamma = self.convergence_deg(shot.position)
         f = self.flight
         r = rotation.enu_from_cam(shot.yaw, shot.pitch, shot.roll, gamma)
         r = r @ rotation.small_rotation(np.radians(f.boresight_deg))
@@ -186,10 +191,8 @@ def make_flight(flight: Flight, *, height_agl=100.0, pitch=-90.0, lines=4, per_l
                 y -= back if heading == 0.0 else -back
             z = takeoff_z + height_agl
             pos = np.array([x, y, z])
-            lon, lat = geodesy.utm_to_lonlat(x, y, epsg)
-            gamma = float(geodesy.meridian_convergence_deg(lon, lat, epsg))
             # Metadata yaw is from true north; the grid heading is `heading`.
-            yaw_true = heading + gamma
+            yaw_true = heading + drone.convergence_deg(pos)
             shot = Shot(name="%s_%04d" % (prefix, k + 1), position=pos,
                         yaw=_wrap(yaw_true), pitch=pitch, roll=0.0)
             if flight.body_lean_deg:
@@ -214,7 +217,7 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
     if f.speed_mps:
         # Along the line (grid heading 0 or 180°); the fix is where the
         # camera was time_offset_s before the exposure.
-        heading = math.radians(shot.yaw - _convergence(drone, shot))
+        heading = math.radians(shot.yaw - drone.convergence_deg(shot.position))
         north, east = f.speed_mps * math.cos(heading), f.speed_mps * math.sin(heading)
         speed_ned = (round(north, 2), round(east, 2), 0.0)
         e = e - f.time_offset_s * np.array([east, north])
@@ -241,11 +244,6 @@ def metadata_spec(drone: VirtualDrone, shot: Shot, rng, takeoff_z) -> PhotoSpec:
         k1, k2, p1, p2, k3 = f.true_lens
         spec.dewarp = (f.true_f_px, f.true_f_px, f.true_pp[0], f.true_pp[1], k1, k2, p1, p2, k3)
     return spec
-
-
-def _convergence(drone: VirtualDrone, shot: Shot) -> float:
-    lon, lat = geodesy.utm_to_lonlat(shot.position[0], shot.position[1], drone.epsg)
-    return float(geodesy.meridian_convergence_deg(lon, lat, drone.epsg))
 
 
 def with_flight(drone: VirtualDrone, **changes) -> VirtualDrone:

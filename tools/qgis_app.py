@@ -4,15 +4,14 @@ demo and benchmark scripts (the tests use pytest-qgis instead)."""
 import os
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PLUGINS = os.path.join(ROOT, ".build", "plugins")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "tests"))
+from pluginpath import ROOT  # noqa: E402,F401  (the plugin on the path; ROOT for the demo)
 
 
 def start_qgis():
     """The QgsApplication (kept alive by the caller) and the loaded plugin."""
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-    os.environ.setdefault("PROJ_DATA", "/usr/share/proj")
-    sys.path.insert(0, PLUGINS)
     sys.path.insert(0, "/usr/share/qgis/python/plugins")
     from qgis.core import QgsApplication
 

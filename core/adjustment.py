@@ -371,10 +371,15 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
 
     Each of ``rounds`` re-estimates the attitude σ (one per axis for all
     photos) and, for the photos in ``estimate_position``, the position σ,
-    from the photos' errors the last fit implies, EM style (σ² = mean of e²
-    + posterior variance, Bessel-corrected since the shared parameters take
-    their mean), within ATTITUDE_BOUNDS_RAD and GPS_BOUNDS_M.  ``p0`` and
-    ``e0`` start the fit (a warm start from a previous solution).
+    from the photos' errors the last fit implies, EM style: σ² = mean of
+    (e² + posterior variance of e), within ATTITUDE_BOUNDS_RAD and
+    GPS_BOUNDS_M.  The posterior variance is the marginal one, with the
+    shared parameters' uncertainty in it, so this is the restricted (REML)
+    estimate: what the shared boresight and offset take of the photos'
+    errors is already counted, and a Bessel factor on top would count it
+    twice (σ² = SS/(n − 2) for one shared mean, never converging with two
+    photos).  ``p0`` and ``e0`` start the fit (a warm start from a previous
+    solution).
     """
     p = np.array(p0, dtype=float)
     e = np.zeros((problem.n_photos, 6)) if e0 is None else np.array(e0, dtype=float)
@@ -386,10 +391,6 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
                         cost=cost, photo_sigma=np.zeros((problem.n_photos, 6)))
     sigma = np.array(photo_sigma, dtype=float)
     used = np.bincount(problem.obs_photo, minlength=problem.n_photos) > 0
-    n_used = int(used.sum())
-    # Bessel's correction: the shared boresight and offset take the mean of
-    # the photos' errors, one degree of freedom per component.
-    bessel = n_used / (n_used - 1) if n_used > 1 else 1.0
     for _ in range(rounds):
         p, e, cost = _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol)
         a_pp, a_pe, a_ee, _, g_e = _normal_blocks(problem, p, e, free, sigma)
@@ -399,11 +400,11 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
         implied = e - np.einsum("nkl,nl->nk", np.linalg.inv(a_ee), g_e) * sigma
         second = implied ** 2 + e_var * sigma ** 2
         lo, hi = ATTITUDE_BOUNDS_RAD
-        sigma[:, :3] = np.sqrt(np.clip(bessel * second[used, :3].mean(axis=0), lo * lo,
+        sigma[:, :3] = np.sqrt(np.clip(second[used, :3].mean(axis=0), lo * lo,
                                        hi * hi))
         if estimate_position is not None and (estimate_position & used).any():
             lo, hi = GPS_BOUNDS_M
-            pos = bessel * second[estimate_position & used, 3:].mean()
+            pos = second[estimate_position & used, 3:].mean()
             sigma[estimate_position, 3:] = math.sqrt(min(max(pos, lo * lo), hi * hi))
     a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, p, e, free, sigma)
     cov, _ = _marginals(a_pp, a_pe, a_ee)
@@ -519,10 +520,12 @@ def leave_one_photo_out(problem: Problem, solution: Solution, free) -> dict:
     estimate by (S − S_i)⁻¹ b_i.  Exact for a linear problem and as good as a
     refit near the optimum, at the cost of one Jacobian."""
     free_idx = np.nonzero(free)[0]
+    n, m = problem.n_photos, len(free_idx)
+    if not m:  # nothing fitted: every photo's refit is the metadata as is
+        return {int(i): solution.p.copy() for i in np.unique(problem.obs_photo)}
     random_effects = solution.photo_sigma.any()
     sigma = solution.photo_sigma if random_effects else None
     r, w, j_p, j_e = _jacobians(problem, solution.p, solution.e, free, sigma)
-    n, m = problem.n_photos, len(free_idx)
     photo = problem.res_photo
     s_i = np.zeros((n, m, m))
     b_i = np.zeros((n, m))
@@ -548,7 +551,7 @@ def leave_one_photo_out(problem: Problem, solution: Solution, free) -> dict:
     total = s_i.sum(axis=0) + np.diag(_prior_terms(solution.p, free)[0] ** 2)
     out = {}
     for i in np.unique(problem.obs_photo):
-        step = np.linalg.solve(total - s_i[i] + 1e-9 * np.eye(m), b_i[i]) if m else np.zeros(0)
+        step = np.linalg.solve(total - s_i[i] + 1e-9 * np.eye(m), b_i[i])
         p = solution.p.copy()
         p[free_idx] += step * SCALE[free_idx]
         out[int(i)] = p

@@ -421,7 +421,10 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     The flight biases (``adjustment.FLIGHT_BIASES``: level tilt, gimbal
     follow, time offset — effects of some flights, not of most) are fitted
     against their priors and each kept only when a Wald test finds it
-    significant; the fit is redone without those that are not.  ``motion``
+    significant; the fit is redone without those that are not, and with
+    every other allowed parameter free again: one held because a rejected
+    bias could have taken its part (a boresight against a level tilt) is
+    determined without it.  ``motion``
     is (body lean, velocity) per photo; the tests' outcomes go to ``notes``.
     Returns the final Solution and its free mask."""
     problem = Problem(models, observations, mounting, *motion)
@@ -446,7 +449,7 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
         if not significant:
             drop |= biases
     if drop.any():
-        free = free & ~drop
+        free = allowed & ~drop
         sol = _fit_determined(problem, free, np.where(drop, 0.0, sol.p), sol.photo_sigma,
                               sol.e, 1, estimate_position, significance, feedback)
     return sol, free

@@ -140,17 +140,18 @@ def test_leave_one_out_and_uncalibrated_errors_are_reported(tmp_path):
 def test_real_p4rtk_frames_leave_one_frame_out():
     """Independent truth (OpenSfM poses cast on the ODM DSM).  The metadata
     alone are off by 3.4 m (median) there; a convention error would be tens
-    of metres.  The calibration must better halve it here; see the README
-    for the figures and for what the frames' own attitude errors leave."""
+    of metres.  The calibration must at least halve it; see the README for
+    the figures and for what the frames' own attitude errors leave."""
     folder = shared_path("p4rtk-oblique")
     cal, unc, results = scenarios.p4rtk_leave_one_out(folder)
     assert 2.5 < np.median(unc) < 4.5
-    assert np.median(cal) < 0.5 * np.median(unc)
-    assert np.percentile(cal, 90) < 0.6 * np.percentile(unc, 90)
-    # The frames share a level tilt and lean with the aircraft: three folds
-    # of four find it significant; the exposure lags the RTK fix (about
-    # 80 ms at 7 m/s) in every fold.
-    assert sum("gimbal_follow" in r.free for r in results) >= 3
+    # What the rigorous method promises there (README, bench/accuracy.py).
+    assert np.median(cal) <= 1.5
+    assert np.percentile(cal, 90) <= 3.0
+    assert np.median(cal) <= 0.5 * np.median(unc)
+    # The frames share a level tilt and lean with the aircraft, and the
+    # exposure lags the RTK fix (about 80 ms at 7 m/s): every fold finds both.
+    assert all("gimbal_follow" in r.free for r in results)
     assert all(0.03 < r.values["time_offset_s"] < 0.15 for r in results)
     for result in results:
         # The GPS-to-SfM shift (about 1.5 m south-west) is learnt every time.
@@ -255,6 +256,38 @@ def test_flight_biases_stay_out_when_the_flight_has_none(tmp_path):
     assert any("not significant, held at zero" in n for n in result.notes)
     assert result.to_doc()["version"] == 1
     assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])
+
+
+def test_two_reference_photos_determine_the_boresight(tmp_path):
+    # Two photos, one per heading: the photos' own attitude σ comes from one
+    # difference per axis.  Its restricted (REML) estimate must converge
+    # there, and a boresight axis held while a level tilt could take its
+    # part must be fitted again once the tilt is rejected.
+    result, errors = lean_flight(tmp_path, ref=(0, 10))
+    for name, truth_deg in zip(("boresight_x_rad", "boresight_y_rad", "boresight_z_rad"),
+                               (0.3, -0.4, 0.2)):
+        assert name in result.free, name
+        assert math.degrees(result.values[name]) == pytest.approx(truth_deg, abs=0.1), name
+    assert all(len(photo.loo_m) == 8 for photo in result.photos)
+    assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])
+
+
+def test_references_that_determine_nothing_keep_the_metadata(tmp_path):
+    # Attitude noise of 2° per photo: two photos cannot tell a boresight from
+    # it, RTK positions and DJI's lens are trusted.  Nothing is fitted, and
+    # the leave-one-out error is then the metadata's own.
+    flight = Flight(focal_error=0.0, dewarp=True, rtk=True, gps_noise_m=0.02,
+                    angle_noise_deg=2.0, seed=5)
+    drone = make_flight(flight, height_agl=100.0, pitch=-60.0)
+    metas = scenarios.read_photos(drone, tmp_path)
+    ref = (0, 10)
+    result = calibration.calibrate([metas[i] for i in ref],
+                                   gcp_observations(drone, ref, np.random.default_rng(5)),
+                                   drone.epsg)
+    assert result.free == []
+    assert not any(result.values.values())
+    assert any("determine no parameter" in n for n in result.notes)
+    assert result.loo_rmse_m == pytest.approx(result.uncalibrated_rmse_m)
 
 
 @pytest.mark.parametrize("change, reason", [

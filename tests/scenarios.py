@@ -53,15 +53,32 @@ def oblique_hills_gcps(folder, seed=12):
                         spacing_m=70.0, hilly=True)
     metas = read_photos(drone, folder)
     ref = [0, 5, 9, 14, 20]
-    obs = []
-    for k, i in enumerate(ref):
-        g = drone.gcps(drone.shots[i], 8, rng)
-        col = g[:, 0] + rng.normal(0.0, 1.0, len(g))
-        row = g[:, 1] + rng.normal(0.0, 1.0, len(g))
-        obs.append(calibration.Observation(k, col, row, g[:, 2:], "gcp"))
-    result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg,
-                                   ground=drone.ground)
+    result = calibration.calibrate([metas[i] for i in ref],
+                                   gcp_observations(drone, ref, rng, pixel_noise=1.0),
+                                   drone.epsg, ground=drone.ground)
     return held_out_errors(drone, metas, ref, result.correction, drone.ground) + (result,)
+
+
+def lean_flight_drone(angle_noise_deg=0.05, seed=23, **biases):
+    """An oblique (−60°) RTK flight over hills at 7 m/s whose aircraft leans
+    (σ 10°), DJI lens data, boresight (0.3, −0.4, 0.2)°; ``biases`` are
+    Flight's level_tilt_deg, gimbal_follow, time_offset_s."""
+    flight = Flight(boresight_deg=(0.3, -0.4, 0.2), focal_error=0.0, dewarp=True,
+                    rtk=True, gps_noise_m=0.02, angle_noise_deg=angle_noise_deg,
+                    body_lean_deg=10.0, speed_mps=7.0, seed=seed, **biases)
+    return make_flight(flight, height_agl=100.0, pitch=-60.0, hilly=True)
+
+
+def gcp_observations(drone, indices, rng, per_photo=8, pixel_noise=0.5):
+    """Ground control points on the photos ``indices`` of a virtual flight,
+    clicked with ``pixel_noise`` px σ; observation k is on reference k."""
+    obs = []
+    for k, i in enumerate(indices):
+        g = drone.gcps(drone.shots[i], per_photo, rng)
+        col = g[:, 0] + rng.normal(0.0, pixel_noise, len(g))
+        row = g[:, 1] + rng.normal(0.0, pixel_noise, len(g))
+        obs.append(calibration.Observation(k, col, row, g[:, 2:], "gcp"))
+    return obs
 
 
 def held_out_errors(drone, metas, ref, correction, ground):

@@ -35,7 +35,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import camera, rotation
+from . import camera, rotation, statistics
 
 # Shared parameters in order of physical importance, with the scale used to
 # normalise them (a typical size) and the σ below which the data are said to
@@ -79,11 +79,17 @@ CORNER_GROUND_SIGMA_M = 0.5   # a footprint corner digitised on a map
 GCP_GROUND_SIGMA_M = 0.05     # a surveyed ground control point
 GCP_PIXEL_SIGMA_PX = 1.0      # where it was clicked in the photo
 
-# Per-photo errors: starting σ, and the bounds of their estimates.
+# Per-photo errors: a-priori σ, and the bounds of their estimates.
 ATTITUDE_PRIOR_RAD = (math.radians(0.3), math.radians(0.3), math.radians(0.5))
 ATTITUDE_BOUNDS_RAD = (math.radians(0.02), math.radians(3.0))
 GPS_PRIOR_M = 1.0
 GPS_BOUNDS_M = (0.05, 5.0)
+# The a-priori σ counts as this many photos in the σ estimated from the
+# references.  Two or three photos alone give a σ of one or two degrees of
+# freedom: it can fall to nothing, and a test it scales lets noise in most
+# of the time.  With many photos the data decide.  One photo's worth was the
+# best of 0, 1 and 3 on the virtual flights of bench/flight_biases.py.
+PRIOR_DOF = 1.0
 RTK_FIXED = 50                # DJI RtkFlag of a fixed solution
 RTK_MIN_SIGMA_M = 0.02
 
@@ -371,15 +377,16 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
 
     Each of ``rounds`` re-estimates the attitude σ (one per axis for all
     photos) and, for the photos in ``estimate_position``, the position σ,
-    from the photos' errors the last fit implies, EM style: σ² = mean of
-    (e² + posterior variance of e), within ATTITUDE_BOUNDS_RAD and
-    GPS_BOUNDS_M.  The posterior variance is the marginal one, with the
-    shared parameters' uncertainty in it, so this is the restricted (REML)
-    estimate: what the shared boresight and offset take of the photos'
-    errors is already counted, and a Bessel factor on top would count it
-    twice (σ² = SS/(n − 2) for one shared mean, never converging with two
-    photos).  ``p0`` and ``e0`` start the fit (a warm start from a previous
-    solution).
+    from the photos' errors the last fit implies, EM style: σ² = (ν₀σ₀² +
+    Σ (e² + posterior variance of e)) / (ν₀ + n) over the n photos, σ₀ the
+    a-priori σ (ATTITUDE_PRIOR_RAD, GPS_PRIOR_M) weighted as ν₀ = PRIOR_DOF
+    photos, within ATTITUDE_BOUNDS_RAD and GPS_BOUNDS_M.  The posterior
+    variance is the marginal one, with the shared parameters' uncertainty in
+    it, so this is the restricted (REML) estimate: what the shared boresight
+    and offset take of the photos' errors is already counted, and a Bessel
+    factor on top would count it twice (σ² = SS/(n − 2) for one shared mean,
+    never converging with two photos).  ``p0`` and ``e0`` start the fit (a
+    warm start from a previous solution).
     """
     p = np.array(p0, dtype=float)
     e = np.zeros((problem.n_photos, 6)) if e0 is None else np.array(e0, dtype=float)
@@ -400,11 +407,13 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
         implied = e - np.einsum("nkl,nl->nk", np.linalg.inv(a_ee), g_e) * sigma
         second = implied ** 2 + e_var * sigma ** 2
         lo, hi = ATTITUDE_BOUNDS_RAD
-        sigma[:, :3] = np.sqrt(np.clip(second[used, :3].mean(axis=0), lo * lo,
-                                       hi * hi))
+        attitude = ((PRIOR_DOF * np.square(ATTITUDE_PRIOR_RAD) + second[used, :3].sum(axis=0))
+                    / (PRIOR_DOF + used.sum()))
+        sigma[:, :3] = np.sqrt(np.clip(attitude, lo * lo, hi * hi))
         if estimate_position is not None and (estimate_position & used).any():
             lo, hi = GPS_BOUNDS_M
-            pos = second[estimate_position & used, 3:].mean()
+            own = second[estimate_position & used, 3:]  # one σ for all three axes
+            pos = (PRIOR_DOF * 3 * GPS_PRIOR_M ** 2 + own.sum()) / (PRIOR_DOF * 3 + own.size)
             sigma[estimate_position, 3:] = math.sqrt(min(max(pos, lo * lo), hi * hi))
     a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, p, e, free, sigma)
     cov, _ = _marginals(a_pp, a_pe, a_ee)
@@ -597,16 +606,41 @@ def _marginals(a_pp, a_pe, a_ee):
     return cov, var
 
 
-# χ² quantiles (95 %) by degrees of freedom, for bias_test.
-CHI2_95 = {1: 3.841, 2: 5.991, 3: 7.815}  # enough for FLIGHT_BIASES' groups
 NO_INFORMATION = 1e-9  # a parameter's data precision below this: the data say nothing
 
+# The shared parameters that take a part of the photos' own attitude errors,
+# and of their position errors (scale_dof).
+ATTITUDE_PARAMETERS = ("boresight_x_rad", "boresight_y_rad", "boresight_z_rad",
+                       "level_east_rad", "level_north_rad", "gimbal_follow")
+POSITION_PARAMETERS = OFFSETS + ("time_offset_s",)
 
-def bias_test(problem: Problem, solution: Solution, free, group) -> tuple:
+
+def scale_dof(problem: Problem, free, group, estimate_position) -> float:
+    """The degrees of freedom of the photos' error σ that scale the test of
+    ``group`` (mask): the error components they are estimated from — three
+    attitude angles per reference photo and per PRIOR_DOF; for a position
+    bias, three position components per photo whose position σ is estimated
+    and per PRIOR_DOF (``math.inf`` when every photo's is known: RTK fixed)
+    — less the free shared parameters that take a part of those errors.
+    With two or three photos this is a handful, and the test must say so
+    (``statistics.wald_bound``)."""
+    used = np.bincount(problem.obs_photo, minlength=problem.n_photos) > 0
+    if any(group[_COLUMN[name]] for name in ATTITUDE_PARAMETERS):
+        photos, takers = int(used.sum()), ATTITUDE_PARAMETERS
+    else:
+        photos = int((used & np.asarray(estimate_position, dtype=bool)).sum())
+        if not photos:
+            return math.inf
+        takers = POSITION_PARAMETERS
+    return 3 * (photos + PRIOR_DOF) - sum(bool(free[_COLUMN[name]]) for name in takers)
+
+
+def bias_test(problem: Problem, solution: Solution, free, group, nu=math.inf) -> tuple:
     """Whether the parameters ``group`` (mask, within ``free``), fitted
     against their priors in ``solution``, differ from zero more than chance:
     a Wald test on the estimates the data alone give, as ``(statistic,
-    degrees of freedom, significant at 95 %)``.
+    degrees of freedom, 95 % bound)``; significant when the statistic
+    exceeds the bound.
 
     With the priors' precision P (diagonal, on the group only), the group's
     posterior precision is Q = S + P, S the data's, and its posterior mean
@@ -614,8 +648,11 @@ def bias_test(problem: Problem, solution: Solution, free, group) -> tuple:
     follow from the fit with priors without a second one.  The variance
     components (the photos' own attitude σ) are those of the fit with the
     group: fitted without it, they swallow what it explains and the test
-    loses its power.  Parameters the data say nothing about (a gimbal follow
-    without flight attitudes) are not counted."""
+    loses its power.  They are estimated, with ``nu`` degrees of freedom
+    (``scale_dof``), so the bound is dof·F(dof, nu), not χ²: with a few
+    reference photos a χ² bound lets noise through most of the time
+    (``bench/flight_biases.py``).  Parameters the data say nothing about (a
+    gimbal follow without flight attitudes) are not counted."""
     idx = np.nonzero(free)[0]
     in_group = group[idx]
     factor = _variance_factor(problem, solution.p, solution.e if solution.photo_sigma.any()
@@ -627,11 +664,11 @@ def bias_test(problem: Problem, solution: Solution, free, group) -> tuple:
     informed = np.diag(data) > NO_INFORMATION * np.diag(q)
     dof = int(informed.sum())
     if dof == 0:
-        return 0.0, 0, False
+        return 0.0, 0, math.inf
     m = solution.p[idx[in_group]] / SCALE[idx[in_group]]
     qm = (q @ m)[informed]
     stat = float(qm @ np.linalg.solve(data[np.ix_(informed, informed)], qm)) / factor
-    return stat, dof, stat > CHI2_95[dof]
+    return stat, dof, statistics.wald_bound(dof, nu)
 
 
 def worst_determined(cov, free, p=None, significance=None, max_correlation=0.995):

@@ -45,9 +45,10 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from . import projection, rotation, terrain
-from .adjustment import (ATTITUDE_PRIOR_RAD, CHI2_95, FLIGHT_BIASES, NAMES, RTK_FIXED, SCALE,
+from .adjustment import (ATTITUDE_PRIOR_RAD, FLIGHT_BIASES, NAMES, RTK_FIXED, SCALE,
                          Problem, bias_test, leave_one_photo_out, position_prior,
-                         soft_l1_cost, solve, trusted_significance, worst_determined)
+                         scale_dof, soft_l1_cost, solve, trusted_significance,
+                         worst_determined)
 from .projection import Correction, ModelError
 
 # Below these photo-to-photo changes (rms) of the aircraft's lean and
@@ -440,12 +441,14 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
         biases = np.isin(NAMES, group) & free
         if not biases.any():
             continue
-        stat, dof, significant = bias_test(problem, sol, free, biases)
+        nu = scale_dof(problem, free, biases, estimate_position)
+        stat, dof, bound = bias_test(problem, sol, free, biases, nu)
+        significant = stat > bound
         if dof:
-            notes.append("%s: %s (Wald statistic %.1f, 95 %% bound %.1f)" % (
+            notes.append("%s: %s (Wald statistic %.1f, %s)" % (
                 ", ".join(n for n, b in zip(NAMES, biases) if b),
                 "significant, fitted" if significant else "not significant, held at zero",
-                stat, CHI2_95[dof]))
+                stat, _bound_text(bound, nu)))
         if not significant:
             drop |= biases
     if drop.any():
@@ -474,6 +477,16 @@ def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
         free[drop] = False
         p = sol.p.copy()
         p[drop] = 0.0
+
+
+def _bound_text(bound, nu) -> str:
+    """The test's bound for the notes, with the degrees of freedom the
+    photos' σ had."""
+    if math.isinf(nu):
+        return "95 %% bound %.1f" % bound
+    if math.isinf(bound):
+        return "untestable: the photos' own errors leave %g degrees of freedom" % nu
+    return "95 %% bound %.1f with the photos' σ from %g degrees of freedom" % (bound, nu)
 
 
 def _progress(feedback, fraction, text):

@@ -11,17 +11,8 @@ from conftest import shared_path
 from directgeo.core import (adjustment, calibration, calibration_file, metadata, projection,
                             terrain)
 from directgeo.core.adjustment import NAMES
+from scenarios import gcp_observations
 from virtualdrone import Flight, make_flight
-
-
-def gcp_observations(drone, indices, rng, per_photo=8, pixel_noise=0.5):
-    obs = []
-    for k, i in enumerate(indices):
-        g = drone.gcps(drone.shots[i], per_photo, rng)
-        obs.append(calibration.Observation(k, g[:, 0] + rng.normal(0, pixel_noise, len(g)),
-                                           g[:, 1] + rng.normal(0, pixel_noise, len(g)),
-                                           g[:, 2:], "gcp"))
-    return obs
 
 
 def test_nadir_rtk_survey_with_four_reference_footprints(tmp_path):
@@ -195,13 +186,10 @@ def test_analytic_jacobians_match_finite_differences(tmp_path):
 
 
 def lean_flight(tmp_path, ref=(0, 3, 7, 10, 14, 20), **biases):
-    """An oblique RTK flight at 7 m/s whose aircraft leans (σ 10°), GCPs on
-    the photos ``ref`` (default: six of both headings); the calibration and
-    the held-out errors."""
-    flight = Flight(boresight_deg=(0.3, -0.4, 0.2), focal_error=0.0, dewarp=True,
-                    rtk=True, gps_noise_m=0.02, angle_noise_deg=0.05, body_lean_deg=10.0,
-                    speed_mps=7.0, seed=23, **biases)
-    drone = make_flight(flight, height_agl=100.0, pitch=-60.0, hilly=True)
+    """``scenarios.lean_flight_drone`` with GCPs on the photos ``ref``
+    (default: six of both headings); the calibration and the held-out
+    errors."""
+    drone = scenarios.lean_flight_drone(**biases)
     metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(23)
     result = calibration.calibrate([metas[i] for i in ref], gcp_observations(drone, ref, rng),
@@ -264,6 +252,11 @@ def test_two_reference_photos_determine_the_boresight(tmp_path):
     # there, and a boresight axis held while a level tilt could take its
     # part must be fitted again once the tilt is rejected.
     result, errors = lean_flight(tmp_path, ref=(0, 10))
+    # Six attitude errors, five shared angles: the photos' σ leans on the
+    # a-priori one, and the level tilt's test is bounded by F with the few
+    # degrees of freedom left, not by χ².
+    assert {"level_east_rad", "level_north_rad", "gimbal_follow"} <= set(result.fixed)
+    assert any("degrees of freedom" in n for n in result.notes)
     for name, truth_deg in zip(("boresight_x_rad", "boresight_y_rad", "boresight_z_rad"),
                                (0.3, -0.4, 0.2)):
         assert name in result.free, name

@@ -7,10 +7,13 @@ RTK frames of ../shared/data (leave one frame out, control points from the
 SfM truth on the other three, the DSM as ground).  Errors are horizontal
 ground errors of pixels of photos *not* used for the calibration.
 
-Run: ``.venv/bin/python bench/accuracy.py`` (or ``make bench``).
+Run: ``.venv/bin/python bench/accuracy.py`` (or ``make bench``);
+``--draws N`` also repeats the real frames with N draws of control points
+(seeds 0 … N−1) and prints the range of their figures.
 """
 
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -28,6 +31,17 @@ def summary(name, cal, unc):
                                       np.median(unc) / np.median(cal)))
 
 
+def draw_range(folder, draws):
+    """The real frames' median, p90 and p95 over ``draws`` control-point draws."""
+    figures = []
+    for seed in range(draws):
+        cal, _, _ = scenarios.p4rtk_leave_one_out(folder, seed=seed)
+        figures.append((np.median(cal), np.percentile(cal, 90), np.percentile(cal, 95)))
+    lo, hi = np.min(figures, axis=0), np.max(figures, axis=0)
+    return ("%-34s over %d control-point draws: median %.2f–%.2f m, p90 %.2f–%.2f m, "
+            "p95 %.2f–%.2f m" % ("real P4RTK", draws, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]))
+
+
 def main():
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -39,6 +53,9 @@ def main():
     if os.path.isdir(folder):
         cal, unc, _ = scenarios.p4rtk_leave_one_out(folder)
         rows.append(summary("real P4RTK, leave one frame out", cal, unc))
+        draws = int(sys.argv[sys.argv.index("--draws") + 1]) if "--draws" in sys.argv else 0
+        if draws:
+            rows.append(draw_range(folder, draws))
     else:
         rows.append("real P4RTK: ../shared/data/p4rtk-oblique not present, skipped")
     print("\n".join(rows))

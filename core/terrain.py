@@ -15,6 +15,7 @@ from functools import cached_property
 import numpy as np
 
 DEFAULT_MAX_RANGE_M = 5000.0
+HEIGHT_MARGIN_M = 1e-3  # rays are marched from this above the DEM's top to this below its bottom
 
 
 @dataclass(frozen=True)
@@ -173,8 +174,12 @@ def _intersect_dem(dem, origin, direction, max_range_m):
     horizontal = np.hypot(direction[:, 0], direction[:, 1])
     speed = np.abs(dz) + dem.max_slope * horizontal  # how fast f can shrink per metre
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_top = np.where(dz < 0.0, (dem.z_max - oz) / dz, 0.0)
-        t_bottom = np.where(dz < 0.0, (dem.z_min - oz) / dz, np.inf)
+        # Marching starts a little above the highest terrain and ends a
+        # little below the lowest, so a ray that meets ground at exactly
+        # either height (a flat floor, a plateau) is seen crossing it, not
+        # lost to rounding at the surface.
+        t_top = np.where(dz < 0.0, (dem.z_max + HEIGHT_MARGIN_M - oz) / dz, 0.0)
+        t_bottom = np.where(dz < 0.0, (dem.z_min - HEIGHT_MARGIN_M - oz) / dz, np.inf)
     t = np.clip(t_top, 0.0, None)
     t_end = np.minimum(np.minimum(t_bottom, max_range_m), _exit_distance(dem, origin, direction))
     f = _height_above(dem, origin, direction, t)

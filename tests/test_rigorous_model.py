@@ -111,6 +111,23 @@ def test_rays_on_a_dem_hit_the_analytic_surface():
     assert np.allclose(points, origin + t_true[:, None] * d, atol=1e-3)
 
 
+def test_rays_meet_ground_at_the_dem_s_lowest_height():
+    # A flat floor is the DEM's lowest height: marching that stopped there
+    # lost rays to rounding (a ground point 120 m ahead had no pixel ray).
+    flat = tilted_dem(a=0.0, b=0.0, c=50.0)
+    walled = flat.heights.copy()
+    walled[:, 150:] = 110.0  # a higher part, so the floor is not the top too
+    for dem in (flat, terrain.Dem(walled, flat.x0, flat.y0, flat.dx, flat.dy)):
+        origin = np.array([60.0, 100.0, 150.0])
+        rng = np.random.default_rng(8)
+        targets = np.column_stack([rng.uniform(1.0, 140.0, 4000), rng.uniform(1.0, 199.0, 4000),
+                                   np.full(4000, 50.0)])
+        d = targets - origin
+        points, ok, _ = terrain.intersect(dem, origin, d / np.linalg.norm(d, axis=1)[:, None])
+        assert ok.all()
+        assert np.abs(points - targets).max() < 1e-3
+
+
 def test_dem_misses_are_flagged_not_wrong():
     dem = tilted_dem()
     heights = dem.heights.copy()

@@ -7,9 +7,10 @@ import numpy as np
 from osgeo import gdal
 from qgis.core import (
     QgsProcessingException,
-    QgsProcessingOutputNumber,
-    QgsProcessingParameterFolderDestination,
     QgsProcessingContext,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterFolderDestination,
     QgsProcessingParameterNumber,
 )
 
@@ -35,6 +36,7 @@ def read_image(path):
 
 class GeoreferenceAlgorithm(MappingAlgorithm):
     GSD = "GSD"
+    MASK_HIDDEN = "MASK_HIDDEN"
     OUTPUT = "OUTPUT"
     COUNT = "COUNT"
     SKIPPED = "SKIPPED"
@@ -48,9 +50,9 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             "cell of the output is mapped back into the photo (ground to pixel, lens "
             "included, height from the DEM or the metadata ground plane) and sampled "
             "bilinearly, so the photo lies in place under its footprint. Cells the photo does "
-            "not see are transparent (alpha band). Tiled, DEFLATE-compressed, with "
-            "overviews; one file <photo name>.tif per photo. Ground hidden behind a hill is "
-            "not detected (the cell shows what hides it).")
+            "not see are transparent (alpha band), and so, on a DEM, is ground hidden from the "
+            "camera behind higher ground (rigorous method). Tiled, DEFLATE-compressed, with "
+            "overviews; one file <photo name>.tif per photo.")
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.add_photo_parameters(target_crs=False)
@@ -59,6 +61,13 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, defaultValue=0.0),
             "Ground size of the output cells in metres; 0 uses each photo's ground sample "
             "distance at its centre.")
+        self.add(QgsProcessingParameterBoolean(
+            self.MASK_HIDDEN, self.tr("Leave out ground hidden behind the DEM"),
+            defaultValue=True),
+            "With a DEM, cells whose ground the camera cannot see because higher ground lies "
+            "in front of it (behind a hill, in an oblique photo) are transparent. Off, they "
+            "show what hides them: a second copy of the hill. The paper method's line model "
+            "knows no hiding.", advanced=True)
         self.add_max_range(mapping.DEFAULT_FOOTPRINT_RANGE_M,
                            "Ground farther from the camera than this (oblique photos) is "
                            "left out.")
@@ -72,6 +81,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         setup = self.mapping_setup(parameters, context, feedback)
         gsd = self.parameterAsDouble(parameters, self.GSD, context)
         max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
+        mask_hidden = self.parameterAsBoolean(parameters, self.MASK_HIDDEN, context)
         folder = self.parameterAsString(parameters, self.OUTPUT, context)
         os.makedirs(folder, exist_ok=True)
         skipped = self.skipped
@@ -81,7 +91,8 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             span = 90.0 / n
             start = 10.0 + span * k
             try:
-                path = self._one(meta, setup, gsd, max_range, folder, feedback, start, span)
+                path = self._one(meta, setup, gsd, max_range, mask_hidden, folder, feedback,
+                                 start, span)
             except (ModelError, ValueError, RuntimeError) as err:
                 skipped += 1
                 feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, err), False)
@@ -95,7 +106,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             len(written), folder, skipped))
         return {self.OUTPUT: folder, self.COUNT: len(written), self.SKIPPED: skipped}
 
-    def _one(self, meta, setup, gsd, max_range, folder, feedback, start, span):
+    def _one(self, meta, setup, gsd, max_range, mask_hidden, folder, feedback, start, span):
         mapper = setup.mapper(meta)
         surface = setup.ground.surface(meta)
         vertices, _ = mapper.footprint(max_range)
@@ -104,6 +115,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             raise ModelError("the image centre does not see the ground (no own GSD); "
                              "give GSD")
         grid = georeference.grid_for(vertices[:, :2], cell)
+        depth = georeference.depth_map_for(mapper, surface, max_range) if mask_hidden else None
         image = read_image(meta.path)
         bands = image.shape[0]
         target = os.path.join(folder, os.path.splitext(meta.photo)[0] + ".tif")
@@ -119,7 +131,8 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
                 raise QgsProcessingException(self.tr("Cancelled."))
             r1 = min(r0 + BLOCK_ROWS, grid.rows)
             values, valid = georeference.resample_rows(mapper, surface, image, grid, r0, r1,
-                                                       mapper.image_size, vertices[:, :2])
+                                                       mapper.image_size, vertices[:, :2],
+                                                       depth)
             for b in range(bands):
                 block = np.where(valid, np.clip(np.rint(values[b]), 0, 255), 0)
                 memory.GetRasterBand(b + 1).WriteArray(block.astype(np.uint8), 0, r0)

@@ -4,9 +4,10 @@ Every output cell is filled by inverse mapping: the cell centre (x, y) on the
 ground (z from the plane or the DEM) is projected into the photo
 (``project`` of a mapper, lens included) and the photo is sampled
 there bilinearly.  Cells whose ground point the photo does not see (outside
-the image, behind the camera, off the DEM) are no-data.  Hidden ground
-(behind a hill in an oblique photo) is not detected: the cell then shows
-what hides it, as in any ortho-photo without a surface model of occluders.
+the image, behind the camera, off the DEM) are no-data.  On a DEM, ground
+hidden from the camera (behind a hill in an oblique photo) is no-data too
+when a ``DepthMap`` is given: without it the cell would show what hides it,
+a second copy of the hill.
 
 Grids are north-up in the photo's UTM zone: the top-left corner ``(x0, y0)``
 and the cell size ``gsd_m``; cell (r, c) has its centre at
@@ -17,8 +18,11 @@ cols); pixel (col, row) follows core.camera: the centre of array element
 
 from dataclasses import dataclass
 import math
+from typing import Optional
 
 import numpy as np
+
+from . import terrain
 
 
 @dataclass(frozen=True)
@@ -112,14 +116,76 @@ def polygon_x_range(polygon_xy, y_lo: float, y_hi: float):
     return min(xs), max(xs)
 
 
+class DepthMap:
+    """What a photo sees first: the range (m) from the camera to the DEM
+    along the rays of a grid of pixels, for telling hidden ground from seen
+    ground (a z-buffer).
+
+    The nodes are every ``width / nodes_across`` pixels (about as many down,
+    the image's edges included), so ``nodes_across`` rays across bound the
+    detail of the occlusion edges: a ground point is hidden when all four
+    nodes around its pixel saw ground nearer than the point, by more than
+    max(``tolerance_m``, ``relative_tolerance`` · range) — the tolerance of
+    ``terrain.line_of_sight``.  Near an edge between a ridge and what lies
+    behind it, some of the four nodes see the far side and the point counts
+    as seen: the mask errs, within a node, on the side of showing the
+    photo.  A node whose ray meets no ground (sky, off the DEM, beyond
+    ``max_range_m``) hides nothing."""
+
+    def __init__(self, mapper, max_range_m: float, nodes_across: int = 512,
+                 tolerance_m: float = 1.0, relative_tolerance: float = 0.005):
+        width, height = mapper.image_size
+        across = max(int(nodes_across), 1)
+        down = max(int(math.ceil(across * height / width)), 1)
+        self.step_col = width / across
+        self.step_row = height / down
+        col, row = np.meshgrid(np.arange(across + 1) * self.step_col,
+                               np.arange(down + 1) * self.step_row)
+        _, ok, range_m = mapper.pixel_to_ground(col.ravel(), row.ravel(), max_range_m)
+        self.range_m = np.where(ok, range_m, np.inf).reshape(col.shape)
+        self.tolerance_m = tolerance_m
+        self.relative_tolerance = relative_tolerance
+
+    def hides(self, col, row, range_m):
+        """True where ground at ``range_m`` seen at pixel (col, row) is hidden
+        behind nearer ground (arrays of one shape; NaN pixels: False)."""
+        col = np.asarray(col, dtype=float)
+        row = np.asarray(row, dtype=float)
+        rows, cols = self.range_m.shape
+        fine = np.isfinite(col) & np.isfinite(row)
+        j = np.clip(np.where(fine, col, 0.0) / self.step_col, 0, cols - 1)
+        i = np.clip(np.where(fine, row, 0.0) / self.step_row, 0, rows - 1)
+        j0 = np.minimum(j.astype(np.intp), max(cols - 2, 0))
+        i0 = np.minimum(i.astype(np.intp), max(rows - 2, 0))
+        j1 = np.minimum(j0 + 1, cols - 1)
+        i1 = np.minimum(i0 + 1, rows - 1)
+        d = self.range_m
+        farthest_seen = np.maximum(np.maximum(d[i0, j0], d[i0, j1]),
+                                   np.maximum(d[i1, j0], d[i1, j1]))
+        tol = np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
+        with np.errstate(invalid="ignore"):
+            return fine & (range_m > farthest_seen + tol)
+
+
+def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
+    """The ``DepthMap`` that hides ground behind terrain, or None where
+    nothing can hide anything: a plane, or a model whose rays are not
+    physical (the paper's line model meets the DEM by fixed-point
+    iteration, not first along the ray)."""
+    if not isinstance(surface, terrain.Dem) or not mapper.terrain_hides:
+        return None
+    return DepthMap(mapper, max_range_m)
+
+
 def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
-                  row_end: int, image_size, footprint_xy=None):
+                  row_end: int, image_size, footprint_xy=None, depth=None):
     """One block of grid rows of the georeferenced photo: (values (bands,
     rows, cols) float, valid (rows, cols)).  ``image_size`` is the photo's
     (width, height) in the mapper's pixels; the decoded ``image`` may be a
     reduced copy and is sampled at the scaled position.  With the photo's
     ``footprint_xy`` only the columns the footprint reaches in this block
-    (plus a cell) are mapped; the others are invalid at once."""
+    (plus a cell) are mapped; the others are invalid at once.  With a
+    ``depth`` map (``DepthMap``) ground it hides is invalid."""
     values = np.zeros((image.shape[0], row_end - row_start, grid.cols))
     valid = np.zeros((row_end - row_start, grid.cols), dtype=bool)
     c0, c1 = 0, grid.cols
@@ -142,6 +208,9 @@ def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int
     scale_r = image.shape[1] / image_size[1]
     sampled, on_image = bilinear(image, col * scale_c, row * scale_r)
     ok = in_front & on_image & np.isfinite(points[:, 2])
+    if depth is not None and ok.any():
+        range_m = np.linalg.norm(points - mapper.position, axis=1)
+        ok &= ~depth.hides(col, row, range_m)
     values[:, :, c0:c1] = sampled.reshape((image.shape[0],) + x.shape)
     valid[:, c0:c1] = ok.reshape(x.shape)
     return values, valid

@@ -56,6 +56,7 @@ class RigorousMapper:
     """A photo under the rigorous model, optionally calibrated."""
 
     method = "rigorous"
+    terrain_hides = True  # rays are straight lines from the camera: a hill hides what is behind
 
     def __init__(self, meta, surface, correction: Correction, epsg: int,
                  takeoff_z: Optional[float] = None):
@@ -123,6 +124,7 @@ class PaperMapper:
     so any finite intersection within range counts."""
 
     method = "paper"
+    terrain_hides = False  # lines met by the DEM by iteration: nothing hides (see sees)
 
     def __init__(self, meta, surface, doc: dict, epsg: int):
         try:

@@ -81,15 +81,18 @@ def test_pixel_ground_pixel_round_trip_through_qgis_process(hills, tmp_path, kno
     assert err.max() < 0.5
 
 
-def test_a_point_behind_a_hill_is_not_visible(run_alg, tmp_path):
-    # A flat DEM with a 60 m wall between the camera and a ground point.
+def wall_scene(tmp_path):
+    """One photo 100 m above a flat DEM (z 50 m) looking 30° down, with a
+    60 m wall across its view 200–215 m ahead: the drone, its shot, the
+    horizontal look direction, the DEM GeoTIFF, the photo folder and the
+    DEM's grid (x0, y0, cell, z).  The grazing ray over the wall's top
+    meets the ground 537.5 m ahead: what lies between is hidden."""
     flight = Flight(seed=32, ground_z=50.0)
     drone = make_flight(flight, height_agl=100.0, pitch=-30.0, lines=1, per_line=1)
     shot = drone.shots[0]
     model = drone.true_model(shot)
     look = model.R_enu_from_cam[:, 2]
     horizontal = look[:2] / np.linalg.norm(look[:2])
-    target = shot.position[:2] + 300.0 * horizontal
     n, cell = 400, 2.0
     x0, y0 = shot.position[0] - 400.0, shot.position[1] + 400.0
     xs = x0 + (np.arange(n) + 0.5) * cell
@@ -101,6 +104,12 @@ def test_a_point_behind_a_hill_is_not_visible(run_alg, tmp_path):
     folder = tmp_path / "photos"
     folder.mkdir()
     drone.write_photos(folder)
+    return drone, shot, horizontal, dem, folder, (x0, y0, cell, z)
+
+
+def test_a_point_behind_a_hill_is_not_visible(run_alg, tmp_path):
+    drone, shot, horizontal, dem, folder, (x0, y0, cell, z) = wall_scene(tmp_path)
+    target = shot.position[:2] + 300.0 * horizontal
     points = write_geojson(tmp_path / "pts.geojson", [
         ({"type": "Point", "coordinates": [float(target[0]), float(target[1])]},
          {"name": "behind"}),
@@ -212,6 +221,48 @@ def test_georeferenced_photo_matches_its_footprint_and_pixels(run_alg, tmp_path)
     expect = image[(row[centre] - 0.5).astype(int), (col[centre] - 0.5).astype(int)]
     got = value[rows[picks][centre], cols[picks][centre]]
     assert np.abs(got - expect).max() <= 2
+
+
+@pytest.mark.parametrize("mask", [True, False])
+def test_georeferenced_photo_leaves_out_ground_hidden_behind_the_dem(run_alg, tmp_path, mask):
+    drone, shot, horizontal, dem, folder, (dem_x0, dem_y0, cell, z) = wall_scene(tmp_path)
+    ground = terrain.Dem(z, dem_x0, dem_y0, cell, cell)
+    out = run_alg("georeference", {"PHOTOS": str(folder), "DEM": dem, "GSD": 2.0,
+                                   "MASK_HIDDEN": mask, "OUTPUT": str(tmp_path / "tif")})
+    assert out["COUNT"] == 1
+    tif = gdal.Open(str(tmp_path / "tif" / (shot.name + ".tif")))
+    alpha = tif.GetRasterBand(tif.RasterCount).ReadAsArray() > 0
+    x0, dx, _, y0, _, dy = tif.GetGeoTransform()
+    x, y = np.meshgrid(x0 + (np.arange(tif.RasterXSize) + 0.5) * dx,
+                       y0 + (np.arange(tif.RasterYSize) + 0.5) * dy)
+    rel = np.stack([x - shot.position[0], y - shot.position[1]])
+    along = rel[0] * horizontal[0] + rel[1] * horizontal[1]
+    across = np.abs(rel[0] * horizontal[1] - rel[1] * horizontal[0])
+    near = across < 20.0
+    before = near & (along > 120.0) & (along < 195.0)
+    on_top = near & (along > 203.0) & (along < 212.0)
+    shadow = near & (along > 225.0) & (along < 380.0)  # hidden: to 537.5 m, the DEM ends ~400
+    assert before.sum() > 50 and on_top.sum() > 20 and shadow.sum() > 200
+    assert alpha[before].all() and alpha[on_top].all()
+    if mask:
+        assert not alpha[shadow].any()
+    else:
+        assert alpha[shadow].all()
+    # The rays of the cells kept meet the ground where the cells are: each
+    # cell, cast back from its pixel, lands on itself (within a DEM cell).
+    # Cells at the wall's far edge are left out: a ray grazing the edge
+    # dips under it for less than the marching's half-cell step.
+    model = projection.photo_model(metadata.read_photo(str(folder / (shot.name + ".JPG"))),
+                                   epsg=drone.epsg)
+    kept = alpha & (before | on_top | shadow)
+    pts = np.column_stack([x[kept], y[kept], ground.height(x[kept], y[kept])])
+    col, row, _, inside, _ = projection.ground_to_pixel(model, pts)
+    back, ok, _ = projection.pixel_to_ground(model, col[inside], row[inside], ground)
+    miss = np.hypot(*(back[:, :2] - pts[inside, :2]).T)
+    if mask:
+        assert ok.all() and np.max(miss) < 4.0
+    else:
+        assert np.max(miss) > 100.0  # the shadow's cells show the wall
 
 
 def test_a_survey_across_the_antimeridian(run_alg, tmp_path):

@@ -388,7 +388,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
                 e for o in observations if o.photo_index == photo_index
                 for e in _ground_errors(metas[photo_index], o, loo, epsg, ground, takeoff_z)]
             _progress(feedback, 0.6 + 0.4 * (k + 1) / len(used), "leave-one-out")
-    else:
+    elif leave_one_out:
         notes.append("the leave-one-photo-out error needs at least two reference photos")
 
     results = [photos[i] for i in used]

@@ -113,6 +113,9 @@ def test_too_few_observations_fit_fewer_parameters_and_say_so(tmp_path):
     assert any("too few observations" in n for n in result.notes)
     assert any("leave-one-photo-out" in n for n in result.notes)
     assert math.isnan(result.loo_rmse_m)
+    # Not asked for, it is not missed.
+    quiet = calibration.calibrate([metas[3]], obs, drone.epsg, leave_one_out=False)
+    assert not any("leave-one-photo-out" in n for n in quiet.notes)
 
 
 def test_leave_one_out_and_uncalibrated_errors_are_reported(tmp_path):

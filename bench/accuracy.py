@@ -8,8 +8,10 @@ SfM truth on the other three, the DSM as ground).  Errors are horizontal
 ground errors of pixels of photos *not* used for the calibration.
 
 Run: ``.venv/bin/python bench/accuracy.py`` (or ``make bench``);
-``--draws N`` also repeats the real frames with N draws of control points
-(seeds 0 … N−1) and prints the range of their figures.
+``--draws N`` also repeats each scenario with seeds 0 … N−1 — new virtual
+flights (their noise, the digitising, the control points), new control
+point draws on the real frames — and prints the range of the figures and
+how many draws met the issue's targets.
 """
 
 import os
@@ -23,6 +25,11 @@ import benchpath
 
 import scenarios  # noqa: E402  (after benchpath)
 
+# The targets of issue 4: median, a percentile of it, and the ratio to the
+# metadata's median.
+TARGETS = {"nadir": (0.30, 95, 0.8, 4.0), "hills": (1.5, 95, 3.5, 3.0),
+           "p4rtk": (1.5, 90, 3.0, 2.0)}
+
 
 def summary(name, cal, unc):
     return ("%-34s calibrated: median %.2f m, p90 %.2f m, p95 %.2f m | metadata only: median "
@@ -31,31 +38,41 @@ def summary(name, cal, unc):
                                       np.median(unc) / np.median(cal)))
 
 
-def draw_range(folder, draws):
-    """The real frames' median, p90 and p95 over ``draws`` control-point draws."""
+def draw_range(name, target, run, draws):
+    """The figures of ``run(seed)`` → (calibrated, metadata errors) over
+    seeds 0 … ``draws``−1: their ranges, and how many met ``target``."""
+    median, q, q_max, ratio_min = target
     figures = []
     for seed in range(draws):
-        cal, _, _ = scenarios.p4rtk_leave_one_out(folder, seed=seed)
-        figures.append((np.median(cal), np.percentile(cal, 90), np.percentile(cal, 95)))
-    lo, hi = np.min(figures, axis=0), np.max(figures, axis=0)
-    return ("%-34s over %d control-point draws: median %.2f–%.2f m, p90 %.2f–%.2f m, "
-            "p95 %.2f–%.2f m" % ("real P4RTK", draws, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]))
+        cal, unc = run(seed)[:2]
+        figures.append((np.median(cal), np.percentile(cal, q), np.median(unc) / np.median(cal)))
+    f = np.array(figures)
+    met = int(np.sum((f[:, 0] <= median) & (f[:, 1] <= q_max) & (f[:, 2] >= ratio_min)))
+    return ("%-34s over %d draws: median %.2f–%.2f m, p%d %.2f–%.2f m, %.1f–%.1f× | "
+            "targets (≤ %.2f m, p%d ≤ %.1f m, ≥ %.0f×) met by %d of %d"
+            % (name, draws, f[:, 0].min(), f[:, 0].max(), q, f[:, 1].min(), f[:, 1].max(),
+               f[:, 2].min(), f[:, 2].max(), median, q, q_max, ratio_min, met, draws))
 
 
 def main():
+    draws = int(sys.argv[sys.argv.index("--draws") + 1]) if "--draws" in sys.argv else 0
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        cal, unc, _ = scenarios.nadir_rtk_footprints(Path(tmp) / "a")
-        rows.append(summary("RTK nadir, 4 footprints", cal, unc))
-        cal, unc, _ = scenarios.oblique_hills_gcps(Path(tmp) / "b")
-        rows.append(summary("oblique hills, GCPs on 5, DEM", cal, unc))
+        virtual = (("RTK nadir, 4 footprints", "nadir", scenarios.nadir_rtk_footprints),
+                   ("oblique hills, GCPs on 5, DEM", "hills", scenarios.oblique_hills_gcps))
+        for name, key, scenario in virtual:
+            cal, unc, _ = scenario(Path(tmp) / key)
+            rows.append(summary(name, cal, unc))
+            if draws:
+                rows.append(draw_range(name, TARGETS[key], lambda seed: scenario(
+                    Path(tmp) / ("%s-%d" % (key, seed)), seed=seed), draws))
     folder = os.path.join(benchpath.SHARED_DATA, "p4rtk-oblique")
     if os.path.isdir(folder):
         cal, unc, _ = scenarios.p4rtk_leave_one_out(folder)
         rows.append(summary("real P4RTK, leave one frame out", cal, unc))
-        draws = int(sys.argv[sys.argv.index("--draws") + 1]) if "--draws" in sys.argv else 0
         if draws:
-            rows.append(draw_range(folder, draws))
+            rows.append(draw_range("real P4RTK", TARGETS["p4rtk"], lambda seed:
+                                   scenarios.p4rtk_leave_one_out(folder, seed=seed), draws))
     else:
         rows.append("real P4RTK: ../shared/data/p4rtk-oblique not present, skipped")
     print("\n".join(rows))

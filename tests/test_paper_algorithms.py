@@ -236,3 +236,26 @@ def test_paper_footprint_corners_off_the_dem_fall_back_to_the_plane(paper_calibr
     on_dem, clipped = mapping.mapper_for(meta, doc, spec, epsg).footprint()
     assert clipped and np.isfinite(on_dem).all()
     assert np.abs(on_dem - on_plane).max() < 1e-3
+
+
+
+def test_only_straight_rays_get_a_depth_map(paper_calibration):
+    """Hidden ground is masked for the rigorous model on a DEM only: the
+    paper's model meets a DEM along lines by iteration (formula (9) with Z
+    from the DEM), not first along a ray, and a plane hides nothing."""
+    from directgeo.core import georeference, mapping, terrain
+    from directgeo.core.metadata import read_photo
+
+    _, doc = paper_calibration
+    meta = read_photo(os.path.join(SAMPLE, TEST_PHOTO))
+    epsg = meta.utm_epsg
+    on_plane, _ = mapping.mapper_for(meta, doc, mapping.GroundSpec(), epsg).footprint()
+    x0, y0 = on_plane[:, 0].min() - 50.0, on_plane[:, 1].max() + 50.0
+    dem = terrain.Dem(np.full((800, 800), on_plane[0, 2]), x0, y0, 2.0, 2.0)
+    spec = mapping.GroundSpec(known=mapping.KNOWN_DEM, dem=dem)
+    for calibration, expect in ((doc, False), (None, True)):
+        on_dem = mapping.mapper_for(meta, calibration, spec, epsg)
+        depth = georeference.depth_map_for(on_dem, dem, 1000.0)
+        assert (depth is not None) == expect
+        flat = mapping.mapper_for(meta, calibration, mapping.GroundSpec(), epsg)
+        assert georeference.depth_map_for(flat, flat.surface, 1000.0) is None

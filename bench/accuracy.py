@@ -25,12 +25,6 @@ import benchpath
 
 import scenarios  # noqa: E402  (after benchpath)
 
-# The targets of issue 4: median, a percentile of it, and the ratio to the
-# metadata's median.
-TARGETS = {"nadir": (0.30, 95, 0.8, 4.0), "hills": (1.5, 95, 3.5, 3.0),
-           "p4rtk": (1.5, 90, 3.0, 2.0)}
-
-
 def summary(name, cal, unc):
     return ("%-34s calibrated: median %.2f m, p90 %.2f m, p95 %.2f m | metadata only: median "
             "%.2f m | %.1f× better" % (name, np.median(cal), np.percentile(cal, 90),
@@ -40,14 +34,15 @@ def summary(name, cal, unc):
 
 def draw_range(name, target, run, draws):
     """The figures of ``run(seed)`` → (calibrated, metadata errors) over
-    seeds 0 … ``draws``−1: their ranges, and how many met ``target``."""
-    median, q, q_max, ratio_min = target
-    figures = []
+    seeds 0 … ``draws``−1: their ranges, and how many met ``target`` (a key
+    of ``scenarios.TARGETS``)."""
+    median, q, q_max, ratio_min = scenarios.TARGETS[target]
+    figures, met = [], 0
     for seed in range(draws):
         cal, unc = run(seed)[:2]
         figures.append((np.median(cal), np.percentile(cal, q), np.median(unc) / np.median(cal)))
+        met += all(scenarios.meets(target, cal, unc).values())
     f = np.array(figures)
-    met = int(np.sum((f[:, 0] <= median) & (f[:, 1] <= q_max) & (f[:, 2] >= ratio_min)))
     return ("%-34s over %d draws: median %.2f–%.2f m, p%d %.2f–%.2f m, %.1f–%.1f× | "
             "targets (≤ %.2f m, p%d ≤ %.1f m, ≥ %.0f×) met by %d of %d"
             % (name, draws, f[:, 0].min(), f[:, 0].max(), q, f[:, 1].min(), f[:, 1].max(),
@@ -64,14 +59,14 @@ def main():
             cal, unc, _ = scenario(Path(tmp) / key)
             rows.append(summary(name, cal, unc))
             if draws:
-                rows.append(draw_range(name, TARGETS[key], lambda seed: scenario(
+                rows.append(draw_range(name, key, lambda seed: scenario(
                     Path(tmp) / ("%s-%d" % (key, seed)), seed=seed), draws))
     folder = os.path.join(benchpath.SHARED_DATA, "p4rtk-oblique")
     if os.path.isdir(folder):
         cal, unc, _ = scenarios.p4rtk_leave_one_out(folder)
         rows.append(summary("real P4RTK, leave one frame out", cal, unc))
         if draws:
-            rows.append(draw_range("real P4RTK", TARGETS["p4rtk"], lambda seed:
+            rows.append(draw_range("real P4RTK", "p4rtk", lambda seed:
                                    scenarios.p4rtk_leave_one_out(folder, seed=seed), draws))
     else:
         rows.append("real P4RTK: ../shared/data/p4rtk-oblique not present, skipped")

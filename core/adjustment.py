@@ -155,6 +155,11 @@ class Problem:
         f = 0.5 * (self.fx + self.fy)
         self.sigma_px = np.sqrt(pixel_sigma ** 2 + (ground_sigma * f / np.maximum(rng, 1.0)) ** 2)
 
+    @property
+    def observed(self) -> np.ndarray:
+        """Per photo, whether any observation is on it (n_photos,) bool."""
+        return np.bincount(self.obs_photo, minlength=self.n_photos) > 0
+
     def variant(self, mounting: int = 0, ground=None) -> "Problem":
         """The same observations under another mounting (relative to this
         problem's) and optionally other ground points (N, 3): a cheap copy
@@ -397,7 +402,7 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
         return Solution(p=p, e=e, cov=cov * _variance_factor(problem, p, None, free),
                         cost=cost, photo_sigma=np.zeros((problem.n_photos, 6)))
     sigma = np.array(photo_sigma, dtype=float)
-    used = np.bincount(problem.obs_photo, minlength=problem.n_photos) > 0
+    used = problem.observed
     for _ in range(rounds):
         p, e, cost = _levenberg_marquardt(problem, p, e, free, sigma, max_iter, tol)
         a_pp, a_pe, a_ee, _, g_e = _normal_blocks(problem, p, e, free, sigma)
@@ -407,18 +412,26 @@ def solve(problem: Problem, p0, free, photo_sigma: Optional[np.ndarray] = None,
         implied = e - np.einsum("nkl,nl->nk", np.linalg.inv(a_ee), g_e) * sigma
         second = implied ** 2 + e_var * sigma ** 2
         lo, hi = ATTITUDE_BOUNDS_RAD
-        attitude = ((PRIOR_DOF * np.square(ATTITUDE_PRIOR_RAD) + second[used, :3].sum(axis=0))
-                    / (PRIOR_DOF + used.sum()))
+        attitude = _with_prior(second[used, :3], ATTITUDE_PRIOR_RAD, PRIOR_DOF)
         sigma[:, :3] = np.sqrt(np.clip(attitude, lo * lo, hi * hi))
         if estimate_position is not None and (estimate_position & used).any():
             lo, hi = GPS_BOUNDS_M
-            own = second[estimate_position & used, 3:]  # one σ for all three axes
-            pos = (PRIOR_DOF * 3 * GPS_PRIOR_M ** 2 + own.sum()) / (PRIOR_DOF * 3 + own.size)
+            # One σ for all three axes: the prior counts as three components.
+            pos = _with_prior(second[estimate_position & used, 3:].ravel(), GPS_PRIOR_M,
+                              3 * PRIOR_DOF)
             sigma[estimate_position, 3:] = math.sqrt(min(max(pos, lo * lo), hi * hi))
     a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, p, e, free, sigma)
     cov, _ = _marginals(a_pp, a_pe, a_ee)
     return Solution(p=p, e=e, cov=cov * _variance_factor(problem, p, e, free), cost=cost,
                     photo_sigma=sigma)
+
+
+def _with_prior(second, prior_sigma, prior_count):
+    """A variance estimated from second moments (along axis 0) with the
+    a-priori σ counted as ``prior_count`` more of them:
+    (prior_count·σ₀² + Σ second) / (prior_count + n)."""
+    return ((prior_count * np.square(prior_sigma) + second.sum(axis=0))
+            / (prior_count + len(second)))
 
 
 def _variance_factor(problem, p, e, free) -> float:
@@ -624,7 +637,7 @@ def scale_dof(problem: Problem, free, group, estimate_position) -> float:
     — less the free shared parameters that take a part of those errors.
     With two or three photos this is a handful, and the test must say so
     (``statistics.wald_bound``)."""
-    used = np.bincount(problem.obs_photo, minlength=problem.n_photos) > 0
+    used = problem.observed
     if any(group[_COLUMN[name]] for name in ATTITUDE_PARAMETERS):
         photos, takers = int(used.sum()), ATTITUDE_PARAMETERS
     else:

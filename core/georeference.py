@@ -81,17 +81,12 @@ def bilinear(image: np.ndarray, col, row):
     with np.errstate(invalid="ignore"):
         valid = (col >= 0) & (col <= width) & (row >= 0) & (row <= height)
     # Array coordinates of the pixel centres around each point.
-    fj = np.clip(np.where(valid, col, 0.5) - 0.5, 0.0, width - 1.0)
-    fi = np.clip(np.where(valid, row, 0.5) - 0.5, 0.0, height - 1.0)
-    j0 = np.minimum(fj.astype(np.intp), max(width - 2, 0))
-    i0 = np.minimum(fi.astype(np.intp), max(height - 2, 0))
-    tj = fj - j0
-    ti = fi - i0
+    j0, j1, tj = _neighbours(np.clip(np.where(valid, col, 0.5) - 0.5, 0.0, width - 1.0), width)
+    i0, i1, ti = _neighbours(np.clip(np.where(valid, row, 0.5) - 0.5, 0.0, height - 1.0),
+                             height)
     # Flat indices of the four neighbours: one gather each per band.
-    k00 = i0 * width + j0
-    k01 = k00 + (1 if width > 1 else 0)
-    k10 = k00 + (width if height > 1 else 0)
-    k11 = k10 + (1 if width > 1 else 0)
+    k00, k01 = i0 * width + j0, i0 * width + j1
+    k10, k11 = i1 * width + j0, i1 * width + j1
     out = np.empty((bands, col.size), dtype=float)
     for b in range(bands):
         band = image[b].ravel()
@@ -99,6 +94,14 @@ def bilinear(image: np.ndarray, col, row):
         bottom = band[k10] + (band[k11] - band[k10].astype(float)) * tj
         out[b] = top + (bottom - top) * ti
     return out, valid
+
+
+def _neighbours(f, n):
+    """For positions ``f`` in [0, n − 1] along n samples: the indices of the
+    samples below and above each, and the fraction between them (one
+    sample: both indices 0)."""
+    low = np.minimum(f.astype(np.intp), max(n - 2, 0))
+    return low, np.minimum(low + 1, n - 1), f - low
 
 
 def polygon_x_range(polygon_xy, y_lo: float, y_hi: float):
@@ -122,10 +125,12 @@ class DepthMap:
     ground (a z-buffer).
 
     The nodes are every ``width / nodes_across`` pixels (about as many down,
-    the image's edges included), so ``nodes_across`` rays across bound the
-    detail of the occlusion edges: a ground point is hidden when all four
-    nodes around its pixel saw ground nearer than the point, by more than
-    max(``tolerance_m``, ``relative_tolerance`` · range) — the tolerance of
+    the image's edges included: node (0, 0) is pixel position (0, 0), the
+    image's top-left corner, not the centre of its top-left pixel), so
+    ``nodes_across`` rays across bound the detail of the occlusion edges:
+    a ground point is hidden when all four nodes around its pixel saw
+    ground nearer than the point, by more than max(``tolerance_m``,
+    ``relative_tolerance`` · range) — the tolerance of
     ``terrain.line_of_sight``.  Near an edge between a ridge and what lies
     behind it, some of the four nodes see the far side and the point counts
     as seen: the mask errs, within a node, on the side of showing the
@@ -133,7 +138,8 @@ class DepthMap:
     ``max_range_m``) hides nothing."""
 
     def __init__(self, mapper, max_range_m: float, nodes_across: int = 512,
-                 tolerance_m: float = 1.0, relative_tolerance: float = 0.005):
+                 tolerance_m: float = terrain.SIGHT_TOLERANCE_M,
+                 relative_tolerance: float = terrain.SIGHT_RELATIVE_TOLERANCE):
         width, height = mapper.image_size
         across = max(int(nodes_across), 1)
         down = max(int(math.ceil(across * height / width)), 1)
@@ -153,12 +159,10 @@ class DepthMap:
         row = np.asarray(row, dtype=float)
         rows, cols = self.range_m.shape
         fine = np.isfinite(col) & np.isfinite(row)
-        j = np.clip(np.where(fine, col, 0.0) / self.step_col, 0, cols - 1)
-        i = np.clip(np.where(fine, row, 0.0) / self.step_row, 0, rows - 1)
-        j0 = np.minimum(j.astype(np.intp), max(cols - 2, 0))
-        i0 = np.minimum(i.astype(np.intp), max(rows - 2, 0))
-        j1 = np.minimum(j0 + 1, cols - 1)
-        i1 = np.minimum(i0 + 1, rows - 1)
+        j0, j1, _ = _neighbours(np.clip(np.where(fine, col, 0.0) / self.step_col, 0, cols - 1),
+                                cols)
+        i0, i1, _ = _neighbours(np.clip(np.where(fine, row, 0.0) / self.step_row, 0, rows - 1),
+                                rows)
         d = self.range_m
         farthest_seen = np.maximum(np.maximum(d[i0, j0], d[i0, j1]),
                                    np.maximum(d[i1, j0], d[i1, j1]))

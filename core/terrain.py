@@ -124,7 +124,14 @@ def intersect(ground, origin, direction, max_range_m=DEFAULT_MAX_RANGE_M):
     return points, ok, t
 
 
-def line_of_sight(ground, origin, points, tolerance_m=1.0, relative_tolerance=0.005):
+# How much nearer than a point the ground along its line of sight must be to
+# hide it: max(absolute, relative · distance), for DEM cells and rounding.
+SIGHT_TOLERANCE_M = 1.0
+SIGHT_RELATIVE_TOLERANCE = 0.005
+
+
+def line_of_sight(ground, origin, points, tolerance_m=SIGHT_TOLERANCE_M,
+                  relative_tolerance=SIGHT_RELATIVE_TOLERANCE):
     """True where the straight line from ``origin`` (3,) to each point (N, 3)
     meets the ground no earlier than the point itself (within
     max(``tolerance_m``, ``relative_tolerance``·distance)): the point is not

@@ -15,6 +15,20 @@ from directgeo.core import calibration, metadata, projection, terrain
 from virtualdrone import Flight, make_flight
 
 
+# Issue 4's targets by scenario: (median ≤ m, percentile, that percentile ≤
+# m, at least this many times better than the metadata's median).
+TARGETS = {"nadir": (0.30, 95, 0.8, 4.0), "hills": (1.5, 95, 3.5, 3.0),
+           "p4rtk": (1.5, 90, 3.0, 2.0)}
+
+
+def meets(target, cal, unc):
+    """Each of ``target``'s three conditions on calibrated and metadata-only
+    errors, by name (for asserts that say which failed)."""
+    median, q, q_max, ratio = TARGETS[target]
+    return {"median": np.median(cal) <= median, "p%d" % q: np.percentile(cal, q) <= q_max,
+            "ratio": np.median(unc) >= ratio * np.median(cal)}
+
+
 def read_photos(drone, folder):
     """The drone's photos written as JPEGs into ``folder`` and read back."""
     os.makedirs(folder, exist_ok=True)

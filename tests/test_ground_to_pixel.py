@@ -85,7 +85,7 @@ def wall_scene(tmp_path):
     """One photo 100 m above a flat DEM (z 50 m) looking 30° down, with a
     60 m wall across its view 200–215 m ahead: the drone, its shot, the
     horizontal look direction, the DEM GeoTIFF, the photo folder and the
-    DEM's grid (x0, y0, cell, z).  The grazing ray over the wall's top
+    DEM itself (terrain.Dem).  The grazing ray over the wall's top
     meets the ground 537.5 m ahead: what lies between is hidden."""
     flight = Flight(seed=32, ground_z=50.0)
     drone = make_flight(flight, height_agl=100.0, pitch=-30.0, lines=1, per_line=1)
@@ -100,15 +100,16 @@ def wall_scene(tmp_path):
     gx, gy = np.meshgrid(xs, ys)
     along = (gx - shot.position[0]) * horizontal[0] + (gy - shot.position[1]) * horizontal[1]
     z = np.where((along > 200.0) & (along < 215.0), 50.0 + 60.0, 50.0)
-    dem = write_dem(tmp_path / "wall.tif", terrain.Dem(z, x0, y0, cell, cell), drone.epsg)
+    wall = terrain.Dem(z, x0, y0, cell, cell)
     folder = tmp_path / "photos"
     folder.mkdir()
     drone.write_photos(folder)
-    return drone, shot, horizontal, dem, folder, (x0, y0, cell, z)
+    return drone, shot, horizontal, write_dem(tmp_path / "wall.tif", wall, drone.epsg), folder, \
+        wall
 
 
 def test_a_point_behind_a_hill_is_not_visible(run_alg, tmp_path):
-    drone, shot, horizontal, dem, folder, (x0, y0, cell, z) = wall_scene(tmp_path)
+    drone, shot, horizontal, dem, folder, wall = wall_scene(tmp_path)
     target = shot.position[:2] + 300.0 * horizontal
     points = write_geojson(tmp_path / "pts.geojson", [
         ({"type": "Point", "coordinates": [float(target[0]), float(target[1])]},
@@ -125,8 +126,8 @@ def test_a_point_behind_a_hill_is_not_visible(run_alg, tmp_path):
     assert behind["photo"] is None or (hasattr(behind["photo"], "isNull")
                                        and behind["photo"].isNull())
     # Without the wall the same point is seen.
-    flat = write_dem(tmp_path / "flat.tif", terrain.Dem(np.full_like(z, 50.0), x0, y0, cell,
-                                                        cell), drone.epsg)
+    flat = write_dem(tmp_path / "flat.tif", terrain.Dem(np.full_like(wall.heights, 50.0), wall.x0,
+                                                        wall.y0, wall.dx, wall.dy), drone.epsg)
     out = run_alg("groundtopixel", {"INPUT": points, "PHOTOS": str(folder), "DEM": flat,
                                     "OUTPUT": "memory:"})["OUTPUT"]
     assert {f["name"]: f["visible"] for f in out.getFeatures()}["behind"]
@@ -225,8 +226,7 @@ def test_georeferenced_photo_matches_its_footprint_and_pixels(run_alg, tmp_path)
 
 @pytest.mark.parametrize("mask", [True, False])
 def test_georeferenced_photo_leaves_out_ground_hidden_behind_the_dem(run_alg, tmp_path, mask):
-    drone, shot, horizontal, dem, folder, (dem_x0, dem_y0, cell, z) = wall_scene(tmp_path)
-    ground = terrain.Dem(z, dem_x0, dem_y0, cell, cell)
+    drone, shot, horizontal, dem, folder, ground = wall_scene(tmp_path)
     out = run_alg("georeference", {"PHOTOS": str(folder), "DEM": dem, "GSD": 2.0,
                                    "MASK_HIDDEN": mask, "OUTPUT": str(tmp_path / "tif")})
     assert out["COUNT"] == 1

@@ -17,9 +17,7 @@ from virtualdrone import Flight, make_flight
 
 def test_nadir_rtk_survey_with_four_reference_footprints(tmp_path):
     cal, unc, result = scenarios.nadir_rtk_footprints(tmp_path)
-    assert np.median(cal) <= 0.30
-    assert np.percentile(cal, 95) <= 0.8
-    assert np.median(unc) >= 4.0 * np.median(cal)
+    assert all(scenarios.meets("nadir", cal, unc).values()), scenarios.meets("nadir", cal, unc)
     # RTK positions are trusted: no offset is fitted to absorb noise.
     assert not {"offset_east_m", "offset_north_m", "offset_up_m"} & set(result.free)
     assert result.correction.mounting == 0 and result.correction.yaw_source == "gimbal"
@@ -27,9 +25,7 @@ def test_nadir_rtk_survey_with_four_reference_footprints(tmp_path):
 
 def test_oblique_flight_over_hills_with_control_points(tmp_path):
     cal, unc, result = scenarios.oblique_hills_gcps(tmp_path)
-    assert np.median(cal) <= 1.5
-    assert np.percentile(cal, 95) <= 3.5
-    assert np.median(unc) >= 3.0 * np.median(cal)
+    assert all(scenarios.meets("hills", cal, unc).values()), scenarios.meets("hills", cal, unc)
     # The barometric bias (+3 m) is found.
     assert result.values["offset_up_m"] == pytest.approx(-3.0, abs=1.0)
 
@@ -140,9 +136,7 @@ def test_real_p4rtk_frames_leave_one_frame_out():
     cal, unc, results = scenarios.p4rtk_leave_one_out(folder)
     assert 2.5 < np.median(unc) < 4.5
     # What the rigorous method promises there (README, bench/accuracy.py).
-    assert np.median(cal) <= 1.5
-    assert np.percentile(cal, 90) <= 3.0
-    assert np.median(cal) <= 0.5 * np.median(unc)
+    assert all(scenarios.meets("p4rtk", cal, unc).values()), scenarios.meets("p4rtk", cal, unc)
     # The frames share a level tilt and lean with the aircraft, and the
     # exposure lags the RTK fix (about 80 ms at 7 m/s): every fold finds both.
     assert all("gimbal_follow" in r.free for r in results)

@@ -15,6 +15,7 @@ demo: setup
 	@$(ENV); $(PY) tools/demo.py --output "$(DEMO_OUT)"
 
 test: setup
+	@.venv/bin/ruff check --no-cache .
 	@$(ENV); $(PY) -m pytest $(PYTEST_ARGS)
 
 zip: setup

@@ -22,7 +22,7 @@ def _use_bundled_libraries():
 _use_bundled_libraries()
 
 
-def classFactory(iface):  # noqa: N802 (QGIS's name)
+def classFactory(iface):
     """QGIS plugin entry point; ``iface`` is None under qgis_process."""
     from .plugin import DirectGeoPlugin
     return DirectGeoPlugin(iface)

@@ -32,7 +32,7 @@ class DirectGeoPlugin:
     def tr(self, text):
         return QCoreApplication.translate("DirectGeoPlugin", text)
 
-    def initProcessing(self):  # noqa: N802 (QGIS's name)
+    def initProcessing(self):
         """Register the provider once: adding a provider whose id is taken
         makes the registry delete the Python object."""
         if self.provider is not None:
@@ -43,7 +43,7 @@ class DirectGeoPlugin:
         self.provider = DirectGeoProvider()
         registry.addProvider(self.provider)
 
-    def initGui(self):  # noqa: N802
+    def initGui(self):
         self.initProcessing()
         self.toolbar = self.iface.addToolBar(self.tr("DirectGeo"))
         self.toolbar.setObjectName("DirectGeoToolbar")

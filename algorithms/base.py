@@ -1,17 +1,15 @@
-"""What every DirectGeo algorithm shares: naming, help, icons, fields,
-reading a folder of photos with progress, cancel and one line per bad file,
+"""What every DirectGeo algorithm shares: naming, help, icons, the one
+boundary between core's errors and the user, reading a folder of photos and
+mapping them one by one with progress, cancel and one line per bad photo,
 and output sinks that a cancelled run removes again."""
 
 import os
-
 from dataclasses import dataclass
 from typing import Optional
 
 from osgeo import ogr
 from qgis.core import (
     QgsCoordinateReferenceSystem,
-    QgsField,
-    QgsFields,
     QgsProcessingAlgorithm,
     QgsProcessingException,
     QgsProcessingParameterBoolean,
@@ -24,12 +22,16 @@ from qgis.core import (
     QgsVectorFileWriter,
 )
 from qgis.PyQt import sip
-from qgis.PyQt.QtCore import QCoreApplication, QVariant
+from qgis.PyQt.QtCore import QCoreApplication
 from qgis.PyQt.QtGui import QIcon
 
-from ..core import mapping, photos
-from ..core.metadata import PhotoError, read_photo
-from . import qgis_io
+from ..adapter import qgis_io
+from ..adapter.messages import internal_error, processing_error, user_message
+from ..core import mapping
+from ..core.codes import Ground, Method
+from ..core.errors import QT_TRANSLATE_NOOP, DirectGeoError, GroundError, PhotoError
+from ..core.io import photos
+from ..core.io.metadata import read_photo
 
 ICON_DIR = os.path.join(os.path.dirname(os.path.dirname(__file__)), "icons")
 
@@ -42,29 +44,19 @@ def icon(name: str) -> QIcon:
     return QIcon(icon_path(name))
 
 
-def _variant_type(name: str):
-    """A field type that QgsField accepts on Qt5 (QVariant.Type) and Qt6 (QMetaType)."""
-    if hasattr(QVariant, "Type"):
-        return getattr(QVariant.Type, name)
-    from qgis.PyQt.QtCore import QMetaType
-    return getattr(QMetaType.Type, name)
+class CoreFeedback:
+    """The progress/cancel interface core's long computations take
+    (``progress(fraction, text)``, ``canceled()``) over a QGIS feedback,
+    mapped into ``start`` … ``start + span`` per cent."""
 
+    def __init__(self, feedback, start: float, span: float):
+        self.feedback, self.start, self.span = feedback, start, span
 
-FIELD_TYPES = {
-    "double": _variant_type("Double"),
-    "int": _variant_type("Int"),
-    "string": _variant_type("String"),
-    "datetime": _variant_type("DateTime"),
-    "bool": _variant_type("Bool"),
-}
+    def progress(self, fraction, text):
+        self.feedback.setProgress(self.start + self.span * fraction)
 
-
-def make_fields(spec) -> QgsFields:
-    """QgsFields from ``[(name, "double"|"int"|"string"|"datetime"|"bool"), ...]``."""
-    fields = QgsFields()
-    for name, kind in spec:
-        fields.append(QgsField(name, FIELD_TYPES[kind]))
-    return fields
+    def canceled(self):
+        return self.feedback.isCanceled()
 
 
 class DirectGeoAlgorithm(QgsProcessingAlgorithm):
@@ -85,28 +77,47 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
     def tr(self, text):
         return QCoreApplication.translate(type(self).__name__, text)
 
-    def createInstance(self):  # noqa: N802 (QGIS's name)
+    def createInstance(self):
         return type(self)()
+
+    def processAlgorithm(self, parameters, context, feedback):
+        """The boundary: ``process`` runs the algorithm; a ``DirectGeoError``
+        ends the run with its one line, anything else with "internal error:
+        please report" (its traceback in QGIS's message log)."""
+        try:
+            return self.process(parameters, context, feedback)
+        except QgsProcessingException:
+            raise
+        except DirectGeoError as err:
+            raise processing_error(err) from None
+        except Exception:  # a bug: the user gets one line, the log the traceback
+            raise QgsProcessingException("{0}: {1}".format(
+                self.displayName(), internal_error(self.displayName()))) from None
+
+    def process(self, parameters, context, feedback) -> dict:
+        """The algorithm's work (subclasses): raises DirectGeoError for what
+        the user must fix."""
+        raise NotImplementedError  # programming error: every algorithm has one
 
     def name(self):
         return self.NAME
 
-    def displayName(self):  # noqa: N802
+    def displayName(self):
         return self.tr(self.DISPLAY_NAME)
 
     def group(self):
         return self.tr(self.GROUP)
 
-    def groupId(self):  # noqa: N802
+    def groupId(self):
         return self.GROUP_ID
 
     def icon(self):
         return icon(self.ICON)
 
-    def svgIconPath(self):  # noqa: N802
+    def svgIconPath(self):
         return icon_path(self.ICON)
 
-    def shortHelpString(self):  # noqa: N802
+    def shortHelpString(self):
         """The algorithm's help followed by every parameter's."""
         lines = [self.tr(self.HELP), "", "<b>%s</b>" % self.tr("Parameters")]
         for name, description, text in self._parameter_help:
@@ -130,10 +141,7 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         there are none."""
         if not path:
             raise QgsProcessingException(self.tr("No photo folder given."))
-        try:
-            paths = photos.list_photos(path, recursive)
-        except FileNotFoundError as err:
-            raise QgsProcessingException(str(err))
+        paths = photos.list_photos(path, recursive)
         if not paths:
             raise QgsProcessingException(
                 self.tr("No JPEG photos (.jpg, .jpeg) in {0}{1}.").format(
@@ -165,7 +173,8 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
                 self.skipped += 1
                 self.unreadable.add(photos.photo_key(path))
                 feedback.reportError(self.tr("Skipped {0}: {1}").format(
-                    os.path.relpath(path, root) if root else err.path, err.reason), False)
+                    os.path.relpath(path, root) if root else err.path, user_message(err.why)),
+                    False)
         feedback.setProgress(progress_start + progress_span)
 
     # -- outputs -------------------------------------------------------------
@@ -237,7 +246,7 @@ class MappingSetup:
 
     @property
     def method(self) -> str:
-        return self.doc["method"] if self.doc else "rigorous"
+        return self.doc["method"] if self.doc else Method.RIGOROUS.value
 
     def mapper(self, meta):
         """The photo's mapper; ModelError names what its metadata lacks."""
@@ -334,11 +343,11 @@ class MappingAlgorithm(DirectGeoAlgorithm):
         dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context) \
             if parameters.get(self.DEM) else None
         if known is None:
-            known = mapping.KNOWN_DEM if dem_layer is not None else mapping.KNOWN_PLANE
-        if known == mapping.KNOWN_DEM and dem_layer is None:
-            raise QgsProcessingException(self.tr("The DEM ground needs a DEM layer."))
+            known = Ground.DEM if dem_layer is not None else Ground.PLANE
+        if known == Ground.DEM and dem_layer is None:
+            raise GroundError(QT_TRANSLATE_NOOP("core", "The DEM ground needs a DEM layer."))
         if dem_required and dem_layer is None:
-            raise QgsProcessingException(self.tr("A DEM layer is required."))
+            raise GroundError(QT_TRANSLATE_NOOP("core", "A DEM layer is required."))
         dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
         ground = mapping.GroundSpec(known=known, value=value, dem=dem)
         takeoff_z = None
@@ -348,8 +357,8 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             if takeoff_z is None:
                 takeoff_z = mapping.estimate_takeoff_z(metas, dem, epsg)
             if takeoff_z is None:
-                raise QgsProcessingException(self.tr(
-                    "The take-off height is unknown: give TAKEOFF_Z or a DEM."))
+                raise GroundError(QT_TRANSLATE_NOOP(
+                    "core", "The take-off height is unknown: give TAKEOFF_Z or a DEM."))
             feedback.pushInfo(self.tr("Camera heights: take-off ground {0:.2f} m + relative "
                                       "altitude").format(takeoff_z))
         yaw = {1: "gimbal", 2: "flight"}.get(self.parameterAsEnum(parameters, self.YAW_SOURCE,
@@ -364,3 +373,34 @@ class MappingAlgorithm(DirectGeoAlgorithm):
         return MappingSetup(metas=metas, doc=doc, epsg=epsg, ground=ground,
                             takeoff_z=takeoff_z, yaw_source=yaw, target_crs=crs)
 
+
+    def map_photos(self, setup: MappingSetup, feedback, work, metas=None, start=10.0,
+                   span=90.0, on_cancel=None, skip_text=None) -> int:
+        """The per-photo loop: ``work(meta, mapper)`` for each photo of
+        ``metas`` (default: the run's), with progress from ``start`` over
+        ``span`` per cent and cancel (``on_cancel()`` returns the exception to
+        raise, default "Cancelled.").  A photo whose mapper or work raises a
+        ``DirectGeoError`` is skipped with one line, ``skip_text(meta, reason)``
+        (default "Skipped <photo>: <reason>"); an unexpected exception ends
+        that photo with "internal error: please report" (traceback in the
+        message log).  Returns how many photos were skipped."""
+        metas = setup.metas if metas is None else metas
+        skip_text = skip_text or (lambda meta, reason: self.tr("Skipped {0}: {1}").format(
+            meta.photo, reason))
+        skipped = 0
+        n = max(len(metas), 1)
+        for k, meta in enumerate(metas):
+            if feedback.isCanceled():
+                raise on_cancel() if on_cancel else QgsProcessingException(self.tr("Cancelled."))
+            feedback.setProgress(start + span * k / n)
+            try:
+                work(meta, setup.mapper(meta))
+            except DirectGeoError as err:
+                skipped += 1
+                feedback.reportError(skip_text(meta, user_message(err)), False)
+            except QgsProcessingException:
+                raise
+            except Exception:  # a bug: this photo ends, the run goes on
+                skipped += 1
+                feedback.reportError(skip_text(meta, internal_error(meta.photo)), False)
+        return skipped

@@ -14,11 +14,10 @@ from qgis.core import (
     QgsWkbTypes,
 )
 
+from ..adapter import qgis_io
+from ..adapter.fields import make_fields
 from ..core import mapping
-from ..core.projection import ModelError
-from . import qgis_io
-from .base import MappingAlgorithm, make_fields
-from .groundtopixel import ground_points, input_points
+from .base import MappingAlgorithm
 
 
 class CoverageAlgorithm(MappingAlgorithm):
@@ -39,7 +38,7 @@ class CoverageAlgorithm(MappingAlgorithm):
             "metadata ground plane). A polygon is covered by a photo whose ground footprint "
             "contains it, or overlaps it (MODE).")
 
-    def initAlgorithm(self, config=None):  # noqa: N802
+    def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFeatureSource(
             self.INPUT, self.tr("Points or polygons"),
             [QgsProcessing.SourceType.TypeVectorPoint,
@@ -55,7 +54,7 @@ class CoverageAlgorithm(MappingAlgorithm):
             self.OUTPUT, self.tr("Coverage"), QgsProcessing.SourceType.TypeVectorAnyGeometry),
             "The input with photo_count and photos (comma-separated names).")
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def process(self, parameters, context, feedback):
         source = self.parameterAsSource(parameters, self.INPUT, context)
         if source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.INPUT))
@@ -75,23 +74,15 @@ class CoverageAlgorithm(MappingAlgorithm):
                 g.transform(to_utm)
                 shapes.append(g)
         else:
-            features, xy, given_z = input_points(source, setup.epsg, context, feedback)
-        seen_by = [[] for _ in features]
-        n = len(setup.metas)
-        for k, meta in enumerate(setup.metas):
-            if feedback.isCanceled():
+            found = qgis_io.input_points(source, setup.epsg, context, feedback)
+            if found is None:
                 raise QgsProcessingException(self.tr("Cancelled."))
-            feedback.setProgress(10.0 + 85.0 * k / n)
-            try:
-                mapper = setup.mapper(meta)
-                if polygons:
-                    vertices, _ = mapper.footprint(mapping.DEFAULT_FOOTPRINT_RANGE_M)
-                else:
-                    points = ground_points(xy, given_z, setup.ground.surface(meta))
-            except (ModelError, ValueError) as err:
-                feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, err), False)
-                continue
+            features, xy, given_z = found
+        seen_by = [[] for _ in features]
+
+        def cover(meta, mapper):
             if polygons:
+                vertices, _ = mapper.footprint(mapping.DEFAULT_FOOTPRINT_RANGE_M)
                 ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
                 footprint = QgsGeometry.fromPolygonXY([ring + ring[:1]]).makeValid()
                 for i, shape in enumerate(shapes):
@@ -101,9 +92,12 @@ class CoverageAlgorithm(MappingAlgorithm):
                     if hit:
                         seen_by[i].append(meta.photo)
             else:
+                points = mapping.ground_points(xy, given_z, setup.ground.surface(meta))
                 visible = mapper.sees(points)[4]
                 for i in visible.nonzero()[0]:
                     seen_by[i].append(meta.photo)
+
+        self.map_photos(setup, feedback, cover, span=85.0)
 
         fields = source.fields()
         out_fields = make_fields((("photo_count", "int"), ("photos", "string")))

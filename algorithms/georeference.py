@@ -6,8 +6,8 @@ import os
 import numpy as np
 from osgeo import gdal
 from qgis.core import (
-    QgsProcessingException,
     QgsProcessingContext,
+    QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingParameterBoolean,
     QgsProcessingParameterFolderDestination,
@@ -15,7 +15,7 @@ from qgis.core import (
 )
 
 from ..core import georeference, mapping
-from ..core.projection import ModelError
+from ..core.errors import QT_TRANSLATE_NOOP, GroundError, ModelError, OutputError
 from .base import MappingAlgorithm
 
 BLOCK_ROWS = 256
@@ -26,11 +26,9 @@ CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "BIGTIFF=IF_SA
 def read_image(path):
     """The photo's pixels as (bands, rows, cols) uint8, decoded by GDAL."""
     dataset = gdal.Open(path)
-    if dataset is None:
-        raise ModelError("GDAL cannot decode the image")
-    data = dataset.ReadAsArray()
+    data = dataset.ReadAsArray() if dataset is not None else None
     if data is None:
-        raise ModelError("GDAL cannot decode the image")
+        raise ModelError(QT_TRANSLATE_NOOP("core", "GDAL cannot decode the image"))
     return data[None] if data.ndim == 2 else data
 
 
@@ -54,7 +52,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             "camera behind higher ground (rigorous method). Tiled, DEFLATE-compressed, with "
             "overviews; one file <photo name>.tif per photo.")
 
-    def initAlgorithm(self, config=None):  # noqa: N802
+    def initAlgorithm(self, config=None):
         self.add_photo_parameters(target_crs=False)
         self.add(QgsProcessingParameterNumber(
             self.GSD, self.tr("Cell size (m, 0 = the photo's own)"),
@@ -77,43 +75,39 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("GeoTIFFs written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def process(self, parameters, context, feedback):
         setup = self.mapping_setup(parameters, context, feedback)
         gsd = self.parameterAsDouble(parameters, self.GSD, context)
         max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
         mask_hidden = self.parameterAsBoolean(parameters, self.MASK_HIDDEN, context)
         folder = self.parameterAsString(parameters, self.OUTPUT, context)
         os.makedirs(folder, exist_ok=True)
-        skipped = self.skipped
         written = []
-        n = len(setup.metas)
-        for k, meta in enumerate(setup.metas):
-            span = 90.0 / n
-            start = 10.0 + span * k
-            try:
-                path = self._one(meta, setup, gsd, max_range, mask_hidden, folder, feedback,
-                                 start, span)
-            except (ModelError, ValueError, RuntimeError) as err:
-                skipped += 1
-                feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, err), False)
-                continue
+        span = 90.0 / max(len(setup.metas), 1)
+
+        def write(meta, mapper):
+            start = feedback.progress()  # where map_photos put this photo
+            path = self._one(meta, mapper, setup, gsd, max_range, mask_hidden, folder,
+                             feedback, start, span)
             written.append(path)
             if context.project() is not None:
                 details = QgsProcessingContext.LayerDetails(os.path.splitext(meta.photo)[0],
-                                               context.project(), self.OUTPUT)
+                                                            context.project(), self.OUTPUT)
                 context.addLayerToLoadOnCompletion(path, details)
+
+        skipped = self.skipped + self.map_photos(setup, feedback, write)
         feedback.pushInfo(self.tr("{0} GeoTIFFs written to {1}, {2} photos skipped").format(
             len(written), folder, skipped))
         return {self.OUTPUT: folder, self.COUNT: len(written), self.SKIPPED: skipped}
 
-    def _one(self, meta, setup, gsd, max_range, mask_hidden, folder, feedback, start, span):
-        mapper = setup.mapper(meta)
+    def _one(self, meta, mapper, setup, gsd, max_range, mask_hidden, folder, feedback, start,
+             span):
         surface = setup.ground.surface(meta)
         vertices, _ = mapper.footprint(max_range)
         cell = gsd if gsd > 0 else mapper.gsd_m()
         if not math.isfinite(cell):
-            raise ModelError("the image centre does not see the ground (no own GSD); "
-                             "give GSD")
+            raise GroundError(QT_TRANSLATE_NOOP(
+                "core", "the image centre does not see the ground (no own GSD); give GSD"))
         grid = georeference.grid_for(vertices[:, :2], cell)
         depth = georeference.depth_map_for(mapper, surface, max_range) if mask_hidden else None
         image = read_image(meta.path)
@@ -147,7 +141,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         try:
             dataset = gdal.GetDriverByName("GTiff").CreateCopy(partial, memory, 0, options)
             if dataset is None:
-                raise RuntimeError("cannot write {0}".format(partial))
+                raise OutputError(QT_TRANSLATE_NOOP("core", "cannot write {0}"), partial)
             dataset.FlushCache()
             dataset = None
             os.replace(partial, target)

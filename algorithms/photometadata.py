@@ -1,7 +1,5 @@
 """directgeo:photometadata — one point per photo at the camera position."""
 
-import math
-
 from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsFeature,
@@ -15,55 +13,14 @@ from qgis.core import (
     QgsProcessingParameterFile,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QDateTime, Qt
 
-from ..core.camera import intrinsics_from_metadata
-from .base import DirectGeoAlgorithm, make_fields
-
-FIELDS = (
-    ("photo", "string"), ("path", "string"), ("time", "datetime"),
-    ("lat", "double"), ("lon", "double"), ("abs_alt", "double"), ("rel_alt", "double"),
-    ("yaw", "double"), ("pitch", "double"), ("roll", "double"),
-    ("flight_yaw", "double"), ("flight_pitch", "double"), ("flight_roll", "double"),
-    ("focal_mm", "double"), ("focal35_mm", "double"), ("width", "int"), ("height", "int"),
-    ("make", "string"), ("model", "string"),
-    ("utm_x", "double"), ("utm_y", "double"), ("utm_epsg", "int"),
-    ("fx", "double"), ("fy", "double"), ("cx", "double"), ("cy", "double"),
-    ("intrinsics", "string"),
-    ("rtk", "int"), ("rtk_std_lat", "double"), ("rtk_std_lon", "double"),
-    ("rtk_std_hgt", "double"),
-    ("warnings", "string"),
-)
-
-
-def qdatetime(iso):
-    """A QDateTime of an ISO 8601 text, or None (NULL) when absent or invalid."""
-    if not iso:
-        return None
-    value = QDateTime.fromString(iso, Qt.DateFormat.ISODateWithMs)
-    return value if value.isValid() else None
-
-
-def finite_or_none(value):
-    """``value``, or None (NULL) for a float that is NaN or infinite: no
-    layer ever gets a number that is not one."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def finite_geometry(geometry) -> bool:
-    """Whether every coordinate of ``geometry`` is a finite number."""
-    for vertex in geometry.vertices():
-        if not (math.isfinite(vertex.x()) and math.isfinite(vertex.y())):
-            return False
-        if vertex.is3D() and not math.isfinite(vertex.z()):
-            return False
-    return True
+from ..adapter.fields import PHOTO_FIELDS, finite_or_none, make_fields, qdatetime
+from ..core.geometry.camera import intrinsics_from_metadata
+from .base import DirectGeoAlgorithm
 
 
 def metadata_attributes(meta):
-    """The attribute values of a photo's feature, in FIELDS order (None = NULL;
+    """The attribute values of a photo's feature, in PHOTO_FIELDS order (None = NULL;
     derived numbers that overflow, e.g. a 35 mm focal of 1e308, too)."""
     intr = intrinsics_from_metadata(meta)
     return [finite_or_none(value) for value in [
@@ -102,7 +59,7 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
             "pixels, and its source). A photo that cannot be read is reported by name and "
             "skipped; missing values are NULL and explained in the 'warnings' field.")
 
-    def initAlgorithm(self, config=None):  # noqa: N802
+    def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFile(
             self.INPUT, self.tr("Photos (folder or one photo)"),
             behavior=QgsProcessingParameterFile.Behavior.Folder),
@@ -117,11 +74,11 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Photos read")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def process(self, parameters, context, feedback):
         folder = self.parameterAsFile(parameters, self.INPUT, context)
         recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
         paths = self.list_photos(folder, recursive)
-        fields = make_fields(FIELDS)
+        fields = make_fields(PHOTO_FIELDS)
         sink, dest_id = self.output_sink(
             parameters, self.OUTPUT, context, fields, QgsWkbTypes.Type.Point,
             QgsCoordinateReferenceSystem("EPSG:4326"))

@@ -21,24 +21,19 @@ from qgis.core import (
     QgsWkbTypes,
 )
 
-from ..core import geodesy, mapping, terrain
-from ..core.photos import index_by_key, photo_key
-from ..core.projection import ModelError
-from . import qgis_io, styles
-from .base import MappingAlgorithm, make_fields
-from .photometadata import finite_geometry, finite_or_none
-
-OWN_FIELDS = (("photo", "string"), ("col", "double"), ("row", "double"), ("x", "double"),
-              ("y", "double"), ("z", "double"), ("lat", "double"), ("lon", "double"),
-              ("range_m", "double"), ("method", "string"), ("flags", "string"))
-
-
-def find_field(fields, name):
-    """Index of a field by case-insensitive name, or -1."""
-    for i, f in enumerate(fields):
-        if f.name().lower() == name:
-            return i
-    return -1
+from ..adapter import qgis_io, styles
+from ..adapter.fields import (
+    GROUND_POINT_FIELDS,
+    find_field,
+    finite_geometry,
+    finite_or_none,
+    make_fields,
+    number,
+)
+from ..core.codes import Ground
+from ..core.geometry import geodesy, terrain
+from ..core.io.photos import index_by_key, photo_key
+from .base import MappingAlgorithm
 
 
 class PixelsToGroundAlgorithm(MappingAlgorithm):
@@ -67,7 +62,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             "'flags' text; rows naming a photo that is not in the folder are skipped and "
             "counted.")
 
-    def initAlgorithm(self, config=None):  # noqa: N802
+    def initAlgorithm(self, config=None):
         self.add_photo_parameters(dem=False)
         self.add(QgsProcessingParameterFeatureSource(
             self.PIXELS, self.tr("Pixels"), [QgsProcessing.SourceType.TypeVector]),
@@ -97,11 +92,11 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Points written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Rows skipped")))
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def process(self, parameters, context, feedback):
         known = self.parameterAsEnum(parameters, self.KNOWN, context)
         value = self.parameterAsDouble(parameters, self.VALUE, context) \
             if parameters.get(self.VALUE) not in (None, "") else None
-        if known in (mapping.KNOWN_Z, mapping.KNOWN_X, mapping.KNOWN_Y) and value is None:
+        if known in (Ground.Z, Ground.X, Ground.Y) and value is None:
             raise QgsProcessingException(self.tr("KNOWN {0} needs a VALUE.").format(known))
         source = self.parameterAsSource(parameters, self.PIXELS, context)
         if source is None:
@@ -115,7 +110,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         setup = self.mapping_setup(parameters, context, feedback, known=known, value=value)
         max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
 
-        own = make_fields(OWN_FIELDS)
+        own = make_fields(GROUND_POINT_FIELDS)
         own_names = {f.name().lower() for f in own}
         kept = [i for i, f in enumerate(in_fields) if f.name().lower() not in own_names]
         fields = QgsFields(own)
@@ -133,8 +128,8 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             if feedback.isCanceled():
                 raise self.cancelled(sink, dest_id)
             attrs = feature.attributes()
-            col = qgis_io.number(attrs[idx["col"]])
-            row = qgis_io.number(attrs[idx["row"]])
+            col = number(attrs[idx["col"]])
+            row = number(attrs[idx["row"]])
             name = attrs[idx["photo"]]
             by_photo.setdefault(photo_key(str(name)), []).append(
                 (str(name), col, row, [attrs[i] for i in kept]))
@@ -145,34 +140,38 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
                                  .format(dropped, kept_path))
         metas = {m.path: m for m in setup.metas}
-
-        count = 0
-        for k, (key, rows) in enumerate(by_photo.items()):
-            if feedback.isCanceled():
-                raise self.cancelled(sink, dest_id)
-            feedback.setProgress(30.0 + 70.0 * k / max(len(by_photo), 1))
+        rows_of, mapped = {}, []
+        for key, rows in by_photo.items():
             meta = metas.get(index.get(key))
             if meta is None and key in self.unreadable:
                 # Its one error line, with the reason, was written when it was read.
                 skipped += len(rows)
                 feedback.pushInfo(self.tr("{0} pixel rows of {1} skipped with the photo")
                                   .format(len(rows), rows[0][0]))
-                continue
-            if meta is None:
+            elif meta is None:
                 skipped += len(rows)
                 feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: no such photo in "
                                              "the folder (or it could not be read)")
                                      .format(len(rows), rows[0][0]), False)
-                continue
-            try:
-                mapper = setup.mapper(meta)
-            except (ModelError, ValueError) as err:
-                skipped += len(rows)
-                feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: {2}").format(
-                    len(rows), meta.photo, err), False)
-                continue
-            count += self._write_photo_points(sink, fields, mapper, meta, rows, setup,
-                                              max_range, to_target)
+            else:
+                rows_of[meta.path] = rows
+                mapped.append(meta)
+        written = []
+
+        def write(meta, mapper):
+            written.append(self._write_photo_points(sink, fields, mapper, meta,
+                                                    rows_of[meta.path], setup, max_range,
+                                                    to_target))
+
+        def skip_text(meta, reason):
+            nonlocal skipped
+            skipped += len(rows_of[meta.path])
+            return self.tr("Skipped {0} pixel rows of {1}: {2}").format(
+                len(rows_of[meta.path]), meta.photo, reason)
+
+        self.map_photos(setup, feedback, write, metas=mapped, start=30.0, span=70.0,
+                        on_cancel=lambda: self.cancelled(sink, dest_id), skip_text=skip_text)
+        count = sum(written)
         feedback.pushInfo(self.tr("{0} points written, {1} rows skipped").format(count, skipped))
         styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: skipped}
@@ -195,7 +194,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         if ok.any():
             lon[ok], lat[ok] = geodesy.utm_to_lonlat(points[ok, 0], points[ok, 1], setup.epsg)
         written = 0
-        for i, (name, col, row, extra) in enumerate(rows):
+        for i, (_, col, row, extra) in enumerate(rows):
             feature = QgsFeature(fields)
             xyz = [None, None, None]
             placed = False

@@ -27,16 +27,16 @@ class DirectGeoProvider(QgsProcessingProvider):
     def name(self):
         return "DirectGeo"
 
-    def longName(self):  # noqa: N802
+    def longName(self):
         return QCoreApplication.translate(
             "DirectGeo", "DirectGeo — drone photos to ground coordinates")
 
     def icon(self):
         return icon("directgeo.svg")
 
-    def svgIconPath(self):  # noqa: N802
+    def svgIconPath(self):
         return icon_path("directgeo.svg")
 
-    def loadAlgorithms(self):  # noqa: N802
+    def loadAlgorithms(self):
         for cls in self.ALGORITHMS:
             self.addAlgorithm(cls())

@@ -19,11 +19,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 import benchpath
-
+import numpy as np
 import scenarios  # noqa: E402  (after benchpath)
+
 
 def summary(name, cal, unc):
     return ("%-34s calibrated: median %.2f m, p90 %.2f m, p95 %.2f m | metadata only: median "
@@ -59,7 +58,7 @@ def main():
             cal, unc, _ = scenario(Path(tmp) / key)
             rows.append(summary(name, cal, unc))
             if draws:
-                rows.append(draw_range(name, key, lambda seed: scenario(
+                rows.append(draw_range(name, key, lambda seed, key=key, scenario=scenario: scenario(
                     Path(tmp) / ("%s-%d" % (key, seed)), seed=seed), draws))
     folder = os.path.join(benchpath.SHARED_DATA, "p4rtk-oblique")
     if os.path.isdir(folder):

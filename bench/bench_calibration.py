@@ -12,11 +12,12 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 import benchpath  # noqa: F401
-from directgeo.core import calibration, metadata
+import numpy as np
 from virtualdrone import Flight, make_flight
+
+from directgeo.core.io import metadata
+from directgeo.core.rigorous import calibration
 
 TARGET_S = 2.0
 

@@ -12,9 +12,8 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-
 import benchpath
+import numpy as np
 
 sys.path.insert(0, os.path.join(benchpath.ROOT, "tools"))
 
@@ -32,7 +31,8 @@ def main():
     import processing
     from osgeo import gdal
     worst = 0.0
-    from directgeo.core import metadata, projection
+    from directgeo.core.io import metadata
+    from directgeo.core.rigorous import projection
     for label, pitch, hills in (("nadir", -90.0, False), ("oblique −60°", -60.0, False),
                                 ("oblique −60° on a hilly DEM", -60.0, True)):
         with tempfile.TemporaryDirectory() as tmp:

@@ -72,7 +72,7 @@ def make_survey(folder: str, count: int) -> list:
 
 
 def time_read_photo(paths, repeats=3) -> float:
-    from directgeo.core.metadata import read_photo
+    from directgeo.core.io.metadata import read_photo
     for path in paths:  # warm the file cache and the module
         read_photo(path)
     best = float("inf")

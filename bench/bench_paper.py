@@ -12,9 +12,9 @@ import statistics
 import sys
 import time
 
+import benchpath  # noqa: F401  (the plugin on the path)
 import numpy as np
 
-import benchpath  # noqa: F401  (the plugin on the path)
 from directgeo.core import paper  # noqa: E402
 
 BUDGET_S = 0.5
@@ -55,7 +55,7 @@ def main(count=100, repeats=7):
                             ("9 d values", paper.D_VALUES_PAPER)):
         views = len(paper.enumerate_views(d_values))
         best, median, survivors = time_call(
-            lambda: paper.search_views(bases, polygons, d_values), repeats)
+            lambda d_values=d_values: paper.search_views(bases, polygons, d_values), repeats)
         slow |= median > BUDGET_S
         print("view search, %d samples, %d views (%s): best %.1f ms, median %.1f ms, "
               "%d survivors" % (count, views, label, best * 1e3, median * 1e3, len(survivors)))

@@ -19,7 +19,6 @@ import tempfile
 import time
 
 import benchpath  # noqa: F401  (the plugin and the test helpers on sys.path)
-
 import numpy as np
 
 WIDTH, HEIGHT = 5472, 3648
@@ -29,9 +28,9 @@ BUDGET_S = 1.0
 def textured_jpeg(path, spec):
     """A photo with real texture, as a camera's JPEG would be costly to
     decode, carrying the metadata of ``spec``."""
+    from photofactory import app1, exif_ifds, tiff_block, xmp_packet
     from qgis.PyQt.QtCore import QPointF, QRectF, Qt
     from qgis.PyQt.QtGui import QColor, QImage, QLinearGradient, QPainter, QPen
-    from photofactory import app1, exif_ifds, tiff_block, xmp_packet
 
     rng = np.random.default_rng(7)
     noise = rng.normal(0.0, 14.0, (HEIGHT, WIDTH, 1))
@@ -76,7 +75,7 @@ class _Iface:
     def __init__(self, canvas):
         self._canvas = canvas
 
-    def mapCanvas(self):  # noqa: N802 (QGIS's name)
+    def mapCanvas(self):
         return self._canvas
 
 
@@ -118,8 +117,9 @@ def main():
 
     app = QgsApplication([], True)
     app.initQgis()
-    from directgeo.gui.photo_dock import PhotoDock
     from photofactory import PhotoSpec, write_photo
+
+    from directgeo.gui.photo_dock import PhotoDock
 
     folder = tempfile.mkdtemp(prefix="directgeo-bench-dock-")
     spec = PhotoSpec(width=WIDTH, height=HEIGHT, model="FC6310R", pitch=-90.0,

@@ -17,10 +17,11 @@ bench/requirements-bench.txt).  Run: ``.venv-bench/bin/python bench/bench_projec
 import sys
 import time
 
+import benchpath  # noqa: F401  (puts directgeo on the path)
 import numpy as np
 
-import benchpath  # noqa: F401  (puts directgeo on the path)
-from directgeo.core import camera, projection, rotation, terrain
+from directgeo.core.geometry import camera, rotation, terrain
+from directgeo.core.rigorous import projection
 
 WIDTH, HEIGHT = 5472, 3648
 FOCAL_PX, CX, CY = 3657.0, 2731.97, 1847.1

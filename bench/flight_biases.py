@@ -25,12 +25,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 import benchpath  # noqa: F401  (the plugin and the test helpers on the path)
-
+import numpy as np
 import scenarios  # noqa: E402
-from directgeo.core import adjustment, calibration  # noqa: E402
+
+from directgeo.core.rigorous import adjustment, calibration  # noqa: E402
 
 BIASES = {
     "none": {},

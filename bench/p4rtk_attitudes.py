@@ -24,11 +24,13 @@ import glob
 import os
 import sys
 
-import numpy as np
-
 import benchpath
-from directgeo.core import metadata, projection, rotation  # noqa: E402  (after benchpath)
+import numpy as np
 from sfm_truth import UTM_EPSG, SfmTruth  # noqa: E402
+
+from directgeo.core.geometry import rotation
+from directgeo.core.io import metadata
+from directgeo.core.rigorous import projection  # noqa: E402  (after benchpath)
 
 
 def main():

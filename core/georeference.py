@@ -16,13 +16,14 @@ cols); pixel (col, row) follows core.camera: the centre of array element
 [.., i, j] is at (j + ½, i + ½).
 """
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
 
-from . import terrain
+from .errors import QT_TRANSLATE_NOOP, GroundError
+from .geometry import terrain
 
 
 @dataclass(frozen=True)
@@ -52,12 +53,14 @@ MAX_CELLS = 400_000_000  # a grid larger than this is a mistake (a GSD far too s
 
 def grid_for(footprint_xy, gsd_m: float) -> Grid:
     """The grid covering a footprint (N, 2), its corners on multiples of the
-    cell size (so photos of one flight share cell edges)."""
+    cell size (so photos of one flight share cell edges).  Raises
+    ``GroundError`` when no such grid can be made."""
     if not (gsd_m > 0 and math.isfinite(gsd_m)):
-        raise ValueError("the cell size must be a positive number of metres, not %r" % gsd_m)
+        raise GroundError(QT_TRANSLATE_NOOP(
+            "core", "the cell size must be a positive number of metres, not {0!r}"), gsd_m)
     xy = np.asarray(footprint_xy, dtype=float)
     if not np.isfinite(xy).all():
-        raise ValueError("the footprint is not finite")
+        raise GroundError(QT_TRANSLATE_NOOP("core", "the footprint is not finite"))
     x0 = math.floor(xy[:, 0].min() / gsd_m) * gsd_m
     x1 = math.ceil(xy[:, 0].max() / gsd_m) * gsd_m
     y0 = math.ceil(xy[:, 1].max() / gsd_m) * gsd_m
@@ -65,8 +68,9 @@ def grid_for(footprint_xy, gsd_m: float) -> Grid:
     cols = max(int(round((x1 - x0) / gsd_m)), 1)
     rows = max(int(round((y0 - y1) / gsd_m)), 1)
     if cols * rows > MAX_CELLS:
-        raise ValueError("%d × %d cells of %.3g m: the cell size is too small for this "
-                         "footprint" % (cols, rows, gsd_m))
+        raise GroundError(QT_TRANSLATE_NOOP(
+            "core", "{0:d} × {1:d} cells of {2:.3g} m: the cell size is too small for this "
+                    "footprint"), cols, rows, gsd_m)
     return Grid(x0=x0, y0=y0, gsd_m=gsd_m, cols=cols, rows=rows)
 
 

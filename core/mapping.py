@@ -1,61 +1,119 @@
 """Mapping photos to the ground with either method, behind one interface.
 
-A *mapper* is one photo ready for use: ``pixel_to_ground``, ``footprint``,
-``ground_to_pixel`` and ``gsd_m``, in the UTM grid of the run.  The rigorous
-method (``core.projection``, default) and the paper's (``core.paper``) both
-provide one; ``mapper_for`` picks by the calibration document.
+A *mapper* (``Mapper``) is one photo ready for use: ``pixel_to_ground``,
+``footprint``, ``ground_to_pixel`` and ``gsd_m``, in the UTM grid of the run.
+The rigorous method (``core.rigorous.projection``, default) and the paper's
+(``core.paper``) both provide one; ``mapper_for`` picks by the calibration
+document.
 
-The ground is chosen by ``GroundSpec.known`` (the ``KNOWN`` parameter of the
-algorithms): the metadata plane ``Z = abs_alt − rel_alt`` of each photo, a
-DEM, or a fixed Z, X or Y (the paper's formulas (9), (7), (8)).
+The ground is chosen by ``GroundSpec.known``, a ``codes.Ground`` (the
+``KNOWN`` parameter of the algorithms, the dock's ground choice): the
+metadata plane ``Z = abs_alt − rel_alt`` of each photo, a DEM, or a fixed Z,
+X or Y (the paper's formulas (9), (7), (8)).
 """
 
-from dataclasses import dataclass, replace
 import math
-from typing import Optional
+from dataclasses import dataclass, replace
+from typing import Optional, Protocol, Tuple
 
 import numpy as np
 
-from . import calibration, camera, geodesy, paper, projection, terrain
-from .projection import Correction, ModelError
-
-KNOWN_PLANE, KNOWN_DEM, KNOWN_Z, KNOWN_X, KNOWN_Y = range(5)
+from . import paper
+from .codes import Ground, Method
+from .errors import QT_TRANSLATE_NOOP, CalibrationError, GroundError, ModelError, PaperError
+from .geometry import camera, geodesy, terrain
+from .io.calibration_file import read_calibration
+from .rigorous import calibration, projection
+from .rigorous.projection import Correction
 
 DEFAULT_FOOTPRINT_RANGE_M = 1000.0
+
+
+class Mapper(Protocol):
+    """One photo under a method, in the UTM grid ``epsg`` of the run.
+
+    Pixels are (col, row), col right and row down from the image's top-left
+    *corner* (the top-left pixel's centre is (0.5, 0.5)); ground points are
+    (N, 3) UTM X, Y and height Z in metres.  Arrays in, arrays out."""
+
+    method: str            # a codes.Method value
+    terrain_hides: bool    # whether a DEM can hide ground from the camera
+    meta: object           # the photo's core.io.metadata.PhotoMetadata
+    surface: object        # the ground: terrain.Plane, VerticalPlane or Dem
+    epsg: int
+
+    @property
+    def position(self) -> np.ndarray:
+        """The camera centre (3,)."""
+
+    @property
+    def image_size(self) -> Tuple[int, int]:
+        """(width, height) in pixels of the photo's file."""
+
+    def pixel_to_ground(self, col, row, max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
+        """(points (N, 3), ok (N,), range_m (N,)); NaN where a ray misses."""
+
+    def ground_to_pixel(self, points):
+        """(col, row, in_front, inside, range_m) of ground points (N, 3)."""
+
+    def project(self, points):
+        """(col, row, valid) of many ground points: the lean path of resampling."""
+
+    def sees(self, points):
+        """``ground_to_pixel`` with ``visible`` before the range: on the image,
+        in front and, where ``terrain_hides``, not hidden behind the DEM."""
+
+    def footprint(self, max_range_m: float = DEFAULT_FOOTPRINT_RANGE_M, per_edge: int = 8):
+        """(vertices (K, 3), clipped): the photo's outline on the ground."""
+
+    def gsd_m(self) -> float:
+        """Ground size of a pixel at the image centre (m); NaN without ground."""
+
+    def attributes(self) -> dict:
+        """Method-specific attributes for the footprint layer."""
 
 
 @dataclass(frozen=True)
 class GroundSpec:
     """Which ground pixels are mapped onto (see the module docstring)."""
 
-    known: int = KNOWN_PLANE
+    known: Ground = Ground.PLANE
     value: Optional[float] = None
     dem: Optional[terrain.Dem] = None
 
     def surface(self, meta):
         """The ground surface for one photo (a plane, vertical plane or DEM)."""
-        if self.known == KNOWN_PLANE:
+        if self.known == Ground.PLANE:
             if meta.ground_z is None:
-                raise ModelError("no absolute and relative altitude: the metadata ground "
-                                 "plane is unknown")
+                raise ModelError(QT_TRANSLATE_NOOP(
+                    "core", "no absolute and relative altitude: the metadata ground plane is "
+                    "unknown"))
             return terrain.Plane(meta.ground_z)
-        if self.known == KNOWN_DEM:
+        if self.known == Ground.DEM:
             if self.dem is None:
-                raise ValueError("KNOWN=DEM needs a DEM")
+                raise GroundError(QT_TRANSLATE_NOOP("core", "KNOWN=DEM needs a DEM"))
             return self.dem
         if self.value is None or not math.isfinite(self.value):
-            raise ValueError("a fixed X, Y or Z needs a finite VALUE")
-        if self.known == KNOWN_Z:
+            raise GroundError(QT_TRANSLATE_NOOP("core", "a fixed X, Y or Z needs a finite VALUE"))
+        if self.known == Ground.Z:
             return terrain.Plane(float(self.value))
-        if self.known in (KNOWN_X, KNOWN_Y):
-            return terrain.VerticalPlane(self.known - KNOWN_X, float(self.value))
+        if self.known in (Ground.X, Ground.Y):
+            return terrain.VerticalPlane(self.known - Ground.X, float(self.value))
+        # programming error: GroundSpec is made from a Ground member
         raise ValueError("unknown ground choice %r" % (self.known,))
+
+
+def ground_points(xy, given_z, surface) -> np.ndarray:
+    """(N, 3) points at ``xy`` (N, 2): the given heights (N,), else the
+    surface's (NaN off a DEM)."""
+    z = np.where(np.isfinite(given_z), given_z, surface.height(xy[:, 0], xy[:, 1]))
+    return np.column_stack([xy, z])
 
 
 class RigorousMapper:
     """A photo under the rigorous model, optionally calibrated."""
 
-    method = "rigorous"
+    method = Method.RIGOROUS.value
     terrain_hides = True  # rays are straight lines from the camera: a hill hides what is behind
 
     def __init__(self, meta, surface, correction: Correction, epsg: int,
@@ -123,14 +181,15 @@ class PaperMapper:
     pixel rays may point away from the ground, as under the paper's view 4),
     so any finite intersection within range counts."""
 
-    method = "paper"
+    method = Method.PAPER.value
     terrain_hides = False  # lines met by the DEM by iteration: nothing hides (see sees)
 
     def __init__(self, meta, surface, doc: dict, epsg: int):
         try:
             basis = paper.primary_basis(meta, epsg)
-        except ValueError as err:
-            raise ModelError(str(err).split(": ", 1)[-1])
+        except PaperError as err:
+            # The photo's name leads the paper's message; the caller names the photo.
+            raise ModelError(str(err).split(": ", 1)[-1]) from None
         self.meta = meta
         self.surface = surface
         self.epsg = epsg
@@ -260,24 +319,39 @@ def view_from_doc(doc: dict) -> paper.View:
     try:
         view = paper.View(d_rad=tuple(float(x) for x in v["d"]), s=tuple(int(x) for x in v["s"]),
                           c=tuple(int(x) for x in v["c"]))
-    except (KeyError, TypeError, ValueError):
-        raise calibration.CalibrationError("invalid paper view %r" % (v,))
+    except (KeyError, TypeError, ValueError):  # the document's values
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "invalid paper view {0!r}"), v) from None
     if len(view.d_rad) != 3 or len(view.s) != 3 or sorted(view.c) != [0, 1, 2]:
-        raise calibration.CalibrationError("invalid paper view %r" % (v,))
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "invalid paper view {0!r}"), v)
     return view
 
 
-def check_calibration(doc: dict) -> None:
+def check_calibration(doc: dict, path: Optional[str] = None) -> None:
     """Raise CalibrationError when a calibration document's method
-    parameters are unusable (the file format itself is checked on reading)."""
-    if doc["method"] == "paper":
-        view_from_doc(doc)
-        for key in ("tx_rad", "ty_rad"):
-            value = doc[key]
-            if not isinstance(value, (int, float)) or not 0.0 < value < math.pi:
-                raise calibration.CalibrationError("invalid field of view %s=%r" % (key, value))
-    else:
-        calibration.correction_from_doc(doc)
+    parameters are unusable (the file format itself is checked on reading);
+    the message starts with ``path`` when given."""
+    try:
+        if doc["method"] == Method.PAPER:
+            view_from_doc(doc)
+            for key in ("tx_rad", "ty_rad"):
+                value = doc[key]
+                if not isinstance(value, (int, float)) or not 0.0 < value < math.pi:
+                    raise CalibrationError(QT_TRANSLATE_NOOP(
+                        "core", "invalid field of view {0}={1!r}"), key, value)
+        else:
+            calibration.correction_from_doc(doc)
+    except CalibrationError as err:
+        if path is None:
+            raise
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0}: {1}"), path, err) from None
+
+
+def load_calibration(path: str) -> dict:
+    """The calibration document of the file at ``path``, read and checked
+    for use; CalibrationFileError or CalibrationError name the file."""
+    doc = read_calibration(path)
+    check_calibration(doc, path)
+    return doc
 
 
 def view_to_doc(view: paper.View) -> dict:
@@ -291,7 +365,7 @@ def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
     calibration's.  Raises ModelError when the photo's metadata cannot give
     a model, with the reason."""
     surface = ground.surface(meta)
-    if doc is not None and doc["method"] == "paper":
+    if doc is not None and doc["method"] == Method.PAPER:
         return PaperMapper(meta, surface, doc, epsg)
     correction = Correction() if doc is None else calibration.correction_from_doc(doc)
     if yaw_source is not None:

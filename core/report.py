@@ -8,9 +8,10 @@ exaggerated by a stated factor, with a scale bar.  Inputs are plain numbers
 the HTML report and, rendered to PNG, into the README.
 """
 
-from dataclasses import dataclass, field
 import html
 import math
+import os
+from dataclasses import dataclass, field
 from typing import List, Optional, Sequence
 
 import numpy as np
@@ -63,7 +64,7 @@ def residual_svg(pictures: Sequence[PhotoPicture], panel_px: int = 300,
         scale = (panel_px - 2 * pad) / span
         centre = (lo + hi) / 2.0
 
-        def to_px(xy):
+        def to_px(xy, ox=ox, oy=oy, centre=centre, scale=scale):  # this panel's frame
             xy = np.atleast_2d(xy)
             return np.column_stack([ox + panel_px / 2.0 + (xy[:, 0] - centre[0]) * scale,
                                     oy + title_h + panel_px / 2.0 - (xy[:, 1] - centre[1]) * scale])
@@ -161,3 +162,12 @@ def html_report(title: str, summary: Sequence[Sequence[str]], parameters: Sequen
               "exaggerated as the scale bar says.</p>", svg, "</body></html>"]
     return "\n".join(parts)
 
+
+
+def write_page(path: str, page: str) -> None:
+    """Write an HTML page to ``path`` through a temporary file beside it, so
+    a failed write leaves no half page."""
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(page)
+    os.replace(tmp, path)

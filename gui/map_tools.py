@@ -17,6 +17,6 @@ class ClickTool(QgsMapTool):
         super().__init__(canvas)
         self.setCursor(QCursor(cursor_shape))
 
-    def canvasReleaseEvent(self, event):  # noqa: N802 (QGIS's name)
+    def canvasReleaseEvent(self, event):
         if event.button() == Qt.MouseButton.LeftButton:
             self.clicked.emit(QgsPointXY(event.mapPoint()))

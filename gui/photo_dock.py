@@ -16,9 +16,9 @@ in the folder's UTM grid (``gui.session``); lengths and areas are those of
 ``core.measure`` (ellipsoidal, with the UTM grid's in brackets).
 """
 
-from contextlib import contextmanager
 import math
 import os
+from contextlib import contextmanager
 
 from qgis.core import (
     QgsCoordinateReferenceSystem,
@@ -26,7 +26,6 @@ from qgis.core import (
     QgsCsException,
     QgsMapLayerProxyModel,
     QgsPointXY,
-    QgsProcessingException,
     QgsProject,
     QgsRectangle,
     QgsSettings,
@@ -56,23 +55,24 @@ from qgis.PyQt.QtWidgets import (
     QWidget,
 )
 
-from ..algorithms import qgis_io
-from ..core import geodesy, mapping, measure
-from ..core.calibration import CalibrationError
-from ..core.calibration_file import CalibrationFileError, camera_mismatch, read_calibration
-from ..core.metadata import PhotoError
-from ..core.projection import ModelError
+from ..adapter import qgis_io
+from ..adapter.messages import user_message
+from ..core import mapping
+from ..core.codes import Ground, PixelStatus
+from ..core.errors import DirectGeoError
+from ..core.geometry import geodesy, measure
+from ..core.io.calibration_file import camera_mismatch
 from .canvas_items import CanvasOverlay
 from .photo_view import PhotoView
-from .points_layer import GroundPoint, PointsError, PointsWriter
+from .points_layer import GroundPoint, PointsWriter
 from .session import PhotoSession
 
 PROJECT_SCOPE = "DirectGeo"
 SETTINGS_PREFIX = "DirectGeo/"
-GROUND_PLANE, GROUND_DEM, GROUND_Z = range(3)
+# The ground combo's entries, in order: its index is the Ground value.
+GROUND_CHOICES = (Ground.PLANE, Ground.DEM, Ground.Z)
 CLOSE_TOLERANCE_PX = 8.0   # a click this near the first point closes the polygon
 PICK_TOLERANCE_PX = 10.0   # a map click this near a camera picks its photo
-MAPPING_ERRORS = (PhotoError, ModelError, ValueError)
 
 
 @contextmanager
@@ -176,13 +176,13 @@ class PhotoDock(QDockWidget):
         self.ground_combo.currentIndexChanged.connect(self._on_ground_mode)
         self.dem_combo = QgsMapLayerComboBox()
         self.dem_combo.setFilters(QgsMapLayerProxyModel.Filter.RasterLayer)
-        self.dem_combo.layerChanged.connect(lambda _: self._ground_widget_changed(GROUND_DEM))
+        self.dem_combo.layerChanged.connect(lambda _: self._ground_widget_changed(Ground.DEM))
         self.z_spin = QDoubleSpinBox()
         self.z_spin.setRange(-1000.0, 10000.0)
         self.z_spin.setDecimals(2)
         self.z_spin.setSuffix(" m")
         self.z_spin.setKeyboardTracking(False)
-        self.z_spin.valueChanged.connect(lambda _: self._ground_widget_changed(GROUND_Z))
+        self.z_spin.valueChanged.connect(lambda _: self._ground_widget_changed(Ground.Z))
         ground_row.addWidget(self.ground_combo)
         ground_row.addWidget(self.dem_combo, 1)
         ground_row.addWidget(self.z_spin)
@@ -280,16 +280,15 @@ class PhotoDock(QDockWidget):
     def _load_project_settings(self, *_):
         """The calibration file, GeoPackage and ground the project remembers."""
         project = QgsProject.instance()
-        mode, _ = project.readNumEntry(PROJECT_SCOPE, "ground_mode", GROUND_PLANE)
+        mode, _ = project.readNumEntry(PROJECT_SCOPE, "ground_mode", Ground.PLANE)
         dem_id, _ = project.readEntry(PROJECT_SCOPE, "ground_dem", "")
         z, has_z = project.readDoubleEntry(PROJECT_SCOPE, "ground_z", 0.0)
         layer = project.mapLayer(dem_id) if dem_id else None
-        if mode not in (GROUND_PLANE, GROUND_DEM, GROUND_Z) \
-                or (mode == GROUND_DEM and layer is None):
-            mode = GROUND_PLANE  # a DEM layer since removed: the metadata plane
+        if mode not in GROUND_CHOICES or (mode == Ground.DEM and layer is None):
+            mode = Ground.PLANE  # a DEM layer since removed: the metadata plane
         self._loading_ground = True
         try:
-            self.set_ground(mode, layer=layer, z=z if has_z and mode == GROUND_Z else None)
+            self.set_ground(mode, layer=layer, z=z if has_z and mode == Ground.Z else None)
         finally:
             self._loading_ground = False
         calibration, _ = project.readEntry(PROJECT_SCOPE, "calibration", "")
@@ -328,8 +327,8 @@ class PhotoDock(QDockWidget):
         """List the folder's photos in the combo (and open the first one)."""
         try:
             paths = self.session.open_folder(folder)
-        except OSError as err:  # missing, unreadable
-            self._say(str(err), "error")
+        except DirectGeoError as err:  # missing, unreadable
+            self._say(user_message(err), "error")
             return False
         self._set_setting("last_folder", self.session.folder)
         if self.points and self.points[0].epsg != self.session.epsg:
@@ -371,9 +370,9 @@ class PhotoDock(QDockWidget):
             self.photo_combo.setCurrentIndex(index)
         try:
             meta = self.session.meta(path)
-        except PhotoError as err:
+        except DirectGeoError as err:
             self.view.clear()
-            self._say(str(err), "error")
+            self._say(user_message(err), "error")
             self._update_info()
             return False
         error = self.view.load(path)
@@ -406,9 +405,9 @@ class PhotoDock(QDockWidget):
         try:
             mapper = self.session.mapper(self.current)
             ring, clipped = self.session.footprint(self.current)
-        except MAPPING_ERRORS as err:
+        except DirectGeoError as err:
             self.overlay.clear_photo()
-            return self.tr("{0} cannot be mapped: {1}").format(name, err), "error"
+            return self.tr("{0} cannot be mapped: {1}").format(name, user_message(err)), "error"
         heading = measure.heading_arrow(mapper)
         self.overlay.set_photo(None if ring is None else ring[:, :2], mapper.position[:2],
                                heading)
@@ -437,13 +436,9 @@ class PhotoDock(QDockWidget):
         doc = None
         if path:
             try:
-                doc = read_calibration(path)
-                mapping.check_calibration(doc)
-            except CalibrationFileError as err:
-                self._say(str(err), "error")
-                return False
-            except CalibrationError as err:
-                self._say("{0}: {1}".format(path, err), "error")
+                doc = mapping.load_calibration(path)
+            except DirectGeoError as err:
+                self._say(user_message(err), "error")
                 return False
             self._set_setting("last_calibration_folder", os.path.dirname(path))
         self.session.set_calibration(doc, path)
@@ -458,9 +453,9 @@ class PhotoDock(QDockWidget):
             "info")])
         return True
 
-    def set_ground(self, mode: int, layer=None, z=None):
-        """Choose the ground: GROUND_PLANE, GROUND_DEM (``layer``, a raster
-        layer) or GROUND_Z (``z`` metres)."""
+    def set_ground(self, mode: Ground, layer=None, z=None):
+        """Choose the ground: Ground.PLANE, Ground.DEM (``layer``, a raster
+        layer) or Ground.Z (``z`` metres)."""
         if layer is not None:
             self.dem_combo.setLayer(layer)
         if z is not None:
@@ -475,19 +470,19 @@ class PhotoDock(QDockWidget):
 
     def _enable_ground_widgets(self):
         mode = self.ground_combo.currentIndex()
-        self.dem_combo.setEnabled(mode == GROUND_DEM)
-        self.z_spin.setEnabled(mode == GROUND_Z)
+        self.dem_combo.setEnabled(mode == Ground.DEM)
+        self.z_spin.setEnabled(mode == Ground.Z)
 
     def _on_ground_mode(self, mode: int):
         self._enable_ground_widgets()
-        if mode == GROUND_Z and not self._fixed_z_set and self.current is not None:
+        if mode == Ground.Z and not self._fixed_z_set and self.current is not None:
             # Start from the photo's own ground height rather than 0.
             ground_z = self.session.meta(self.current).ground_z
             if ground_z is not None:
                 self.z_spin.blockSignals(True)
                 self.z_spin.setValue(ground_z)
                 self.z_spin.blockSignals(False)
-        self._fixed_z_set = self._fixed_z_set or mode == GROUND_Z
+        self._fixed_z_set = self._fixed_z_set or mode == Ground.Z
         self._apply_ground()
 
     def _ground_widget_changed(self, mode: int):
@@ -509,8 +504,8 @@ class PhotoDock(QDockWidget):
         layer = self.dem_combo.currentLayer()
         project.writeEntry(PROJECT_SCOPE, "ground_mode", mode)
         project.writeEntry(PROJECT_SCOPE, "ground_dem",
-                           layer.id() if mode == GROUND_DEM and layer is not None else "")
-        if mode == GROUND_Z:
+                           layer.id() if mode == Ground.DEM and layer is not None else "")
+        if mode == Ground.Z:
             project.writeEntryDouble(PROJECT_SCOPE, "ground_z", float(self.z_spin.value()))
         else:
             project.removeEntry(PROJECT_SCOPE, "ground_z")
@@ -519,9 +514,9 @@ class PhotoDock(QDockWidget):
         """The ground the widgets choose; the metadata plane (with the reason
         said) when the chosen DEM cannot be used."""
         mode = self.ground_combo.currentIndex()
-        if mode == GROUND_Z:
-            return mapping.GroundSpec(known=mapping.KNOWN_Z, value=float(self.z_spin.value()))
-        if mode != GROUND_DEM or self.session.epsg is None:
+        if mode == Ground.Z:
+            return mapping.GroundSpec(known=Ground.Z, value=float(self.z_spin.value()))
+        if mode != Ground.DEM or self.session.epsg is None:
             return mapping.GroundSpec()
         layer = self.dem_combo.currentLayer()
         if layer is None:
@@ -534,18 +529,18 @@ class PhotoDock(QDockWidget):
             try:
                 with wait_cursor():
                     self._dem = (key, qgis_io.read_dem(layer, self.session.epsg))
-            except QgsProcessingException as err:
-                self._say(self.tr("{0} The ground is the metadata plane.").format(err),
-                          "error")
+            except DirectGeoError as err:
+                self._say(self.tr("{0} The ground is the metadata plane.").format(
+                    user_message(err)), "error")
                 return mapping.GroundSpec()
-        return mapping.GroundSpec(known=mapping.KNOWN_DEM, dem=self._dem[1])
+        return mapping.GroundSpec(known=Ground.DEM, dem=self._dem[1])
 
     def _ground_text(self) -> str:
         ground = self.session.ground
-        if ground.known == mapping.KNOWN_DEM:
+        if ground.known == Ground.DEM:
             layer = self.dem_combo.currentLayer()
             return self.tr("DEM {0}").format(layer.name() if layer else "")
-        if ground.known == mapping.KNOWN_Z:
+        if ground.known == Ground.Z:
             return self.tr("fixed Z = {0:.2f} m").format(ground.value)
         return self.tr("metadata plane")
 
@@ -558,7 +553,7 @@ class PhotoDock(QDockWidget):
         for p in self.points:
             try:
                 q = self._ground_point(p.path, p.col, p.row)
-            except MAPPING_ERRORS:
+            except DirectGeoError:
                 q = None
             if q is not None:
                 kept.append(q)
@@ -601,9 +596,9 @@ class PhotoDock(QDockWidget):
             return
         try:
             point = self._ground_point(self.current, col, row)
-        except MAPPING_ERRORS as err:
+        except DirectGeoError as err:
             self._say(self.tr("{0} cannot be mapped: {1}").format(
-                os.path.basename(self.current), err), "error")
+                os.path.basename(self.current), user_message(err)), "error")
             return
         if point is None:
             self._say(self.tr("No ground at col {0:.1f}, row {1:.1f}: the ray passes above the "
@@ -728,8 +723,8 @@ class PhotoDock(QDockWidget):
         ``PhotoSession.pixel_of``, or an error message)."""
         try:
             return self.session.pixel_of(self.current, *self.target)
-        except MAPPING_ERRORS as err:
-            return math.nan, math.nan, str(err)
+        except DirectGeoError as err:
+            return math.nan, math.nan, user_message(err)
 
     def _update_crosshair(self):
         if self.target is None or self.current is None:
@@ -737,7 +732,7 @@ class PhotoDock(QDockWidget):
             return
         col, row, status = self._target_pixel()
         name = os.path.basename(self.current)
-        if status == "inside":
+        if status == PixelStatus.INSIDE:
             self.view.set_crosshair((col, row))
             if not self.view.is_visible_pixel(col, row):
                 self.view.center_on(col, row)
@@ -745,9 +740,11 @@ class PhotoDock(QDockWidget):
                       .format(col, row, name))
             return
         self.view.set_crosshair(None)
-        texts = {"outside": self.tr("The map point is outside {0} (col {1:.0f}, row {2:.0f})."),
-                 "behind": self.tr("The map point is behind the camera of {0}."),
-                 "no ground": self.tr("No ground height at the map point (off the DEM).")}
+        texts = {PixelStatus.OUTSIDE: self.tr("The map point is outside {0} (col {1:.0f}, "
+                                              "row {2:.0f})."),
+                 PixelStatus.BEHIND: self.tr("The map point is behind the camera of {0}."),
+                 PixelStatus.NO_GROUND: self.tr("No ground height at the map point (off the "
+                                                "DEM).")}
         if status in texts:
             self._say(texts[status].format(name, col, row), "warning")
         else:
@@ -835,7 +832,7 @@ class PhotoDock(QDockWidget):
             text = self.tr("<b>Map point</b> X {0:.3f}, Y {1:.3f}").format(*self.target)
             if self.current is not None:
                 col, row, status = self._target_pixel()
-                if status == "inside":
+                if status == PixelStatus.INSIDE:
                     text += self.tr(" → col {0:.2f}, row {1:.2f} of {2}").format(
                         col, row, os.path.basename(self.current))
                 else:
@@ -875,8 +872,8 @@ class PhotoDock(QDockWidget):
             return
         try:
             layer = self.writer.append(new, gpkg_path)
-        except PointsError as err:
-            self._say(str(err), "error")
+        except DirectGeoError as err:
+            self._say(user_message(err), "error")
             return
         if gpkg_path != self.gpkg_path:
             self.gpkg_path = gpkg_path
@@ -888,13 +885,13 @@ class PhotoDock(QDockWidget):
         return layer
 
     # -- dock life ------------------------------------------------------------
-    def showEvent(self, event):  # noqa: N802 (Qt's name)
+    def showEvent(self, event):
         super().showEvent(event)
         self.overlay.set_points([(p.x, p.y) for p in self.points], self.closed_polygon)
         self.overlay.set_target(self.target)
         self._draw_photo()
 
-    def closeEvent(self, event):  # noqa: N802
+    def closeEvent(self, event):
         self.overlay.clear()
         self.closed.emit()
         super().closeEvent(event)

@@ -104,7 +104,7 @@ class PhotoView(QWidget):
     crosshair are given in image pixels.
     """
 
-    pixelClicked = pyqtSignal(float, float)
+    pixelClicked = pyqtSignal(float, float)  # noqa: N815 (Qt's signal naming)
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -320,24 +320,24 @@ class PhotoView(QWidget):
         return self._preview
 
     # -- events ---------------------------------------------------------------
-    def resizeEvent(self, event):  # noqa: N802 (Qt's name)
+    def resizeEvent(self, event):
         if self._fitted:
             self._fit_now()
         super().resizeEvent(event)
 
-    def wheelEvent(self, event):  # noqa: N802
+    def wheelEvent(self, event):
         steps = event.angleDelta().y() / WHEEL_NOTCH
         if steps:
             self.zoom_at(event_position(event), 2.0 ** (steps / 2.0))
         event.accept()
 
-    def mousePressEvent(self, event):  # noqa: N802
+    def mousePressEvent(self, event):
         if event.button() in (Qt.MouseButton.LeftButton, Qt.MouseButton.MiddleButton):
             self._press = (event_position(event), QPointF(self._origin), event.button())
             self._dragging = event.button() == Qt.MouseButton.MiddleButton
         event.accept()
 
-    def mouseMoveEvent(self, event):  # noqa: N802
+    def mouseMoveEvent(self, event):
         if self._press is not None:
             self._drag_to(event_position(event))
 
@@ -353,7 +353,7 @@ class PhotoView(QWidget):
             self._fitted = False
             self.update()
 
-    def mouseReleaseEvent(self, event):  # noqa: N802
+    def mouseReleaseEvent(self, event):
         if self._press is None or event.button() != self._press[2]:
             return
         self._drag_to(event_position(event))
@@ -369,7 +369,7 @@ class PhotoView(QWidget):
             self.pixelClicked.emit(col, row)
 
     # -- painting -------------------------------------------------------------
-    def paintEvent(self, event):  # noqa: N802
+    def paintEvent(self, event):
         painter = QPainter(self)
         painter.fillRect(self.rect(), QColor(48, 48, 48))
         w, h = self.image_size()

@@ -2,8 +2,8 @@
 of the ``pixelstoground`` algorithm: a memory layer, or a GeoPackage layer
 appended to from one save to the next."""
 
-from dataclasses import dataclass
 import os
+from dataclasses import dataclass
 from typing import Optional
 
 from qgis.core import (
@@ -17,20 +17,11 @@ from qgis.core import (
     QgsVectorLayer,
     QgsWkbTypes,
 )
-from qgis.PyQt.QtCore import QCoreApplication
 
-from ..algorithms.base import make_fields
-from ..algorithms.pixelstoground import OWN_FIELDS
+from ..adapter.fields import GROUND_POINT_FIELDS, make_fields
+from ..core.errors import QT_TRANSLATE_NOOP, OutputError
 
 GPKG_LAYER = "directgeo_points"
-
-
-def _tr(text):
-    return QCoreApplication.translate("PointsWriter", text)
-
-
-class PointsError(Exception):
-    """A layer that cannot be written; the message says why."""
 
 
 @dataclass(frozen=True)
@@ -69,13 +60,13 @@ class PointsWriter:
         """Write ``points`` (GroundPoint, one grid) to the memory layer of
         their grid, or to the GeoPackage ``gpkg_path``; returns the layer."""
         if not points:
-            raise PointsError(_tr("No points to save."))
+            raise OutputError(QT_TRANSLATE_NOOP("core", "No points to save."))
         epsg = points[0].epsg
         layer = self._gpkg_layer(gpkg_path, epsg) if gpkg_path else self._memory_layer(epsg)
-        missing = [name for name, _ in OWN_FIELDS if layer.fields().indexOf(name) < 0]
+        missing = [name for name, _ in GROUND_POINT_FIELDS if layer.fields().indexOf(name) < 0]
         if missing:
-            raise PointsError(_tr("{0} lacks the field(s) {1}.").format(layer.name(),
-                                                                       ", ".join(missing)))
+            raise OutputError(QT_TRANSLATE_NOOP("core", "{0} lacks the field(s) {1}."),
+                              layer.name(), ", ".join(missing))
         ct = QgsCoordinateTransform(QgsCoordinateReferenceSystem("EPSG:%d" % epsg), layer.crs(),
                                     QgsProject.instance().transformContext())
         features = []
@@ -93,8 +84,8 @@ class PointsWriter:
             features.append(feature)
         ok, _ = layer.dataProvider().addFeatures(features)
         if not ok:
-            raise PointsError(_tr("Cannot write to {0}: {1}").format(
-                layer.name(), "; ".join(layer.dataProvider().errors()) or _tr("unknown error")))
+            raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot write to {0}: {1}"), layer.name(),
+                              "; ".join(layer.dataProvider().errors()) or "unknown error")
         layer.updateExtents()
         layer.triggerRepaint()
         return layer
@@ -111,7 +102,7 @@ class PointsWriter:
                                   and lyr.crs() == crs)
         if layer is None:
             layer = QgsVectorLayer("PointZ?crs=EPSG:%d" % epsg, self.name, "memory")
-            layer.dataProvider().addAttributes(make_fields(OWN_FIELDS).toList())
+            layer.dataProvider().addAttributes(make_fields(GROUND_POINT_FIELDS).toList())
             layer.updateFields()
             self._adopt(layer)
         return layer
@@ -127,7 +118,7 @@ class PointsWriter:
             self._create_gpkg_layer(path, epsg)
             layer = QgsVectorLayer(source, self.name, "ogr")
             if not layer.isValid():
-                raise PointsError(_tr("Cannot open {0}.").format(source))
+                raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot open {0}."), source)
         self._adopt(layer)
         return layer
 
@@ -140,14 +131,14 @@ class PointsWriter:
         # A new layer in an existing GeoPackage keeps the file's other layers.
         options.actionOnExistingFile = (action.CreateOrOverwriteLayer if os.path.exists(path)
                                         else action.CreateOrOverwriteFile)
-        writer = QgsVectorFileWriter.create(path, make_fields(OWN_FIELDS),
+        writer = QgsVectorFileWriter.create(path, make_fields(GROUND_POINT_FIELDS),
                                             QgsWkbTypes.Type.PointZ,
                                             QgsCoordinateReferenceSystem("EPSG:%d" % epsg),
                                             QgsProject.instance().transformContext(), options)
         error = writer.errorMessage() if writer.hasError() else None
         del writer  # closes the file
         if error:
-            raise PointsError(_tr("Cannot create {0}: {1}").format(path, error))
+            raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot create {0}: {1}"), path, error)
 
     def _adopt(self, layer):
         """Put the layer in the project (if it is not) and write there next time."""

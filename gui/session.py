@@ -12,17 +12,21 @@ from typing import Optional
 
 import numpy as np
 
-from ..core import mapping, measure, photos
-from ..core.metadata import PhotoError, read_photo
-from ..core.projection import ModelError
+from ..adapter.messages import user_message
+from ..core import mapping
+from ..core.codes import PixelStatus
+from ..core.errors import QT_TRANSLATE_NOOP, DirectGeoError, ModelError
+from ..core.geometry import measure
+from ..core.io import photos
+from ..core.io.metadata import read_photo
 
 
 class PhotoSession:
     """Photos of one folder mapped with one calibration on one ground.
 
-    ``meta`` raises ``PhotoError``; ``mapper`` raises ``PhotoError``,
-    ``ModelError`` or ``ValueError`` (a ground that needs what is missing),
-    each with a message fit for the user."""
+    ``meta`` and ``mapper`` raise a ``DirectGeoError`` (a photo that cannot
+    be read, metadata that give no model, a ground that needs what is
+    missing), with a message fit for the user."""
 
     def __init__(self):
         self.folder: Optional[str] = None
@@ -39,7 +43,7 @@ class PhotoSession:
     # -- folder ----------------------------------------------------------------
     def open_folder(self, folder: str):
         """List the folder's photos and choose the grid; returns the paths.
-        Raises OSError (FileNotFoundError: no such folder)."""
+        Raises PhotoFolderError (no such folder)."""
         folder = os.path.abspath(folder)
         paths = [os.path.abspath(p) for p in photos.list_photos(folder)]
         if folder != self.folder:
@@ -54,7 +58,7 @@ class PhotoSession:
         for path in paths:
             try:
                 meta = self.meta(path)
-            except PhotoError:
+            except DirectGeoError:
                 continue
             if meta.utm_epsg:
                 return meta.utm_epsg
@@ -97,7 +101,7 @@ class PhotoSession:
             meta = self.meta(path)
             epsg = self.epsg or meta.utm_epsg
             if not epsg:
-                raise ModelError("no GPS position in the metadata")
+                raise ModelError(QT_TRANSLATE_NOOP("core", "no GPS position in the metadata"))
             self._mappers[path] = mapping.mapper_for(meta, self.doc, self.ground, epsg)
         return self._mappers[path]
 
@@ -123,8 +127,8 @@ class PhotoSession:
             try:
                 mapper = self.mapper(path)
                 ring, _ = self.footprint(path)
-            except (PhotoError, ModelError, ValueError) as err:
-                self.skipped.append((path, str(err)))
+            except DirectGeoError as err:
+                self.skipped.append((path, user_message(err)))
                 continue
             kept.append(path)
             rings.append(None if ring is None else ring[:, :2])
@@ -139,14 +143,14 @@ class PhotoSession:
 
     def pixel_of(self, path: str, x: float, y: float):
         """Where the ground point at (x, y) is in the photo:
-        ``(col, row, status)`` with status ``"inside"``, ``"outside"`` (of
-        the image), ``"behind"`` (the camera) or ``"no ground"`` (no height
-        there)."""
+        ``(col, row, status)``, a ``PixelStatus``: INSIDE, OUTSIDE (of the
+        image), BEHIND (the camera) or NO_GROUND (no height there)."""
         point = self.ground_point(path, x, y)
         if not math.isfinite(point[2]):
-            return math.nan, math.nan, "no ground"
+            return math.nan, math.nan, PixelStatus.NO_GROUND
         col, row, in_front, inside, _ = self.mapper(path).ground_to_pixel(point[None, :])
-        status = "inside" if inside[0] else ("outside" if in_front[0] else "behind")
+        status = PixelStatus.INSIDE if inside[0] else (
+            PixelStatus.OUTSIDE if in_front[0] else PixelStatus.BEHIND)
         return float(col[0]), float(row[0]), status
 
     def photos_at(self, x: float, y: float):
@@ -158,7 +162,7 @@ class PhotoSession:
         dist = measure.horizontal_distances_m(x, y, positions)
         for i in measure.photos_containing(x, y, rings, positions):
             col, row, status = self.pixel_of(paths[i], x, y)
-            if status == "inside":
+            if status == PixelStatus.INSIDE:
                 found.append((paths[i], col, row, float(dist[i])))
         return found
 

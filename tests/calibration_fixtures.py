@@ -6,10 +6,11 @@ import glob
 import os
 
 import numpy as np
-
-from directgeo.core import mapping, metadata
 from pluginpath import ROOT
 from virtualdrone import Flight, make_flight
+
+from directgeo.core import mapping
+from directgeo.core.io import metadata
 
 FIXTURES = {"rigorous_v1": "calibration_v1_rigorous.json",
             "rigorous_v2": "calibration_v2_rigorous.json",

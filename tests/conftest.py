@@ -10,9 +10,8 @@ import subprocess
 import tempfile
 
 import pytest
-from qgis.core import QgsProcessingFeedback
-
 from pluginpath import PLUGINS, ROOT, SHARED_DATA  # noqa: F401  (ROOT for the tests)
+from qgis.core import QgsProcessingFeedback
 
 
 def shared_path(*parts):
@@ -30,8 +29,9 @@ _LOADED_PLUGINS = []
 def provider(qgis_processing):
     """The DirectGeo provider, registered through the plugin's own
     initProcessing as qgis_process does (no iface) when it is not already."""
-    import directgeo
     from qgis.core import QgsApplication
+
+    import directgeo
 
     registry = QgsApplication.processingRegistry()
     if registry.providerById("directgeo") is None:
@@ -63,13 +63,13 @@ class RecordingFeedback(QgsProcessingFeedback):
         super().__init__()
         self.errors, self.warnings, self.infos = [], [], []
 
-    def reportError(self, error, fatalError=False):  # noqa: N802,N803 (QGIS's names)
+    def reportError(self, error, fatalError=False):
         self.errors.append(error)
 
-    def pushWarning(self, warning):  # noqa: N802
+    def pushWarning(self, warning):
         self.warnings.append(warning)
 
-    def pushInfo(self, info):  # noqa: N802
+    def pushInfo(self, info):
         self.infos.append(info)
 
 

@@ -19,14 +19,26 @@ cannot be bytes (a FIFO, non-ASCII folders, duplicate names) are built by
 ``write_odd_paths``.
 """
 
-from dataclasses import dataclass
 import os
 import struct
+from dataclasses import dataclass
 from typing import Dict, List, Tuple
 
 from photofactory import (
-    LONG, RATIONAL, SHORT, PhotoSpec, dji_properties, exif_ifds, ifd_offset, jpeg, patched, photo_bytes,
-    segment, tiff_block, write_photo, xmp_packet,
+    LONG,
+    RATIONAL,
+    SHORT,
+    PhotoSpec,
+    dji_properties,
+    exif_ifds,
+    ifd_offset,
+    jpeg,
+    patched,
+    photo_bytes,
+    segment,
+    tiff_block,
+    write_photo,
+    xmp_packet,
 )
 
 BILLION_LAUGHS = (

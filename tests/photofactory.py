@@ -8,16 +8,17 @@ degree/minute/second rationals with N/S/E/W refs) and a real DJI XMP packet
 (``drone-dji`` properties as attributes, or as elements).  Fields left
 ``None`` are simply not written, so every fallback of the reader can be
 exercised; ``tiff_block``, ``xmp_packet`` and ``patched`` (one entry of a
-block rewritten) are public so hostile variants can be assembled from them.  ``PhotoSpec(dji_full=True)`` writes the whole
-header a DJI camera writes (the Phantom 4 Pro/RTK layout: some fifty EXIF
-tags with a maker note, interoperability IFD and thumbnail, the full
-``drone-dji`` XMP packet padded to 8 kB, an MPF segment), for benchmarks and
-for tests that need a realistic header.
+block rewritten) are public so hostile variants can be assembled from them.
+``PhotoSpec(dji_full=True)`` writes the whole header a DJI camera writes
+(the Phantom 4 Pro/RTK layout: some fifty EXIF tags with a maker note,
+interoperability IFD and thumbnail, the full ``drone-dji`` XMP packet padded
+to 8 kB, an MPF segment), for benchmarks and for tests that need a realistic
+header.
 """
 
-from dataclasses import dataclass, field
 import math
 import struct
+from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -195,7 +196,8 @@ def _add_dji_exif(spec: PhotoSpec, ifds: Dict[str, object]) -> None:
     ifds["exif"] += [
         (0x829A, RATIONAL, [(1, 200)]), (0x829D, RATIONAL, [(45, 10)]), (0x8822, SHORT, [2]),
         (0x8827, SHORT, [100]), (0x9000, UNDEFINED, b"0230"),
-        (0x9004, ASCII, spec.time or "2019:04:11 11:01:21"), (0x9101, UNDEFINED, b"\x00\x03\x02\x01"),
+        (0x9004, ASCII, spec.time or "2019:04:11 11:01:21"),
+        (0x9101, UNDEFINED, b"\x00\x03\x02\x01"),
         (0x9102, RATIONAL, [(3225411, 1000000)]), (0x9201, SRATIONAL, [(-7643, 1000)]),
         (0x9202, RATIONAL, [(448, 100)]), (0x9204, SRATIONAL, [(0, 10)]),
         (0x9205, RATIONAL, [(280, 100)]), (0x9206, RATIONAL, [(0, 1)]), (0x9207, SHORT, [2]),

@@ -10,10 +10,11 @@ import glob
 import os
 
 import numpy as np
-
-from directgeo.core import calibration, metadata, projection, terrain
 from virtualdrone import Flight, make_flight
 
+from directgeo.core.geometry import terrain
+from directgeo.core.io import metadata
+from directgeo.core.rigorous import calibration, projection
 
 # Issue 4's targets by scenario: (median ≤ m, percentile, that percentile ≤
 # m, at least this many times better than the metadata's median).
@@ -117,7 +118,7 @@ def p4rtk_leave_one_out(folder, seed=0, gcps_per_photo=12):
     rng = np.random.default_rng(seed)
     col, row = truth.evaluation_pixels()
     cal_err, unc_err, results = [], [], []
-    for k, held in enumerate(metas):
+    for held in metas:
         train = [m for m in metas if m is not held]
         obs = [calibration.Observation(
                    j, *truth.control_points(meta.photo[:-4], gcps_per_photo, rng), "gcp")

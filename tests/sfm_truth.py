@@ -17,7 +17,7 @@ import os
 import numpy as np
 from pyproj import Transformer
 
-from directgeo.core import camera, terrain
+from directgeo.core.geometry import camera, terrain
 
 UTM_EPSG = 32651
 

@@ -4,10 +4,10 @@ import json
 import os
 
 import pytest
-
-from directgeo.core import calibration_file as cf
-from directgeo.core.metadata import read_photo
 from photofactory import PhotoSpec, write_photo
+
+from directgeo.core.io import calibration_file as cf
+from directgeo.core.io.metadata import read_photo
 
 GOOD = {"method": "paper", "camera": {"make": "DJI", "model": "M3E", "width": 5280,
                                       "height": 3956},

@@ -5,11 +5,11 @@ every pixel exactly as the version that wrote them did."""
 import json
 import os
 
+import calibration_fixtures as fx
 import numpy as np
 import pytest
 
-import calibration_fixtures as fx
-from directgeo.core.calibration_file import read_calibration
+from directgeo.core.io.calibration_file import read_calibration
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures")
 

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
-
-from directgeo.core import camera, terrain
-from directgeo.core.metadata import read_photo
 from photofactory import PhotoSpec, write_photo
+
+from directgeo.core.geometry import camera, terrain
+from directgeo.core.io.metadata import read_photo
 
 DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
           -0.0331614)

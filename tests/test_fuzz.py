@@ -25,17 +25,23 @@ import struct
 import time
 
 import pytest
+from hostile import BILLION_LAUGHS
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from directgeo.core.exif import exif_tags
-from directgeo.core.jpeg import JpegError, read_header
-from directgeo.core.metadata import PhotoError, PhotoMetadata, read_photo
-from directgeo.core.xmp import XmpError, parse_xmp
-from hostile import BILLION_LAUGHS
 from photofactory import (
-    PhotoSpec, dji_properties, exif_ifds, jpeg, photo_bytes, tiff_block, xmp_packet,
+    PhotoSpec,
+    dji_properties,
+    exif_ifds,
+    jpeg,
+    photo_bytes,
+    tiff_block,
+    xmp_packet,
 )
+
+from directgeo.core.io.exif import exif_tags
+from directgeo.core.io.jpeg import JpegError, read_header
+from directgeo.core.io.metadata import PhotoError, PhotoMetadata, read_photo
+from directgeo.core.io.xmp import XmpError, parse_xmp
 
 EXAMPLES = int(os.environ.get("DIRECTGEO_FUZZ_EXAMPLES", "300"))
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None, database=None,

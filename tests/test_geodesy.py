@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from directgeo.core import geodesy
+from directgeo.core.geometry import geodesy
 
 
 def test_table5_camera_positions():

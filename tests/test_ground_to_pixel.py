@@ -5,13 +5,15 @@ import math
 
 import numpy as np
 import pytest
-from osgeo import gdal
-from qgis.core import QgsVectorLayer
-
 from conftest import qgis_process_json
-from directgeo.core import metadata, projection, terrain
+from osgeo import gdal
 from photofactory import PhotoSpec, write_photo
+from qgis.core import QgsVectorLayer
 from virtualdrone import Flight, make_flight, write_dem, write_geojson
+
+from directgeo.core.geometry import terrain
+from directgeo.core.io import metadata
+from directgeo.core.rigorous import projection
 
 DEWARP_LENS = (-0.18, 0.06, 0.0006, -0.0004, -0.01)  # k1, k2, p1, p2, k3
 

@@ -10,6 +10,8 @@ import struct
 
 import numpy as np
 import pytest
+from conftest import ROOT
+from photofactory import PhotoSpec, photo_bytes, write_photo
 from pyproj import Geod
 from qgis.core import (
     QgsCoordinateReferenceSystem,
@@ -22,20 +24,28 @@ from qgis.core import (
     QgsVectorLayer,
 )
 from qgis.PyQt import sip
-from qgis.PyQt.QtCore import (QCoreApplication, QEvent, QEventLoop, QPoint, QPointF, Qt,
-                              QThreadPool, QTimer)
+from qgis.PyQt.QtCore import (
+    QCoreApplication,
+    QEvent,
+    QEventLoop,
+    QPoint,
+    QPointF,
+    Qt,
+    QThreadPool,
+    QTimer,
+)
 from qgis.PyQt.QtGui import QMouseEvent, QWheelEvent
 from qgis.PyQt.QtTest import QTest
 from qgis.PyQt.QtWidgets import QAction, QApplication, QDockWidget, QToolBar
+from virtualdrone import Flight, make_flight, write_dem
 
 import directgeo
-from directgeo.algorithms.pixelstoground import OWN_FIELDS
-from directgeo.core import geodesy, mapping, measure, terrain
-from directgeo.core.metadata import read_photo
-from directgeo.gui.photo_dock import GROUND_DEM, GROUND_PLANE, GROUND_Z, PhotoDock
-from conftest import ROOT
-from photofactory import PhotoSpec, photo_bytes, write_photo
-from virtualdrone import Flight, make_flight, write_dem
+from directgeo.adapter.fields import GROUND_POINT_FIELDS as OWN_FIELDS
+from directgeo.core import mapping
+from directgeo.core.codes import Ground
+from directgeo.core.geometry import geodesy, measure, terrain
+from directgeo.core.io.metadata import read_photo
+from directgeo.gui.photo_dock import PhotoDock
 
 pytestmark = pytest.mark.gui
 
@@ -125,9 +135,9 @@ def click_canvas(canvas, tool, map_point):
     return canvas.getCoordinateTransform().toMapCoordinates(pos)
 
 
-def meta_mapper(path, epsg, ground=mapping.GroundSpec()):
+def meta_mapper(path, epsg, ground=None):
     """Core's uncalibrated mapper of a photo, as the dock should use it."""
-    return mapping.mapper_for(read_photo(path), None, ground, epsg)
+    return mapping.mapper_for(read_photo(path), None, ground or mapping.GroundSpec(), epsg)
 
 
 def render(canvas):
@@ -533,8 +543,9 @@ def test_paper_worked_example_and_calibration_remembered_per_project(
 
 
 def test_dem_and_fixed_z_grounds(dock, canvas, flight, tmp_path):
-    from directgeo.algorithms.qgis_io import read_dem
     from virtualdrone import hilly_dem
+
+    from directgeo.adapter.qgis_io import read_dem
     drone, folder, paths, _ = flight
     centre = geodesy.lonlat_to_utm(*drone.flight.origin_lonlat, drone.epsg)
     dem_path = write_dem(tmp_path / "dem.tif", hilly_dem(centre, size_m=600.0, relief_m=15.0,
@@ -544,8 +555,8 @@ def test_dem_and_fixed_z_grounds(dock, canvas, flight, tmp_path):
     open_flight(dock, flight, 3)
     click_photo(dock, 600.0, 600.0)
     plane_z = dock.points[0].z
-    dock.set_ground(GROUND_DEM, layer=layer)
-    ground = mapping.GroundSpec(known=mapping.KNOWN_DEM, dem=read_dem(layer, drone.epsg))
+    dock.set_ground(Ground.DEM, layer=layer)
+    ground = mapping.GroundSpec(known=Ground.DEM, dem=read_dem(layer, drone.epsg))
     mapper = meta_mapper(paths[3], drone.epsg, ground)
     p = dock.points[0]  # the point is mapped again on the new ground
     xyz, ok, _ = mapper.pixel_to_ground([p.col], [p.row])
@@ -556,7 +567,7 @@ def test_dem_and_fixed_z_grounds(dock, canvas, flight, tmp_path):
     x, y = to_grid(clicked, drone.epsg)
     col, row, _, _, _ = mapper.ground_to_pixel([[x, y, float(ground.dem.height(x, y))]])
     assert dock.view.crosshair == pytest.approx((col[0], row[0]), abs=1e-6)
-    dock.set_ground(GROUND_Z, z=42.5)
+    dock.set_ground(Ground.Z, z=42.5)
     assert dock.points[0].z == pytest.approx(42.5)
     assert "fixed Z = 42.50 m" in dock.info.toPlainText()
 
@@ -566,16 +577,16 @@ def test_dem_and_fixed_z_grounds(dock, canvas, flight, tmp_path):
     assert project.write(project_file)
     canvas.stopRendering()
     project.clear()
-    assert dock.ground_combo.currentIndex() == GROUND_PLANE
+    assert dock.ground_combo.currentIndex() == Ground.PLANE
     assert project.read(project_file)
-    assert dock.ground_combo.currentIndex() == GROUND_Z
+    assert dock.ground_combo.currentIndex() == Ground.Z
     assert dock.z_spin.value() == pytest.approx(42.5)
-    dock.set_ground(GROUND_DEM, layer=project.mapLayersByName("dem")[0])
+    dock.set_ground(Ground.DEM, layer=project.mapLayersByName("dem")[0])
     assert project.write(project_file)
     canvas.stopRendering()
     project.clear()
     assert project.read(project_file)
-    assert dock.ground_combo.currentIndex() == GROUND_DEM
+    assert dock.ground_combo.currentIndex() == Ground.DEM
     assert dock.dem_combo.currentLayer().name() == "dem"
 
 

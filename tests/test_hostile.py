@@ -9,13 +9,13 @@ import sqlite3
 import time
 
 import pytest
-from qgis.core import QgsProcessingException, QgsVectorLayer
-
-from conftest import RecordingFeedback, ROOT, qgis_process_json
-from directgeo.core.metadata import PhotoError, read_photo
-from directgeo.core.photos import list_photos
+from conftest import ROOT, RecordingFeedback, qgis_process_json
 from hostile import GOOD, REFUSED_PATHS, cases, write_corpus, write_odd_paths
 from photofactory import PhotoSpec, photo_bytes, write_photo
+from qgis.core import QgsProcessingException, QgsVectorLayer
+
+from directgeo.core.io.metadata import PhotoError, read_photo
+from directgeo.core.io.photos import list_photos
 
 # Reading one hostile file is a matter of milliseconds; this bound is for a
 # loaded CI machine and catches anything that loops.
@@ -271,7 +271,7 @@ class CancelAfter(RecordingFeedback):
         self.n = n
         self.asked = 0
 
-    def isCanceled(self):  # noqa: N802 (QGIS's name)
+    def isCanceled(self):
         self.asked += 1
         if self.asked > self.n:
             self.cancel()

@@ -3,10 +3,10 @@
 import struct
 
 import pytest
-
-from directgeo.core.jpeg import JpegError, read_header
-from directgeo.core.xmp import XmpError, parse_xmp
 from photofactory import PhotoSpec, app1, jpeg, photo_bytes, xmp_packet
+
+from directgeo.core.io.jpeg import JpegError, read_header
+from directgeo.core.io.xmp import XmpError, parse_xmp
 
 
 def write(tmp_path, name, data):

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from pyproj import Geod
 
-from directgeo.core import geodesy, mapping, measure
-from directgeo.core.metadata import PhotoMetadata
+from directgeo.core import mapping
+from directgeo.core.geometry import geodesy, measure
+from directgeo.core.io.metadata import PhotoMetadata
 
 EPSG = 32651  # WGS 84 / UTM 51N
 X0, Y0 = 300000.0, 2730000.0  # 200 km west of the central meridian: scale factor ≈ 1.0001

@@ -3,9 +3,9 @@
 import math
 
 import pytest
-
-from directgeo.core.metadata import PhotoError, read_photo
 from photofactory import PhotoSpec, jpeg, write_photo
+
+from directgeo.core.io.metadata import PhotoError, read_photo
 
 DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
           -0.0331614)

@@ -7,9 +7,8 @@ import os
 
 import numpy as np
 import pytest
-from qgis.core import QgsVectorLayer
-
 from conftest import ROOT, qgis_process_json
+from qgis.core import QgsVectorLayer
 
 SAMPLE = os.path.join(ROOT, "sample_data", "paper")
 VIEW_4 = "d=(-π/2, -3π/2, -3π/2) s=(-1, -1, -1) c=(1, 0, 2)"
@@ -222,8 +221,10 @@ def test_paper_footprint_corners_off_the_dem_fall_back_to_the_plane(paper_calibr
     """A DEM covering only part of the test photo's footprint: the corners
     off it are on the metadata plane (formula (9)), flagged clipped — never
     NaN."""
-    from directgeo.core import mapping, terrain
-    from directgeo.core.metadata import read_photo
+    from directgeo.core import mapping
+    from directgeo.core.codes import Ground
+    from directgeo.core.geometry import terrain
+    from directgeo.core.io.metadata import read_photo
 
     _, doc = paper_calibration
     meta = read_photo(os.path.join(SAMPLE, TEST_PHOTO))
@@ -232,19 +233,20 @@ def test_paper_footprint_corners_off_the_dem_fall_back_to_the_plane(paper_calibr
     assert not clipped
     x, y = on_plane[0, :2]  # a DEM of 20 m around the first corner only, at the plane's height
     dem = terrain.Dem(np.full((21, 21), on_plane[0, 2]), x - 10.5, y + 10.5, 1.0, 1.0)
-    spec = mapping.GroundSpec(known=mapping.KNOWN_DEM, dem=dem)
+    spec = mapping.GroundSpec(known=Ground.DEM, dem=dem)
     on_dem, clipped = mapping.mapper_for(meta, doc, spec, epsg).footprint()
     assert clipped and np.isfinite(on_dem).all()
     assert np.abs(on_dem - on_plane).max() < 1e-3
-
 
 
 def test_only_straight_rays_get_a_depth_map(paper_calibration):
     """Hidden ground is masked for the rigorous model on a DEM only: the
     paper's model meets a DEM along lines by iteration (formula (9) with Z
     from the DEM), not first along a ray, and a plane hides nothing."""
-    from directgeo.core import georeference, mapping, terrain
-    from directgeo.core.metadata import read_photo
+    from directgeo.core import georeference, mapping
+    from directgeo.core.codes import Ground
+    from directgeo.core.geometry import terrain
+    from directgeo.core.io.metadata import read_photo
 
     _, doc = paper_calibration
     meta = read_photo(os.path.join(SAMPLE, TEST_PHOTO))
@@ -252,7 +254,7 @@ def test_only_straight_rays_get_a_depth_map(paper_calibration):
     on_plane, _ = mapping.mapper_for(meta, doc, mapping.GroundSpec(), epsg).footprint()
     x0, y0 = on_plane[:, 0].min() - 50.0, on_plane[:, 1].max() + 50.0
     dem = terrain.Dem(np.full((800, 800), on_plane[0, 2]), x0, y0, 2.0, 2.0)
-    spec = mapping.GroundSpec(known=mapping.KNOWN_DEM, dem=dem)
+    spec = mapping.GroundSpec(known=Ground.DEM, dem=dem)
     for calibration, expect in ((doc, False), (None, True)):
         on_dem = mapping.mapper_for(meta, calibration, spec, epsg)
         depth = georeference.depth_map_for(on_dem, dem, 1000.0)

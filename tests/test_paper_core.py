@@ -6,8 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from directgeo.core import geodesy, paper
-from directgeo.core.metadata import PhotoMetadata
+from directgeo.core import paper
+from directgeo.core.geometry import geodesy
+from directgeo.core.io.metadata import PhotoMetadata
 
 PI = math.pi
 UTM47 = 32647

@@ -1,8 +1,7 @@
 """directgeo:photometadata, in-process, written to a real GeoPackage and read back."""
 
-from qgis.core import QgsVectorLayer, QgsWkbTypes
-
 from photofactory import PhotoSpec, write_photo
+from qgis.core import QgsVectorLayer, QgsWkbTypes
 
 
 def is_null(value):

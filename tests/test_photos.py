@@ -2,7 +2,7 @@
 
 import pytest
 
-from directgeo.core.photos import index_by_key, list_photos, photo_key
+from directgeo.core.io.photos import index_by_key, list_photos, photo_key
 
 
 def test_keys_ignore_case_and_extension():

@@ -3,10 +3,10 @@
 import configparser
 import os
 
+from conftest import ROOT
 from qgis.core import QgsApplication
 
 import directgeo
-from conftest import ROOT
 
 
 def registry():

@@ -3,7 +3,6 @@
 import sqlite3
 
 import pytest
-
 from conftest import qgis_process, qgis_process_json
 from photofactory import PhotoSpec, write_photo
 

@@ -7,11 +7,16 @@ import os
 
 import numpy as np
 import pytest
-from qgis.core import QgsVectorLayer
-
 from conftest import qgis_process_json, shared_path
-from virtualdrone import (Flight, control_points, make_flight, reference_polygons,
-                          write_dem, write_geojson)
+from qgis.core import QgsVectorLayer
+from virtualdrone import (
+    Flight,
+    control_points,
+    make_flight,
+    reference_polygons,
+    write_dem,
+    write_geojson,
+)
 
 
 @pytest.fixture(scope="module")
@@ -175,7 +180,7 @@ def test_take_off_altitude_mode_with_a_dem_in_another_datum(run_alg, tmp_path):
     folder = tmp_path / "photos"
     folder.mkdir()
     drone.write_photos(folder)
-    from directgeo.core import terrain
+    from directgeo.core.geometry import terrain
     flat = drone.ground
     n, cell = 300, 2.0
     x0 = drone.shots[0].position[0] - 300.0
@@ -195,7 +200,8 @@ def test_take_off_altitude_mode_with_a_dem_in_another_datum(run_alg, tmp_path):
     # In the DEM's datum the ground is at 80 m and the camera at 80 + 100 m:
     # the same geometry as the truth, so the same horizontal point.
     assert np.hypot(*(got["takeoff"] - truth[:2])) < 0.05
-    assert np.hypot(*(got["absolute"] - truth[:2])) == pytest.approx(30.0 / math.tan(math.radians(60)), rel=0.05)
+    assert np.hypot(*(got["absolute"] - truth[:2])) == pytest.approx(
+        30.0 / math.tan(math.radians(60)), rel=0.05)
 
 
 @pytest.mark.qgis_process

@@ -5,14 +5,15 @@ import math
 
 import numpy as np
 import pytest
-
 import scenarios
 from conftest import shared_path
-from directgeo.core import (adjustment, calibration, calibration_file, metadata, projection,
-                            terrain)
-from directgeo.core.adjustment import NAMES
 from scenarios import gcp_observations
 from virtualdrone import Flight, make_flight
+
+from directgeo.core.geometry import terrain
+from directgeo.core.io import calibration_file
+from directgeo.core.rigorous import adjustment, calibration, projection
+from directgeo.core.rigorous.adjustment import NAMES
 
 
 def test_nadir_rtk_survey_with_four_reference_footprints(tmp_path):

@@ -6,10 +6,12 @@ import math
 
 import numpy as np
 import pytest
-
-from directgeo.core import camera, geodesy, metadata, projection, rotation, terrain
-from directgeo.core.metadata import read_photo
 from photofactory import PhotoSpec, write_photo
+
+from directgeo.core.geometry import camera, geodesy, rotation, terrain
+from directgeo.core.io import metadata
+from directgeo.core.io.metadata import read_photo
+from directgeo.core.rigorous import projection
 
 DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
           -0.0331614)

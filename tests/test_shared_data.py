@@ -8,10 +8,10 @@ import os
 import re
 
 import pytest
-
 from conftest import shared_path
-from directgeo.core.camera import intrinsics_from_metadata
-from directgeo.core.metadata import read_photo
+
+from directgeo.core.geometry.camera import intrinsics_from_metadata
+from directgeo.core.io.metadata import read_photo
 
 pytestmark = pytest.mark.shared_data
 

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from directgeo.core import statistics
+from directgeo.core.rigorous import statistics
 
 
 @pytest.mark.parametrize("x", [0.001, 0.1, 0.37, 0.5, 0.8, 0.999])

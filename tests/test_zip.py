@@ -30,16 +30,19 @@ def test_zip_contents_and_bundled_exifread(tmp_path):
     names = zipfile.ZipFile(target).namelist()
     assert "directgeo/metadata.txt" in names
     assert "directgeo/__init__.py" in names
-    assert "directgeo/core/metadata.py" in names
+    assert "directgeo/core/io/metadata.py" in names
+    assert "directgeo/adapter/messages.py" in names
     assert "directgeo/ext-libs/exifread/__init__.py" in names
-    assert not [n for n in names if n.startswith(("directgeo/tests", "directgeo/.", "directgeo/tools"))]
+    assert not [n for n in names
+                if n.startswith(("directgeo/tests", "directgeo/.", "directgeo/tools"))]
     assert not [n for n in names if "__pycache__" in n]
 
     zipfile.ZipFile(target).extractall(tmp_path / "plugins")
     code = HIDE_SYSTEM_EXIFREAD + (
         "sys.path.insert(0, %r)\n"
         "import directgeo\n"
-        "from directgeo.core.metadata import read_photo\n"
+        "from directgeo.core.io.metadata import read_photo\n"
+        "from directgeo.algorithms.provider import DirectGeoProvider\n"
         "import exifread\n"
         "print(exifread.__file__)\n" % str(tmp_path / "plugins"))
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -13,14 +13,15 @@ ground control points come from the true cameras; ``evaluate`` measures
 ground errors of any model against the truth on pixels of other photos.
 """
 
-from dataclasses import dataclass, field, replace
 import math
+from dataclasses import dataclass, field, replace
 from typing import List, Optional, Sequence
 
 import numpy as np
-
-from directgeo.core import camera, geodesy, projection, rotation, terrain
 from photofactory import PhotoSpec, write_photo
+
+from directgeo.core.geometry import camera, geodesy, rotation, terrain
+from directgeo.core.rigorous import projection
 
 
 @dataclass

@@ -12,7 +12,7 @@ import zipfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 INCLUDE = ("__init__.py", "plugin.py", "metadata.txt", "README.md", "LICENSE",
-           "algorithms", "core", "gui", "icons")
+           "adapter", "algorithms", "core", "gui", "icons")
 
 
 def plugin_files():

@@ -16,8 +16,8 @@ Photos are found by their camera position (UTM x, y; NaN when unknown) and
 footprint (a ring of UTM x, y vertices, or None).
 """
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 from typing import Optional, Sequence, Tuple
 
 import numpy as np

@@ -6,8 +6,8 @@ work happens in the WGS 84 / UTM zone of the photos (EPSG 326zz north,
 327zz south): a conformal grid in metres where "north" means grid north.
 """
 
-from functools import lru_cache
 import math
+from functools import lru_cache
 
 import numpy as np
 from pyproj import CRS, Transformer

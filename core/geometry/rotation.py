@@ -22,9 +22,9 @@ roll ±180° turns the image about the optical axis without moving the view.
 All functions are vectorised over leading axes: angles (...,) → (..., 3, 3).
 """
 
-from functools import lru_cache
 import itertools
 import math
+from functools import lru_cache
 
 import numpy as np
 

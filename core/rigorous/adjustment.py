@@ -29,13 +29,14 @@ bordered by the few shared parameters.
 """
 
 import copy
-from dataclasses import dataclass, replace
 import math
+from dataclasses import dataclass, replace
 from typing import Optional
 
 import numpy as np
 
-from . import camera, rotation, statistics
+from ..geometry import camera, rotation
+from . import statistics
 
 # Shared parameters in order of physical importance, with the scale used to
 # normalise them (a typical size) and the σ below which the data are said to

@@ -23,25 +23,18 @@ every float of the record is finite or ``None``.  A file that is not a
 readable JPEG raises ``PhotoError``, and nothing else is raised.
 """
 
-from dataclasses import dataclass, field
 import math
 import os
 import re
+from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
-from . import geodesy
+# PhotoError (core.errors) is also imported from here by read_photo's callers.
+from ..errors import QT_TRANSLATE_NOOP, DirectGeoError, PhotoError
+from ..geometry import geodesy
 from .exif import exif_tags
 from .jpeg import JpegError, read_header
 from .xmp import XmpError, parse_xmp
-
-
-class PhotoError(Exception):
-    """A photo that cannot be read at all; ``str()`` names the file and why."""
-
-    def __init__(self, path: str, reason: str):
-        super().__init__("%s: %s" % (os.path.basename(path), reason))
-        self.path = path
-        self.reason = reason
 
 
 @dataclass(frozen=True)
@@ -121,9 +114,11 @@ def read_photo(path: str) -> PhotoMetadata:
     try:
         header = read_header(path)
     except JpegError as err:
-        raise PhotoError(path, str(err)) from None
+        raise PhotoError(path, err) from None
     except OSError as err:
-        raise PhotoError(path, "cannot read the file (%s)" % (err.strerror or err)) from None
+        reason = DirectGeoError(QT_TRANSLATE_NOOP("core", "cannot read the file ({0})"),
+                                err.strerror or err)
+        raise PhotoError(path, reason) from None
 
     warnings: List[str] = []
     if header.exif is None:

@@ -13,11 +13,13 @@ file's real size before it is used, and only regular files are opened for
 reading (a named pipe called ``DJI_0001.JPG`` would block forever).
 """
 
-from dataclasses import dataclass
 import os
 import re
 import stat
+from dataclasses import dataclass
 from typing import Optional
+
+from ..errors import QT_TRANSLATE_NOOP, DirectGeoError
 
 EXIF_HEADER = b"Exif\x00\x00"
 XMP_HEADER = b"http://ns.adobe.com/xap/1.0/\x00"
@@ -48,7 +50,7 @@ _NOT_FILL = re.compile(b"[^\xff]")
 _OPEN_FLAGS = os.O_RDONLY | getattr(os, "O_BINARY", 0) | getattr(os, "O_NONBLOCK", 0)
 
 
-class JpegError(ValueError):
+class JpegError(DirectGeoError, ValueError):
     """The file is not a readable JPEG; the message says why."""
 
 
@@ -83,7 +85,7 @@ def read_header(path: str) -> JpegHeader:
     try:
         info = os.fstat(fd)
         if not stat.S_ISREG(info.st_mode):
-            raise JpegError("not a regular file")
+            raise JpegError(QT_TRANSLATE_NOOP("core", "not a regular file"))
         return _parse(_FilePrefix(fd, info.st_size))
     finally:
         os.close(fd)
@@ -125,50 +127,59 @@ class _FilePrefix:
 
 def _parse(src: _FilePrefix) -> JpegHeader:
     if not src.need(2):
-        raise JpegError("empty file" if not src.data else "file is too short to be a JPEG")
+        raise JpegError(QT_TRANSLATE_NOOP("core", "empty file") if not src.data
+                        else QT_TRANSLATE_NOOP("core", "file is too short to be a JPEG"))
     if src.data[:2] != b"\xff\xd8":
         src.need(12)
-        raise JpegError("not a JPEG file (%s)" % _sniff(src.data[:12]))
+        raise JpegError(QT_TRANSLATE_NOOP("core", "not a JPEG file ({0})"), _sniff(src.data[:12]))
     exif = xmp = None
     width = height = None
     pos = 2
     for _ in range(MAX_SEGMENTS):
         if not src.need(pos + 1):
-            raise JpegError("truncated JPEG: the file ends before the image data")
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "truncated JPEG: the file ends before the image data"))
         if src.data[pos] != 0xFF:
-            raise JpegError("corrupt JPEG: expected a marker, found byte 0x%02X"
-                            % src.data[pos])
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "corrupt JPEG: expected a marker, found byte 0x{0:02X}"), src.data[pos])
         pos = _skip_fill(src, pos + 1)
         marker = src.data[pos]
         pos += 1
         if marker in _STANDALONE:
             continue
         if marker == _EOI:
-            raise JpegError("JPEG has no image data (end of image before the first scan)")
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "JPEG has no image data (end of image before the first scan)"))
         if not src.need(pos + 2):
-            raise JpegError("truncated JPEG: the file ends inside a segment header")
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "truncated JPEG: the file ends inside a segment header"))
         length = (src.data[pos] << 8) | src.data[pos + 1]
         if length < 2:
-            raise JpegError("corrupt JPEG: segment FF%02X has an impossible length %d"
-                            % (marker, length))
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "corrupt JPEG: segment FF{0:02X} has an impossible length {1:d}"),
+                marker, length)
         end = pos + length
         if end > src.size:
-            raise JpegError("truncated JPEG: segment FF%02X of %d bytes runs past the end "
-                            "of the file" % (marker, length))
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "truncated JPEG: segment FF{0:02X} of {1:d} bytes runs past the end "
+                        "of the file"), marker, length)
         if end > MAX_HEADER_BYTES:
-            raise JpegError("JPEG header is larger than %d bytes" % MAX_HEADER_BYTES)
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "JPEG header is larger than {0:d} bytes"), MAX_HEADER_BYTES)
         if marker == _SOS:
             if end >= src.size:
-                raise JpegError("truncated JPEG: the file ends before the image data")
+                raise JpegError(QT_TRANSLATE_NOOP(
+                    "core", "truncated JPEG: the file ends before the image data"))
             break
         if marker in _SOF_MARKERS or (marker == _APP1 and (exif is None or xmp is None)):
             if not src.need(end):
-                raise JpegError("truncated JPEG: the file ends inside segment FF%02X"
-                                % marker)
+                raise JpegError(QT_TRANSLATE_NOOP(
+                    "core", "truncated JPEG: the file ends inside segment FF{0:02X}"), marker)
             body = src.data[pos + 2:end]
             if marker in _SOF_MARKERS:
                 if len(body) < 5:
-                    raise JpegError("corrupt JPEG: frame header too short")
+                    raise JpegError(QT_TRANSLATE_NOOP("core",
+                                                      "corrupt JPEG: frame header too short"))
                 height = (body[1] << 8) | body[2]
                 width = (body[3] << 8) | body[4]
             elif exif is None and body.startswith(EXIF_HEADER):
@@ -177,8 +188,8 @@ def _parse(src: _FilePrefix) -> JpegHeader:
                 xmp = body[len(XMP_HEADER):]
         pos = end
     else:
-        raise JpegError("corrupt JPEG: more than %d segments before the image data"
-                        % MAX_SEGMENTS)
+        raise JpegError(QT_TRANSLATE_NOOP(
+            "core", "corrupt JPEG: more than {0:d} segments before the image data"), MAX_SEGMENTS)
     complete = src.tail(_TAIL_BYTES).rstrip(b"\x00").endswith(b"\xff\xd9")
     return JpegHeader(exif=exif, xmp=xmp, width=width or None, height=height or None,
                       complete=complete)
@@ -193,21 +204,25 @@ def _skip_fill(src: _FilePrefix, pos: int) -> int:
             return found.start()
         pos = len(src.data)
         if pos > MAX_HEADER_BYTES:
-            raise JpegError("JPEG header is larger than %d bytes" % MAX_HEADER_BYTES)
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "JPEG header is larger than {0:d} bytes"), MAX_HEADER_BYTES)
         if not src.need(pos + 1):
-            raise JpegError("truncated JPEG: the file ends before the image data")
+            raise JpegError(QT_TRANSLATE_NOOP(
+                "core", "truncated JPEG: the file ends before the image data"))
 
 
-def _sniff(head: bytes) -> str:
-    """A short name for what a non-JPEG file looks like, for error messages."""
+def _sniff(head: bytes) -> DirectGeoError:
+    """A short name for what a non-JPEG file looks like, for error messages
+    (an error's text, so that it is translated with the message)."""
     if head.startswith(b"\x89PNG"):
-        return "looks like PNG"
+        return DirectGeoError(QT_TRANSLATE_NOOP("core", "looks like PNG"))
     if head[:4] in (b"II*\x00", b"MM\x00*"):
-        return "looks like TIFF"
+        return DirectGeoError(QT_TRANSLATE_NOOP("core", "looks like TIFF"))
     if head[4:8] == b"ftyp":
-        return "looks like an ISO media file (video or HEIF)"
+        return DirectGeoError(QT_TRANSLATE_NOOP("core",
+                                                "looks like an ISO media file (video or HEIF)"))
     if head.startswith(b"RIFF"):
-        return "looks like RIFF (AVI/WebP)"
+        return DirectGeoError(QT_TRANSLATE_NOOP("core", "looks like RIFF (AVI/WebP)"))
     if head.startswith(b"GIF8"):
-        return "looks like GIF"
-    return "starts with bytes %s" % head[:4].hex(" ")
+        return DirectGeoError(QT_TRANSLATE_NOOP("core", "looks like GIF"))
+    return DirectGeoError(QT_TRANSLATE_NOOP("core", "starts with bytes {0}"), head[:4].hex(" "))

@@ -38,17 +38,32 @@ Uncertainties come from the Jacobian; every photo also gets a
 leave-one-photo-out ground error.
 """
 
-from dataclasses import dataclass, field, replace
 import math
+from dataclasses import dataclass, field, replace
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-from . import projection, rotation, terrain
-from .adjustment import (ATTITUDE_PRIOR_RAD, FLIGHT_BIASES, NAMES, RTK_FIXED, SCALE,
-                         Problem, bias_test, leave_one_photo_out, position_prior,
-                         scale_dof, soft_l1_cost, solve, trusted_significance,
-                         worst_determined)
+# CalibrationError (core.errors) is also imported from here by the callers.
+from ..errors import QT_TRANSLATE_NOOP, CalibrationError
+from ..geometry import rotation, terrain
+from . import projection
+from .adjustment import (
+    ATTITUDE_PRIOR_RAD,
+    FLIGHT_BIASES,
+    NAMES,
+    RTK_FIXED,
+    SCALE,
+    Problem,
+    bias_test,
+    leave_one_photo_out,
+    position_prior,
+    scale_dof,
+    soft_l1_cost,
+    solve,
+    trusted_significance,
+    worst_determined,
+)
 from .projection import Correction, ModelError
 
 # Below these photo-to-photo changes (rms) of the aircraft's lean and
@@ -61,10 +76,6 @@ MIN_VELOCITY_SPREAD_MPS = 1.0
 # rotating the camera 180° about its axis and the reference polygon's corner
 # order together gives the same footprint.
 MOUNTING_PREFERENCE = 0.5
-
-
-class CalibrationError(ValueError):
-    """The references cannot calibrate; the message says why."""
 
 
 @dataclass
@@ -159,10 +170,12 @@ def correction_from_doc(doc: dict) -> Correction:
     try:
         mounting = int(p.get("mounting", 0))
         if not 0 <= mounting < 24:
-            raise ValueError("mounting index %d" % mounting)
+            raise CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "invalid rigorous parameters (mounting index {0:d})"), mounting)
         yaw_source = p.get("yaw_source", "gimbal")
         if yaw_source not in projection.YAW_SOURCES:
-            raise ValueError("yaw source %r" % (yaw_source,))
+            raise CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "invalid rigorous parameters (yaw source {0!r})"), yaw_source)
         ref = p.get("reference_size")
         values = dict(
             boresight_rad=tuple(float(v) for v in p.get("boresight_rad", (0, 0, 0))),
@@ -176,14 +189,19 @@ def correction_from_doc(doc: dict) -> Correction:
         )
         if len(values["boresight_rad"]) != 3 or len(values["position_offset_m"]) != 3 \
                 or len(values["principal_offset_px"]) != 2 or len(values["level_tilt_rad"]) != 2:
-            raise ValueError("wrong vector length")
+            raise CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "invalid rigorous parameters (wrong vector length)"))
         if not all(math.isfinite(v) for v in _flatten(values.values())) \
                 or values["focal_scale"] <= 0:
-            raise ValueError("non-finite or impossible value")
+            raise CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "invalid rigorous parameters (non-finite or impossible value)"))
         return Correction(mounting=mounting, yaw_source=yaw_source,
                           reference_size=tuple(int(v) for v in ref) if ref else None, **values)
-    except (TypeError, ValueError) as err:
-        raise CalibrationError("invalid rigorous parameters (%s)" % err)
+    except CalibrationError:
+        raise
+    except (TypeError, ValueError) as err:  # a value int() or float() cannot read
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "invalid rigorous parameters ({0})"),
+                               err) from err
 
 
 def _flatten(values):
@@ -245,13 +263,14 @@ def corner_observation(photo_index: int, vertices, width: int, height: int,
     col, row = corner_pixels(width, height)
     v = np.asarray(vertices, dtype=float)
     if v.shape != (4, 3):
-        raise CalibrationError("%s: a reference footprint needs exactly 4 corners, not %d"
-                               % (feature or "polygon", len(v)))
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "{0}: a reference footprint needs exactly 4 corners, not {1:d}"),
+            feature or "polygon", len(v))
     if order == CORNER_ORDER_AUTO:
         return Observation(photo_index, col, row, v, "corner", feature,
                            candidates=corner_candidates(v))
     if order not in _NAMED_ORDERS:
-        raise CalibrationError("unknown corner order %r" % (order,))
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "unknown corner order {0!r}"), order)
     return Observation(photo_index, col, row, v[_NAMED_ORDERS[order]], "corner", feature,
                        corner_order=order)
 
@@ -272,7 +291,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     """
     notes: List[str] = []
     if not observations:
-        raise CalibrationError("no reference observations")
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "no reference observations"))
     used = sorted({o.photo_index for o in observations})
     n_obs = sum(len(o.col) for o in observations)
     mountings = list(range(24)) if mountings is None else list(mountings)
@@ -285,9 +304,11 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         except ModelError as err:
             if yaw_source == "gimbal":
                 bad = next(m for m in metas if _model_error(m, epsg, takeoff_z))
-                raise CalibrationError("%s: %s" % (bad.photo, err))
+                raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0}: {1}"), bad.photo,
+                                       err) from err
     if not base:
-        raise CalibrationError("no reference photo has the metadata a camera model needs")
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "no reference photo has the metadata a camera model needs"))
 
     # 1. Mounting, yaw source and polygon corner orders, with zero correction.
     candidates = []
@@ -381,7 +402,7 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         loo_p = leave_one_photo_out(problem, solution, free)
         for k, photo_index in enumerate(used):
             if _canceled(feedback):
-                raise CalibrationError("cancelled")
+                raise CalibrationError(QT_TRANSLATE_NOOP("core", "cancelled"))
             loo = correction_from_vector(loo_p[photo_index], mounting, yaw_source,
                                          problem.ref_size)
             photos[photo_index].loo_m = [
@@ -466,7 +487,7 @@ def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
     others refine them in one."""
     while True:
         if _canceled(feedback):
-            raise CalibrationError("cancelled")
+            raise CalibrationError(QT_TRANSLATE_NOOP("core", "cancelled"))
         sol = solve(problem, p, free, photo_sigma, estimate_position, rounds=rounds, e0=e)
         photo_sigma, e, rounds = sol.photo_sigma, sol.e, 1
         if not free.any():

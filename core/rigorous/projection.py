@@ -7,19 +7,17 @@ orientation (``core.camera``, pixel convention there).  It is built from a
 photo's metadata and, optionally, the ``Correction`` a calibration fitted.
 """
 
-from dataclasses import dataclass, field
 import math
+from dataclasses import dataclass, field
 from typing import Optional, Tuple
 
 import numpy as np
 
-from . import camera, geodesy, rotation, terrain
+# ModelError (core.errors) is also imported from here (``projection.ModelError``).
+from ..errors import QT_TRANSLATE_NOOP, ModelError
+from ..geometry import camera, geodesy, rotation, terrain
 
 YAW_SOURCES = ("gimbal", "flight")
-
-
-class ModelError(ValueError):
-    """The metadata cannot give a camera model; the message says what lacks."""
 
 
 @dataclass(frozen=True)
@@ -82,12 +80,14 @@ class PhotoModel:
 def attitude_deg(meta, yaw_source: str = "gimbal"):
     """(yaw, pitch, roll) in degrees used for the model, or ModelError."""
     if yaw_source not in YAW_SOURCES:
+        # programming error: the yaw source is one of YAW_SOURCES (a calibration file's is
+        # checked on reading, ``calibration.correction_from_doc``)
         raise ValueError("yaw source must be one of %s" % (YAW_SOURCES,))
     yaw = meta.yaw if yaw_source == "gimbal" else meta.flight_yaw
     missing = [name for name, value in (("%s yaw" % yaw_source, yaw), ("gimbal pitch", meta.pitch),
                                         ("gimbal roll", meta.roll)) if value is None]
     if missing:
-        raise ModelError("no %s in the metadata" % " / ".join(missing))
+        raise ModelError(QT_TRANSLATE_NOOP("core", "no {0} in the metadata"), " / ".join(missing))
     return yaw, meta.pitch, meta.roll
 
 
@@ -102,19 +102,20 @@ def photo_model(meta, correction: Correction = Correction(), epsg: Optional[int]
     Raises ``ModelError`` when the metadata lacks what the model needs.
     """
     if meta.lat is None or meta.lon is None:
-        raise ModelError("no GPS position in the metadata")
+        raise ModelError(QT_TRANSLATE_NOOP("core", "no GPS position in the metadata"))
     if takeoff_z is None:
         if meta.abs_alt is None:
-            raise ModelError("no absolute altitude in the metadata")
+            raise ModelError(QT_TRANSLATE_NOOP("core", "no absolute altitude in the metadata"))
         z = meta.abs_alt
     else:
         if meta.rel_alt is None:
-            raise ModelError("no relative altitude in the metadata")
+            raise ModelError(QT_TRANSLATE_NOOP("core", "no relative altitude in the metadata"))
         z = takeoff_z + meta.rel_alt
     yaw, pitch, roll = attitude_deg(meta, correction.yaw_source)
     intr = camera.intrinsics_from_metadata(meta)
     if intr is None:
-        raise ModelError("no focal length or image size in the metadata")
+        raise ModelError(QT_TRANSLATE_NOOP("core",
+                                           "no focal length or image size in the metadata"))
     epsg = epsg or meta.utm_epsg or geodesy.utm_epsg(meta.lon, meta.lat)
     x, y, gamma = geodesy.utm_and_convergence(meta.lon, meta.lat, epsg)
     position = np.array([x, y, z], dtype=float) + np.asarray(correction.position_offset_m)

@@ -18,6 +18,8 @@ import re
 from typing import Dict, List, Optional
 from xml.parsers import expat
 
+from ..errors import QT_TRANSLATE_NOOP, DirectGeoError
+
 DJI_NS = "http://www.dji.com/drone-dji/1.0/"
 TIFF_NS = "http://ns.adobe.com/tiff/1.0/"
 XMP_NS = "http://ns.adobe.com/xap/1.0/"
@@ -31,7 +33,7 @@ _INVALID_XML_CHARS = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 _ROOT_END = b"</x:xmpmeta>"
 
 
-class XmpError(ValueError):
+class XmpError(DirectGeoError, ValueError):
     """The XMP packet is malformed or unsafe; the message says why."""
 
 
@@ -52,11 +54,13 @@ def parse_xmp(packet: bytes, warnings: Optional[List[str]] = None) -> Dict[str, 
         text = body.decode("utf-8", "replace")
         repaired = _INVALID_XML_CHARS.sub("", text)
         if repaired == text and text.encode("utf-8") == body:
-            raise XmpError("malformed XMP packet: %s" % _message(err)) from None
+            raise XmpError(QT_TRANSLATE_NOOP("core", "malformed XMP packet: {0}"),
+                           _message(err)) from None
     try:
         props = _parse(repaired)
     except expat.ExpatError as err:
-        raise XmpError("malformed XMP packet: %s" % _message(err)) from None
+        raise XmpError(QT_TRANSLATE_NOOP("core", "malformed XMP packet: {0}"),
+                       _message(err)) from None
     if warnings is not None:
         warnings.append("XMP packet is not clean UTF-8 text; bad bytes were replaced")
     return props
@@ -72,10 +76,11 @@ def _parse(data) -> Dict[str, str]:
     parser.buffer_text = True
 
     def refuse_dtd(*_args):
-        raise XmpError("XMP packet declares a document type (entities are refused)")
+        raise XmpError(QT_TRANSLATE_NOOP(
+            "core", "XMP packet declares a document type (entities are refused)"))
 
     def refuse_external(*_args):
-        raise XmpError("XMP packet refers to an external entity")
+        raise XmpError(QT_TRANSLATE_NOOP("core", "XMP packet refers to an external entity"))
 
     def key_of(name: str):
         ns, _, local = name.rpartition(" ")

@@ -16,9 +16,9 @@ Conventions (used everywhere in DirectGeo):
   ``yd = y·(1 + k1 r² + k2 r⁴ + k3 r⁶) + p1 (r² + 2y²) + 2 p2 x y``.
 """
 
+import math
 from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
-import math
 from typing import Optional
 
 import numpy as np

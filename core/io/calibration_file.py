@@ -29,6 +29,9 @@ import os
 import tempfile
 from typing import Optional
 
+# CalibrationFileError (core.errors) is also imported from here by the readers.
+from ..errors import QT_TRANSLATE_NOOP, CalibrationFileError
+
 FORMAT = "directgeo-calibration"
 VERSION = 2  # the newest this version reads
 METHODS = ("rigorous", "paper")
@@ -40,10 +43,6 @@ _REQUIRED = {
 }
 
 
-class CalibrationFileError(ValueError):
-    """A calibration file that cannot be used; ``str()`` names file and reason."""
-
-
 def write_calibration(path: str, doc: dict) -> None:
     """Validate ``doc`` and write it to ``path`` atomically."""
     doc = dict(doc)
@@ -52,8 +51,9 @@ def write_calibration(path: str, doc: dict) -> None:
     validate(doc, path)
     try:
         text = json.dumps(doc, indent=1, allow_nan=False)
-    except ValueError:
-        raise CalibrationFileError("%s: refusing to write a non-finite number" % path)
+    except ValueError as err:
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: refusing to write a non-finite number"), path) from err
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix=".directgeo-", suffix=".json.tmp", dir=folder)
     try:
@@ -74,54 +74,66 @@ def read_calibration(path: str) -> dict:
         with open(path, "r", encoding="utf-8") as fh:
             text = fh.read(16 * 1024 * 1024 + 1)
     except OSError as err:
-        raise CalibrationFileError("%s: cannot read the calibration file (%s)"
-                                   % (path, err.strerror or err))
-    except UnicodeDecodeError:
-        raise CalibrationFileError("%s: not a calibration file (not UTF-8 text)" % path)
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: cannot read the calibration file ({1})"), path,
+            err.strerror or err) from err
+    except UnicodeDecodeError as err:
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: not a calibration file (not UTF-8 text)"), path) from err
     if len(text) > 16 * 1024 * 1024:
-        raise CalibrationFileError("%s: too large to be a calibration file" % path)
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: too large to be a calibration file"), path)
+
+    def refuse_constant(name):
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: not a valid calibration file (non-finite number {1})"), path, name)
+
     try:
-        doc = json.loads(text, parse_constant=_refuse_constant)
+        doc = json.loads(text, parse_constant=refuse_constant)
+    except CalibrationFileError:
+        raise
     except ValueError as err:
-        raise CalibrationFileError("%s: not a valid calibration file (%s)" % (path, err))
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: not a valid calibration file ({1})"), path, err) from err
     validate(doc, path)
     return doc
 
 
-def _refuse_constant(name):
-    raise ValueError("non-finite number %s" % name)
-
-
 def validate(doc, path: str = "calibration") -> None:
     """Raise CalibrationFileError unless ``doc`` is a usable calibration."""
-    def fail(reason):
-        raise CalibrationFileError("%s: %s" % (path, reason))
+    def fail(template, *arguments):
+        # ``template`` starts with "{0}: ", the path; its other fields are the arguments.
+        raise CalibrationFileError(template, path, *arguments)
 
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
-        fail("not a DirectGeo calibration file (no \"format\": \"%s\")" % FORMAT)
+        fail(QT_TRANSLATE_NOOP("core", "{0}: not a DirectGeo calibration file "
+                                       "(no \"format\": \"{1}\")"), FORMAT)
     version = doc.get("version")
     if not isinstance(version, int) or isinstance(version, bool) or version < 1:
-        fail("invalid version %r" % (version,))
+        fail(QT_TRANSLATE_NOOP("core", "{0}: invalid version {1!r}"), version)
     if version > VERSION:
-        fail("written by a newer DirectGeo (file version %d, this version reads up to %d); "
-             "update the plugin" % (version, VERSION))
+        fail(QT_TRANSLATE_NOOP("core", "{0}: written by a newer DirectGeo (file version {1:d}, "
+                                       "this version reads up to {2:d}); update the plugin"),
+             version, VERSION)
     method = doc.get("method")
     if method not in METHODS:
-        fail("unknown method %r (expected one of %s)" % (method, ", ".join(METHODS)))
+        fail(QT_TRANSLATE_NOOP("core", "{0}: unknown method {1!r} (expected one of {2})"),
+             method, ", ".join(METHODS))
     cam = doc.get("camera")
     if not isinstance(cam, dict):
-        fail("no camera description")
+        fail(QT_TRANSLATE_NOOP("core", "{0}: no camera description"))
     for key in ("width", "height"):
         if not _positive_int(cam.get(key)):
-            fail("camera %s must be a positive integer" % key)
+            fail(QT_TRANSLATE_NOOP("core", "{0}: camera {1} must be a positive integer"), key)
     missing = [key for key in _REQUIRED[method] if key not in doc]
     if missing:
-        fail("the %s calibration lacks %s" % (method, ", ".join(missing)))
+        fail(QT_TRANSLATE_NOOP("core", "{0}: the {1} calibration lacks {2}"),
+             method, ", ".join(missing))
     if not isinstance(doc.get("photos", []), list):
-        fail("\"photos\" must be a list")
+        fail(QT_TRANSLATE_NOOP("core", "{0}: \"photos\" must be a list"))
     rmse = doc.get("rmse_m")
     if rmse is not None and not (_number(rmse) and math.isfinite(rmse)):
-        fail("rmse_m must be a finite number")
+        fail(QT_TRANSLATE_NOOP("core", "{0}: rmse_m must be a finite number"))
 
 
 def _positive_int(value) -> bool:

@@ -8,6 +8,8 @@ case-insensitively and with or without the extension (``DJI_0001.JPG``,
 import os
 from typing import Dict, Iterable, List, Tuple
 
+from ..errors import QT_TRANSLATE_NOOP, PhotoFolderError
+
 PHOTO_EXTENSIONS = (".jpg", ".jpeg")
 
 
@@ -26,8 +28,8 @@ def list_photos(path: str, recursive: bool = False) -> List[str]:
     ``[path]`` when ``path`` is not a folder.  Every entry named like a JPEG
     that is not a folder is listed, also one that cannot be a photo (a broken
     link, a pipe): reading it then says why, instead of the photo silently
-    missing.  Raises ``FileNotFoundError`` naming the path when it does not
-    exist."""
+    missing.  Raises ``PhotoFolderError`` (a ``FileNotFoundError``) naming
+    the path when it does not exist."""
     if os.path.isdir(path):
         found = []
         if recursive:
@@ -40,7 +42,7 @@ def list_photos(path: str, recursive: bool = False) -> List[str]:
         return found
     if os.path.lexists(path):
         return [path]
-    raise FileNotFoundError("no such photo or folder: %s" % path)
+    raise PhotoFolderError(QT_TRANSLATE_NOOP("core", "no such photo or folder: {0}"), path)
 
 
 def _is_photo(name: str) -> bool:

@@ -22,7 +22,7 @@ class StylePostProcessor(QgsProcessingLayerPostProcessorInterface):
         self.kind = kind
         self.properties = properties
 
-    def postProcessLayer(self, layer, context, feedback):  # noqa: N802 (QGIS's name)
+    def postProcessLayer(self, layer, context, feedback):
         if layer is None or not layer.isValid():
             return
         if self.kind == "fill":

@@ -8,13 +8,18 @@ import os
 
 import numpy as np
 from osgeo import gdal
-from qgis.core import QgsCoordinateReferenceSystem, QgsCoordinateTransform, QgsProject
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsCoordinateTransform,
+    QgsCsException,
+    QgsProject,
+)
 
 from ..core import mapping
 from ..core.errors import QT_TRANSLATE_NOOP, GroundError, ModelError
 from ..core.geometry import terrain
 from ..core.io.calibration_file import camera_mismatch, read_calibration
-from .fields import number
+from .fields import finite_geometry, number
 
 
 def utm_crs(epsg: int) -> QgsCoordinateReferenceSystem:
@@ -32,6 +37,18 @@ def run_epsg(metas) -> int:
 def transform(src: QgsCoordinateReferenceSystem, dst: QgsCoordinateReferenceSystem, context):
     return QgsCoordinateTransform(src, dst, context.transformContext() if context
                                   else QgsProject.instance().transformContext())
+
+
+def transform_geometry(geometry, ct) -> bool:
+    """Transform ``geometry`` in place through ``ct``; False when it has no
+    finite coordinates there (outside the target CRS's area of use)."""
+    if ct.isShortCircuited():
+        return finite_geometry(geometry)
+    try:
+        geometry.transform(ct)
+    except QgsCsException:
+        return False
+    return finite_geometry(geometry)
 
 
 def read_dem(layer, epsg: int, feedback=None) -> terrain.Dem:

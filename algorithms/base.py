@@ -161,7 +161,7 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         self.unreadable = set()
         n = max(len(paths), 1)
         step = max(n // 200, 1)  # about 200 progress updates whatever the count
-        root = _common_folder(paths)
+        root = photos.common_folder(paths)
         for i, path in enumerate(paths):
             if feedback.isCanceled():
                 raise QgsProcessingException(self.tr("Cancelled."))
@@ -221,15 +221,6 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         raise: ``raise self.cancelled(sink, dest_id)``."""
         self.discard_output(sink, dest_id)
         return QgsProcessingException(self.tr("Cancelled; the partial output was removed."))
-
-
-def _common_folder(paths):
-    """The folder holding all ``paths`` ("" when there is none, e.g. paths
-    on two Windows drives), for naming photos by relative path."""
-    try:
-        return os.path.commonpath({os.path.dirname(p) for p in paths}) if paths else ""
-    except ValueError:
-        return ""
 
 
 @dataclass

@@ -189,11 +189,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             feedback.pushInfo(line)
         run.doc = calibration_run.finish_doc(run.doc, metas[0], "DirectGeo %s"
                                              % qgis_io.plugin_version())
-        try:
-            write_calibration(out_path, run.doc)
-        except OSError as err:
-            raise QgsProcessingException(self.tr("Cannot write the calibration: {0}")
-                                         .format(err)) from None
+        write_calibration(out_path, run.doc)
         feedback.pushInfo(self.tr("Calibration written to {0}: RMS residual {1:.3f} m on {2} "
                                   "reference photos").format(out_path, run.doc["rmse_m"],
                                                              len(metas)))

@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 from qgis.core import (
-    QgsCsException,
     QgsFeature,
     QgsFeatureSink,
     QgsGeometry,
@@ -19,7 +18,6 @@ from ..adapter import qgis_io, styles
 from ..adapter.fields import (
     FOOTPRINT_FIELDS,
     PAPER_BASIS_FIELDS,
-    finite_geometry,
     finite_or_none,
     make_fields,
     qdatetime,
@@ -77,14 +75,7 @@ class FootprintsAlgorithm(MappingAlgorithm):
             ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
             geometry = QgsGeometry.fromPolygonXY([ring + ring[:1]])
             area = geometry.area()
-            usable = math.isfinite(area)
-            if usable and not to_target.isShortCircuited():
-                try:
-                    geometry.transform(to_target)
-                    usable = finite_geometry(geometry)
-                except QgsCsException:
-                    usable = False
-            if not usable:
+            if not (math.isfinite(area) and qgis_io.transform_geometry(geometry, to_target)):
                 raise ModelError(QT_TRANSLATE_NOOP(
                     "core", "its footprint has no finite coordinates in the output CRS"))
             gsd = mapper.gsd_m()

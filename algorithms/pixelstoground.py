@@ -4,7 +4,6 @@ from collections import OrderedDict
 
 import numpy as np
 from qgis.core import (
-    QgsCsException,
     QgsFeature,
     QgsFeatureSink,
     QgsFields,
@@ -25,7 +24,6 @@ from ..adapter import qgis_io, styles
 from ..adapter.fields import (
     GROUND_POINT_FIELDS,
     find_field,
-    finite_geometry,
     finite_or_none,
     make_fields,
     number,
@@ -200,11 +198,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             placed = False
             if ok[i]:
                 geometry = QgsGeometry(QgsPoint(*points[i]))
-                try:
-                    geometry.transform(to_target)
-                    placed = finite_geometry(geometry)
-                except QgsCsException:
-                    placed = False
+                placed = qgis_io.transform_geometry(geometry, to_target)
             if placed:
                 feature.setGeometry(geometry)
                 at = geometry.constGet()

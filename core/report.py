@@ -16,6 +16,8 @@ from typing import List, Optional, Sequence
 
 import numpy as np
 
+from .errors import QT_TRANSLATE_NOOP, OutputError
+
 
 @dataclass
 class PhotoPicture:
@@ -168,6 +170,13 @@ def write_page(path: str, page: str) -> None:
     """Write an HTML page to ``path`` through a temporary file beside it, so
     a failed write leaves no half page."""
     tmp = path + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as fh:
-        fh.write(page)
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(page)
+        os.replace(tmp, path)
+    except OSError as err:
+        raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot write the report {0}: {1}"), path,
+                          err) from None
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..adapter.messages import user_message
 from ..core import mapping
-from ..core.codes import PixelStatus
+from ..core.codes import Method, PixelStatus
 from ..core.errors import QT_TRANSLATE_NOOP, DirectGeoError, ModelError
 from ..core.geometry import measure
 from ..core.io import photos
@@ -85,7 +85,7 @@ class PhotoSession:
 
     @property
     def method(self) -> str:
-        return self.doc["method"] if self.doc else "rigorous"
+        return self.doc["method"] if self.doc else Method.RIGOROUS.value
 
     # -- photos ----------------------------------------------------------------
     def meta(self, path: str):

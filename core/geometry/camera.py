@@ -5,9 +5,15 @@ Conventions (used everywhere in DirectGeo):
 - Pixel coordinates ``(col, row)``: col to the right, row down, in pixels of
   the image as stored in the file, origin at the top-left *corner* of the
   image, so the centre of the top-left pixel is (0.5, 0.5) and the image
-  centre is exactly (W/2, H/2).
-- Camera frame: x right, y down, z forward along the optical axis (the
-  OpenCV / photogrammetric "computer vision" frame).
+  centre is exactly (W/2, H/2).  Libraries that put the origin at the
+  *centre* of the top-left pixel (OpenCV, orthority: the image centre at
+  ((W − 1)/2, (H − 1)/2)) are 0.5 px off: their (u, v) is our
+  (col − 0.5, row − 0.5), and their principal point is our cx − 0.5,
+  cy − 0.5.  DJI's DewarpData centre offsets are taken from (W/2, H/2).
+- Camera frame: x right, y down, z forward along the optical axis — the
+  computer-vision (OpenCV) frame.  The photogrammetric frame of ω-φ-κ
+  attitudes is another one: x right, y *up*, z *back* (the camera looks along
+  −z), i.e. this frame turned 180° about x.
 - Normalised image coordinates ``x = (col − cx)/fx``, ``y = (row − cy)/fy``
   of the *undistorted* ray (x, y, 1).
 - Brown distortion as OpenCV and DJI's DewarpData define it, mapping
@@ -19,7 +25,7 @@ Conventions (used everywhere in DirectGeo):
 import math
 from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
-from typing import Optional
+from typing import Optional, Protocol
 
 import numpy as np
 
@@ -32,6 +38,22 @@ SOURCE_CALIBRATED = "calibrated"    # DJI CalibratedFocalLength/OpticalCenter
 SOURCE_FOCAL_PLANE = "focal_plane"  # EXIF focal × focal-plane resolution
 SOURCE_FOCAL35 = "focal35"          # 35 mm equivalent through the diagonal
 SOURCE_PAPER = "paper"              # not a physical model; see core.paper
+
+
+class Lens(Protocol):
+    """Brown distortion coefficients (see the module docstring): floats for
+    one camera (``Intrinsics``), or arrays broadcast against the points
+    (``core.rigorous.adjustment.ArrayLens``: each point its photo's lens)."""
+
+    k1: object
+    k2: object
+    k3: object
+    p1: object
+    p2: object
+
+    @property
+    def has_distortion(self) -> bool:
+        """Whether any coefficient is non-zero (else distortion is skipped)."""
 
 
 @dataclass(frozen=True)
@@ -136,7 +158,7 @@ def _reference_intrinsics(meta, width: int, height: int) -> Optional[Intrinsics]
     return None
 
 
-def distort(intr: Intrinsics, x, y):
+def distort(intr: Lens, x, y):
     """Undistorted normalised (x, y) → distorted normalised (xd, yd)."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
@@ -176,7 +198,7 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-9)
     yd = np.asarray(yd, dtype=float)
     if not intr.has_distortion:
         return xd.copy(), yd.copy()
-    if xd.size >= TABLE_MIN_POINTS and isinstance(intr, Intrinsics):
+    if xd.size >= TABLE_MIN_POINTS:
         x, y, covered = intr.undistortion_table.start(xd, yd)
         x, y, step = _newton(intr, xd, yd, x, y, 1, 0.0)
         # Newton converges quadratically: after a step of 3e-5 (0.1 px) the
@@ -193,7 +215,7 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-9)
                 iterations, tol)
     else:
         x, y, step = _newton(intr, xd, yd, *_radial_start(intr, xd, yd), iterations, tol)
-    r_fold = intr.fold_radius if isinstance(intr, Intrinsics) else fold_radius(intr)
+    r_fold = intr.fold_radius
     no_inverse = ~(step < UNDISTORT_CONVERGED) | (x * x + y * y > r_fold * r_fold)
     if no_inverse.any():
         x = np.where(no_inverse, np.nan, x)
@@ -342,7 +364,7 @@ def ray_to_pixel(intr: Intrinsics, ray):
     safe_z = np.where(valid, z, 1.0)
     x = ray[..., 0] / safe_z
     y = ray[..., 1] / safe_z
-    r_fold = intr.fold_radius if isinstance(intr, Intrinsics) else fold_radius(intr)
+    r_fold = intr.fold_radius
     if math.isfinite(r_fold):
         valid &= x * x + y * y < r_fold * r_fold
     xd, yd = distort(intr, x, y)

@@ -16,9 +16,17 @@ the optical axis), degrees, yaw clockwise from north, pitch up positive
 
     R_enu_from_cam = N · Rz(yaw − convergence) · Ry(pitch) · Rx(roll) · M
 
-with N the NED → ENU axis swap and M the camera → gimbal axis map.  Unlike an
-Euler sequence about fixed vertical axes it has no degeneracy at nadir, and
-roll ±180° turns the image about the optical axis without moving the view.
+with N the NED → ENU axis swap and M the camera → gimbal axis map.  Roll
+±180° turns the image about the optical axis without moving the view.
+
+The chain is degenerate at nadir (gimbal lock): at pitch −90° the optical axis
+is the down axis, so yaw (about down) and roll (about the optical axis) turn
+the camera about the same line and only their difference, yaw − roll, is
+observable — a nadir photo's yaw and roll cannot be told apart, and a small
+change of one near nadir can be a large one of both.  This is why the
+calibration (``core.rigorous.adjustment``) corrects attitudes with small
+rotation vectors in the camera frame (``small_rotation``, ``rotation_vector``),
+which have no such singularity, and never fits yaw, pitch and roll themselves.
 All functions are vectorised over leading axes: angles (...,) → (..., 3, 3).
 """
 

@@ -30,16 +30,17 @@ import tempfile
 from typing import Optional
 
 # CalibrationFileError (core.errors) is also imported from here by the readers.
-from ..errors import QT_TRANSLATE_NOOP, CalibrationFileError
+from ..codes import Method
+from ..errors import QT_TRANSLATE_NOOP, CalibrationFileError, OutputError
 
 FORMAT = "directgeo-calibration"
 VERSION = 2  # the newest this version reads
-METHODS = ("rigorous", "paper")
+METHODS = tuple(m.value for m in Method)
 
 # Keys each method must carry, checked on reading.
 _REQUIRED = {
-    "paper": ("view", "tx_rad", "ty_rad"),
-    "rigorous": ("parameters",),
+    Method.PAPER.value: ("view", "tx_rad", "ty_rad"),
+    Method.RIGOROUS.value: ("parameters",),
 }
 
 
@@ -55,17 +56,20 @@ def write_calibration(path: str, doc: dict) -> None:
         raise CalibrationFileError(QT_TRANSLATE_NOOP(
             "core", "{0}: refusing to write a non-finite number"), path) from err
     folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".directgeo-", suffix=".json.tmp", dir=folder)
+    tmp = None
     try:
+        fd, tmp = tempfile.mkstemp(prefix=".directgeo-", suffix=".json.tmp", dir=folder)
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text + "\n")
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+    except OSError as err:
+        raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot write the calibration: {0}"),
+                          err) from None
+    finally:
+        if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
-        raise
 
 
 def read_calibration(path: str) -> dict:

@@ -62,3 +62,12 @@ def index_by_key(paths: Iterable[str]) -> Tuple[Dict[str, str], List[Tuple[str, 
         else:
             index[key] = path
     return index, duplicates
+
+
+def common_folder(paths) -> str:
+    """The folder holding all ``paths`` ("" when there is none, e.g. paths
+    on two Windows drives), for naming photos by relative path."""
+    try:
+        return os.path.commonpath({os.path.dirname(p) for p in paths}) if paths else ""
+    except ValueError:  # os.path.commonpath: no common folder (other drives, relative paths)
+        return ""

@@ -35,6 +35,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..codes import ObservationKind
 from ..geometry import camera, rotation
 from . import statistics
 
@@ -101,7 +102,8 @@ TRUSTED_SIGNIFICANCE = 3.0
 
 @dataclass
 class ArrayLens:
-    """Distortion coefficients as arrays, for camera.distort / undistort."""
+    """A ``camera.Lens`` whose coefficients are arrays, one value per
+    observed point (its photo's lens), for ``camera.distort``."""
 
     k1: np.ndarray
     k2: np.ndarray
@@ -127,7 +129,8 @@ class Problem:
         self.col = np.concatenate([o.col for o in observations]).astype(float)
         self.row = np.concatenate([o.row for o in observations]).astype(float)
         self.ground = np.concatenate([o.ground for o in observations]).astype(float)
-        is_gcp = np.concatenate([np.full(len(o.col), o.kind == "gcp") for o in observations])
+        is_gcp = np.concatenate([np.full(len(o.col), o.kind == ObservationKind.GCP)
+                                 for o in observations])
         self.R = np.stack([models[i].R_enu_from_cam for i in idx])
         self.C = np.stack([models[i].position for i in idx])
         # Each point's aircraft body lean and velocity (projection.body_tilts,
@@ -303,21 +306,6 @@ class Problem:
         col, row = self.project(p, e)
         return np.concatenate([(col - self.col) / self.sigma_px,
                                (row - self.row) / self.sigma_px])
-
-    def ground_errors(self, p):
-        """Horizontal distances (m) between where each observed pixel's ray
-        meets the horizontal plane through its reference point and that
-        point, under ``p`` alone; NaN where it does not meet it."""
-        v, bore, _, r, centre = self._pose(p, None)
-        fx, fy, cx, cy, lens = self._interior(v)
-        x, y = camera.undistort(lens, (self.col - cx) / fx, (self.row - cy) / fy)
-        ray_cam = np.column_stack([x, y, np.ones_like(x)]) @ bore.T
-        ray = np.einsum("nij,nj->ni", r, ray_cam)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (self.ground[:, 2] - centre[:, 2]) / ray[:, 2]
-        hit = centre + t[:, None] * ray
-        err = np.hypot(hit[:, 0] - self.ground[:, 0], hit[:, 1] - self.ground[:, 1])
-        return np.where((ray[:, 2] < 0) & (t > 0), err, np.nan)
 
 
 def mounting_swap(mounting: int) -> np.ndarray:

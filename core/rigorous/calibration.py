@@ -45,6 +45,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 # CalibrationError (core.errors) is also imported from here by the callers.
+from ..codes import Method, ObservationKind
 from ..errors import QT_TRANSLATE_NOOP, CalibrationError
 from ..geometry import rotation, terrain
 from . import projection
@@ -82,8 +83,8 @@ MOUNTING_PREFERENCE = 0.5
 class Observation:
     """Pixels tied to ground points of one photo (arrays of equal length).
 
-    ``ground`` (N, 3) grid metres; ``col``, ``row`` (N,); ``kind`` "corner" or
-    "gcp"; ``feature`` the reference feature's id, for messages; for corner
+    ``ground`` (N, 3) grid metres; ``col``, ``row`` (N,); ``kind`` an
+    ``ObservationKind``; ``feature`` the reference feature's id, for messages; for corner
     polygons with unknown vertex order, ``candidates`` (K, 4, 3) lists the
     possible orders of the ground vertices and the fit picks one.
     """
@@ -132,7 +133,7 @@ class RigorousCalibration:
         return {
             # Version 1 readers know no attitude biases: files with them are 2.
             "version": 2 if any(c.level_tilt_rad) or c.gimbal_follow or c.time_offset_s else 1,
-            "method": "rigorous",
+            "method": Method.RIGOROUS.value,
             "parameters": {
                 "mounting": c.mounting,
                 "mounting_matrix": rotation.mountings()[c.mounting].astype(int).tolist(),
@@ -267,12 +268,12 @@ def corner_observation(photo_index: int, vertices, width: int, height: int,
             "core", "{0}: a reference footprint needs exactly 4 corners, not {1:d}"),
             feature or "polygon", len(v))
     if order == CORNER_ORDER_AUTO:
-        return Observation(photo_index, col, row, v, "corner", feature,
+        return Observation(photo_index, col, row, v, ObservationKind.CORNER, feature,
                            candidates=corner_candidates(v))
     if order not in _NAMED_ORDERS:
         raise CalibrationError(QT_TRANSLATE_NOOP("core", "unknown corner order {0!r}"), order)
-    return Observation(photo_index, col, row, v[_NAMED_ORDERS[order]], "corner", feature,
-                       corner_order=order)
+    return Observation(photo_index, col, row, v[_NAMED_ORDERS[order]], ObservationKind.CORNER,
+                       feature, corner_order=order)
 
 
 # -- the calibration ----------------------------------------------------------

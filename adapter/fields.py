@@ -110,8 +110,8 @@ def number(value):
         return None
     if hasattr(value, "isNull") and value.isNull():
         return None
-    try:  # user text
+    try:
         result = float(value.strip()) if isinstance(value, str) else float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError):  # user text
         return None
     return result if math.isfinite(result) else None

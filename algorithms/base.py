@@ -239,7 +239,7 @@ class MappingSetup:
     def method(self) -> str:
         return self.doc["method"] if self.doc else Method.RIGOROUS.value
 
-    def mapper(self, meta):
+    def mapper(self, meta) -> mapping.Mapper:
         """The photo's mapper; ModelError names what its metadata lacks."""
         return mapping.mapper_for(meta, self.doc, self.ground, self.epsg, self.takeoff_z,
                                   self.yaw_source)

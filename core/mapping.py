@@ -14,13 +14,13 @@ X or Y (the paper's formulas (9), (7), (8)).
 
 import math
 from dataclasses import dataclass, replace
-from typing import Optional, Protocol, Tuple
+from typing import Optional, Protocol, Tuple, runtime_checkable
 
 import numpy as np
 
 from . import paper
 from .codes import Ground, Method
-from .errors import QT_TRANSLATE_NOOP, CalibrationError, GroundError, ModelError, PaperError
+from .errors import QT_TRANSLATE_NOOP, CalibrationError, GroundError, ModelError
 from .geometry import camera, geodesy, terrain
 from .io.calibration_file import read_calibration
 from .rigorous import calibration, projection
@@ -29,6 +29,7 @@ from .rigorous.projection import Correction
 DEFAULT_FOOTPRINT_RANGE_M = 1000.0
 
 
+@runtime_checkable
 class Mapper(Protocol):
     """One photo under a method, in the UTM grid ``epsg`` of the run.
 
@@ -185,11 +186,11 @@ class PaperMapper:
     terrain_hides = False  # lines met by the DEM by iteration: nothing hides (see sees)
 
     def __init__(self, meta, surface, doc: dict, epsg: int):
-        try:
-            basis = paper.primary_basis(meta, epsg)
-        except PaperError as err:
-            # The photo's name leads the paper's message; the caller names the photo.
-            raise ModelError(str(err).split(": ", 1)[-1]) from None
+        missing = paper.missing_field(meta)
+        if missing is not None:  # the caller names the photo
+            raise ModelError(QT_TRANSLATE_NOOP("core", "missing {0} (needed by the paper method)"),
+                             missing)
+        basis = paper.primary_basis(meta, epsg)
         self.meta = meta
         self.surface = surface
         self.epsg = epsg
@@ -359,7 +360,7 @@ def view_to_doc(view: paper.View) -> dict:
 
 
 def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
-               takeoff_z: Optional[float] = None, yaw_source: Optional[str] = None):
+               takeoff_z: Optional[float] = None, yaw_source: Optional[str] = None) -> Mapper:
     """The mapper of a photo: the method of the calibration document ``doc``
     (None: the uncalibrated rigorous model).  ``yaw_source`` overrides the
     calibration's.  Raises ModelError when the photo's metadata cannot give

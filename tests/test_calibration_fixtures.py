@@ -41,3 +41,14 @@ def test_an_old_calibration_file_maps_as_when_it_was_written(name, golden, tmp_p
         assert np.array_equal(np.isnan(want), np.isnan(have)), photo
         np.testing.assert_allclose(have, want, rtol=0, atol=1e-6, equal_nan=True,
                                    err_msg=photo)
+
+
+@pytest.mark.parametrize("name", sorted(fx.FIXTURES))
+def test_both_methods_give_a_mapper(name, tmp_path):
+    from directgeo.core import mapping
+    doc = read_calibration(os.path.join(HERE, fx.FIXTURES[name]))
+    meta = fx.paper_photos()[0] if name == "paper_v1" else fx.read_flight(
+        fx.rigorous_flights()[name][0], tmp_path)[0]
+    mapper = mapping.mapper_for(meta, doc, mapping.GroundSpec(), meta.utm_epsg)
+    assert isinstance(mapper, mapping.Mapper)
+    assert mapper.method == doc["method"]

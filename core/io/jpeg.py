@@ -127,8 +127,9 @@ class _FilePrefix:
 
 def _parse(src: _FilePrefix) -> JpegHeader:
     if not src.need(2):
-        raise JpegError(QT_TRANSLATE_NOOP("core", "empty file") if not src.data
-                        else QT_TRANSLATE_NOOP("core", "file is too short to be a JPEG"))
+        if not src.data:
+            raise JpegError(QT_TRANSLATE_NOOP("core", "empty file"))
+        raise JpegError(QT_TRANSLATE_NOOP("core", "file is too short to be a JPEG"))
     if src.data[:2] != b"\xff\xd8":
         src.need(12)
         raise JpegError(QT_TRANSLATE_NOOP("core", "not a JPEG file ({0})"), _sniff(src.data[:12]))

@@ -50,6 +50,7 @@ from .basis import (
     FULL_FRAME_HALF_WIDTH_MM,
     PrimaryBasis,
     fields_of_view_rad,
+    missing_field,
     primary_basis,
     principal_direction,
     rotation_matrix,
@@ -86,13 +87,13 @@ from .views import (
 )
 
 __all__ = [
-    "CORNERS_AUTO", "CORNERS_TL_BL_BR_TR", "CORNERS_TL_TR_BR_BL", "D_VALUES_PAPER",
-    "D_VALUES_TABLE6", "DIRECTION_TOLERANCE", "FULL_FRAME_HALF_HEIGHT_MM",
-    "FULL_FRAME_HALF_WIDTH_MM", "PAPER_VIEW_4", "T_X_GRID_RAD", "CalibratedBasis",
-    "PaperCalibration", "PrimaryBasis", "View", "Views", "best_corner_order", "calibrate",
-    "calibrated_basis", "corner_orderings", "corner_pixels", "corrected_angles",
-    "enumerate_views", "fields_of_view_rad", "footprint", "ground_to_lonlat", "parse_view",
-    "pixel_to_ground", "points_in_polygons", "primary_basis", "principal_direction",
-    "principal_ground_points", "principal_point", "reference_order", "rotation_matrix",
-    "search_fields_of_view", "search_views", "ty_from_tx", "view_angles",
+    "CORNERS_AUTO", "CORNERS_TL_BL_BR_TR", "CORNERS_TL_TR_BR_BL", "CalibratedBasis",
+    "DIRECTION_TOLERANCE", "D_VALUES_PAPER", "D_VALUES_TABLE6", "FULL_FRAME_HALF_HEIGHT_MM",
+    "FULL_FRAME_HALF_WIDTH_MM", "PAPER_VIEW_4", "PaperCalibration", "PrimaryBasis", "T_X_GRID_RAD",
+    "View", "Views", "best_corner_order", "calibrate", "calibrated_basis", "corner_orderings",
+    "corner_pixels", "corrected_angles", "enumerate_views", "fields_of_view_rad", "footprint",
+    "ground_to_lonlat", "missing_field", "parse_view", "pixel_to_ground", "points_in_polygons",
+    "primary_basis", "principal_direction", "principal_ground_points", "principal_point",
+    "reference_order", "rotation_matrix", "search_fields_of_view", "search_views", "ty_from_tx",
+    "view_angles",
 ]

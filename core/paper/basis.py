@@ -160,6 +160,15 @@ class PrimaryBasis(Station):
                    epsg=int(epsg), zone=int(epsg) % 100)
 
 
+# The metadata the paper's model cannot do without.
+NEEDED_FIELDS = ("lat", "lon", "abs_alt", "rel_alt", "yaw", "pitch", "roll", "width", "height")
+
+
+def missing_field(meta) -> Optional[str]:
+    """The first of ``NEEDED_FIELDS`` the photo's metadata lacks, or None."""
+    return next((name for name in NEEDED_FIELDS if getattr(meta, name) is None), None)
+
+
 def primary_basis(meta, epsg: Optional[int] = None) -> PrimaryBasis:
     """Steps I–II for one ``core.metadata.PhotoMetadata``: height → s_x,
     width → s_y, focal_mm → f, focal35_mm → t_x, t_y (formula (1)).
@@ -168,11 +177,10 @@ def primary_basis(meta, epsg: Optional[int] = None) -> PrimaryBasis:
     ``PaperError`` naming the first missing field the model needs; a missing
     focal length only leaves f (or t_x, t_y) unset.
     """
-    needed = ("lat", "lon", "abs_alt", "rel_alt", "yaw", "pitch", "roll", "width", "height")
-    for name in needed:
-        if getattr(meta, name) is None:
-            raise PaperError(QT_TRANSLATE_NOOP(
-                "core", "{0}: missing {1} (needed by the paper method)"), meta.photo, name)
+    missing = missing_field(meta)
+    if missing is not None:
+        raise PaperError(QT_TRANSLATE_NOOP(
+            "core", "{0}: missing {1} (needed by the paper method)"), meta.photo, missing)
     return PrimaryBasis.from_values(
         lat_deg=meta.lat, lon_deg=meta.lon, abs_alt_m=meta.abs_alt, rel_alt_m=meta.rel_alt,
         yaw_deg=meta.yaw, pitch_deg=meta.pitch, roll_deg=meta.roll, width_px=meta.width,

@@ -1,6 +1,8 @@
 """The installable ZIP: plugin files only, and a working bundled exifread."""
 
+import configparser
 import os
+import re
 import subprocess
 import sys
 import zipfile
@@ -49,3 +51,36 @@ def test_zip_contents_and_bundled_exifread(tmp_path):
                          env=dict(os.environ, PROJ_DATA="/usr/share/proj"))
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip().startswith(str(tmp_path / "plugins" / "directgeo" / "ext-libs"))
+
+
+# What the QGIS plugin repository (plugins.qgis.org) checks on upload and
+# can be checked offline: one top folder named like a Python package, the
+# metadata it requires, a licence, nothing compiled or cached, the size.
+REQUIRED_METADATA = ("name", "qgisMinimumVersion", "description", "about", "version", "author",
+                     "email", "repository", "tracker")
+MAX_UPLOAD_BYTES = 25 * 1024 * 1024
+COMPILED = (".pyc", ".pyo", ".pyd", ".so", ".dll", ".dylib", ".exe", ".o", ".a", ".class")
+
+
+def test_the_zip_meets_the_plugin_repository_upload_rules(tmp_path):
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "make_zip.py"),
+                          "--output", str(tmp_path)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    target = out.stdout.strip()
+    assert os.path.getsize(target) < MAX_UPLOAD_BYTES
+    archive = zipfile.ZipFile(target)
+    names = archive.namelist()
+    tops = {n.split("/", 1)[0] for n in names}
+    assert tops == {"directgeo"} and re.match(r"^[A-Za-z][A-Za-z0-9_]*$", "directgeo")
+    assert "directgeo/LICENSE" in names
+    assert "GNU GENERAL PUBLIC LICENSE" in archive.read("directgeo/LICENSE").decode()
+    assert "directgeo/ext-libs/exifread/LICENSE.txt" in names
+    assert not [n for n in names if n.endswith(COMPILED) or "__pycache__" in n
+                or "/." in n or n.startswith("__MACOSX")]
+    meta = configparser.ConfigParser()
+    meta.read_string(archive.read("directgeo/metadata.txt").decode("utf-8"))
+    general = meta["general"]
+    assert [k for k in REQUIRED_METADATA if not general.get(k, "").strip()] == []
+    assert re.match(r"^\d+\.\d+(\.\d+)?$", general["version"])
+    assert general["supportsQt6"] == "True" and general["qgisMaximumVersion"] == "4.99"
+    assert general["changelog"].strip().startswith(general["version"])

@@ -29,8 +29,13 @@ def plugin_files():
                         yield full, os.path.relpath(full, ROOT)
 
 
+EXIFREAD_LICENSE = os.path.join(ROOT, "tools", "licenses", "exifread-LICENSE.txt")
+
+
 def exifread_files():
+    """The bundled exifread and its licence (BSD-3-clause), which it must travel with."""
     import exifread
+    yield EXIFREAD_LICENSE, os.path.join("ext-libs", "exifread", "LICENSE.txt")
     base = os.path.dirname(exifread.__file__)
     for folder, dirs, files in os.walk(base):
         dirs[:] = sorted(d for d in dirs if d != "__pycache__")

@@ -16,16 +16,20 @@ from qgis.core import (
     QgsProcessingParameterCrs,
     QgsProcessingParameterDefinition,
     QgsProcessingParameterEnum,
+    QgsProcessingParameterFeatureSink,
+    QgsProcessingParameterFeatureSource,
     QgsProcessingParameterFile,
+    QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
+    QgsProcessingParameterVectorLayer,
     QgsVectorFileWriter,
 )
 from qgis.PyQt import sip
 from qgis.PyQt.QtCore import QCoreApplication
 from qgis.PyQt.QtGui import QIcon
 
-from ..adapter import qgis_io
+from ..adapter import destinations, qgis_io
 from ..adapter.messages import internal_error, processing_error, user_message
 from ..core import mapping
 from ..core.codes import Ground, Method
@@ -63,6 +67,8 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
     """Base of the algorithms: subclasses set NAME, DISPLAY_NAME, GROUP,
     GROUP_ID, ICON and HELP, and add parameters with ``add``."""
 
+    RECURSIVE_PARAMETER = "RECURSIVE"  # whether a photo folder's sub-folders are read too
+
     NAME = ""
     DISPLAY_NAME = ""
     GROUP = ""
@@ -73,6 +79,7 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
     def __init__(self):
         super().__init__()
         self._parameter_help = []
+        self._sinks = []  # (sink, destination id) open in this run
 
     def tr(self, text):
         return QCoreApplication.translate(type(self).__name__, text)
@@ -85,12 +92,17 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         ends the run with its one line, anything else with "internal error:
         please report" (its traceback in QGIS's message log)."""
         try:
+            destinations.refuse_overwriting(self.input_places(parameters, context),
+                                            self.output_places(parameters, context))
             return self.process(parameters, context, feedback)
         except QgsProcessingException:
+            self._discard_open_sinks()
             raise
         except DirectGeoError as err:
+            self._discard_open_sinks()
             raise processing_error(err) from None
         except Exception:  # a bug: the user gets one line, the log the traceback
+            self._discard_open_sinks()
             raise QgsProcessingException("{0}: {1}".format(
                 self.displayName(), internal_error(self.displayName()))) from None
 
@@ -98,6 +110,49 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         """The algorithm's work (subclasses): raises DirectGeoError for what
         the user must fix."""
         raise NotImplementedError  # programming error: every algorithm has one
+
+    def input_places(self, parameters, context):
+        """Every file the run reads, by parameter: layers, rasters, files and
+        the photos of a photo folder."""
+        places = []
+        for definition in self.parameterDefinitions():
+            name = definition.name()
+            if definition.isDestination() or parameters.get(name) in (None, ""):
+                continue
+            if isinstance(definition, (QgsProcessingParameterFeatureSource,
+                                       QgsProcessingParameterVectorLayer)):
+                places.append(destinations.layer_place(
+                    name, self.parameterAsVectorLayer(parameters, name, context)))
+            elif isinstance(definition, QgsProcessingParameterRasterLayer):
+                places.append(destinations.layer_place(
+                    name, self.parameterAsRasterLayer(parameters, name, context)))
+            elif isinstance(definition, QgsProcessingParameterFile):
+                path = self.parameterAsFile(parameters, name, context)
+                if os.path.isdir(path):
+                    recursive = self.RECURSIVE_PARAMETER in parameters and self.parameterAsBoolean(
+                        parameters, self.RECURSIVE_PARAMETER, context)
+                    places += [destinations.Place(name, p, None)
+                               for p in photos.list_photos(path, recursive)]
+                elif os.path.exists(path):
+                    places.append(destinations.Place(name, path, None))
+        return [p for p in places if p is not None]
+
+    def output_places(self, parameters, context):
+        """Every file the run writes by its output parameters (the files of
+        a folder output are the algorithm's to add)."""
+        places = []
+        for definition in self.destinationParameterDefinitions():
+            name = definition.name()
+            if parameters.get(name) in (None, ""):
+                continue
+            if isinstance(definition, QgsProcessingParameterFeatureSink):
+                destination = self.parameterAsOutputLayer(parameters, name, context)
+            elif isinstance(definition, QgsProcessingParameterFileDestination):
+                destination = self.parameterAsFileOutput(parameters, name, context)
+            else:
+                continue
+            places.append(destinations.destination_place(name, destination))
+        return [p for p in places if p is not None]
 
     def name(self):
         return self.NAME
@@ -136,12 +191,17 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         return parameter
 
     # -- photos --------------------------------------------------------------
-    def list_photos(self, path: str, recursive: bool = False):
+    def list_photos(self, path: str, recursive: bool = False, feedback=None):
         """The photo paths of a folder (or one photo), refused clearly when
-        there are none."""
+        there are none; a sub-folder the walk leaves out gets one line."""
         if not path:
             raise QgsProcessingException(self.tr("No photo folder given."))
-        paths = photos.list_photos(path, recursive)
+        skipped = []
+        paths = photos.list_photos(path, recursive, skipped)
+        for folder, reason in skipped:
+            if feedback is not None:
+                feedback.reportError(self.tr("Skipped {0}: {1}").format(
+                    folder, user_message(reason)), False)
         if not paths:
             raise QgsProcessingException(
                 self.tr("No JPEG photos (.jpg, .jpeg) in {0}{1}.").format(
@@ -184,7 +244,13 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         sink, dest_id = self.parameterAsSink(parameters, name, context, fields, wkb_type, crs)
         if sink is None:
             raise QgsProcessingException(self.invalidSinkError(parameters, name))
+        self._sinks.append((sink, dest_id))
         return sink, dest_id
+
+    def _discard_open_sinks(self):
+        """A failed run leaves no half-made output."""
+        for sink, dest_id in list(self._sinks):
+            self.discard_output(sink, dest_id)
 
     def discard_output(self, sink, dest_id):
         """Close ``sink`` and remove what it wrote.
@@ -195,6 +261,7 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         dropped from it, and the file deleted only when no layer is left.
         Memory layers and database tables are left to QGIS, which drops a
         failed run's."""
+        self._sinks = [(s, d) for s, d in self._sinks if s is not sink]
         sip.delete(sink)  # closes the file writer (Windows cannot remove an open file)
         path, _, layer = dest_id.partition("|layername=")
         if not os.path.isfile(path):
@@ -321,7 +388,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
         """Read the photos, the calibration and the DEM of a run."""
         folder = self.parameterAsFile(parameters, self.PHOTOS, context)
         recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
-        paths = self.list_photos(folder, recursive)
+        paths = self.list_photos(folder, recursive, feedback)
         metas = list(self.read_photos(paths, feedback, 0.0, 10.0))
         if feedback.isCanceled():
             raise QgsProcessingException(self.tr("Cancelled."))

@@ -42,8 +42,8 @@ class FootprintsAlgorithm(MappingAlgorithm):
             "the calibration's method (rigorous by default; the paper's method when the "
             "calibration file says so, which also writes each photo's calibrated basis). "
             "Ground sample distance at the image centre and area are in the output; an "
-            "edge whose rays leave the DEM (or meet no-data) goes on to the level ground below "
-            "the camera, an oblique photo's edge that sees the horizon is cut at the maximum "
+            "edge whose rays leave the DEM (or meet no-data) goes on at the height where it "
+            "left it, an oblique photo's edge that sees the horizon is cut at the maximum "
             "range; both are flagged 'clipped'. Photos whose metadata cannot give a camera "
             "model are named in the log and skipped.")
 

@@ -14,8 +14,10 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
+from ..adapter import destinations
 from ..core import georeference, mapping
 from ..core.errors import QT_TRANSLATE_NOOP, GroundError, ModelError, OutputError
+from ..core.io import photos
 from .base import MappingAlgorithm
 
 BLOCK_ROWS = 256
@@ -50,7 +52,8 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             "bilinearly, so the photo lies in place under its footprint. Cells the photo does "
             "not see are transparent (alpha band), and so, on a DEM, is ground hidden from the "
             "camera behind higher ground (rigorous method). Tiled, DEFLATE-compressed, with "
-            "overviews; one file <photo name>.tif per photo.")
+            "overviews; one file <photo name>.tif per photo (photos whose names differ only by "
+            "the extension or folder get the extension or folder in their file name).")
 
     def initAlgorithm(self, config=None):
         self.add_photo_parameters(target_crs=False)
@@ -82,17 +85,24 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         mask_hidden = self.parameterAsBoolean(parameters, self.MASK_HIDDEN, context)
         folder = self.parameterAsString(parameters, self.OUTPUT, context)
         os.makedirs(folder, exist_ok=True)
+        # One GeoTIFF per photo, named by its stem (unique even for X.JPG
+        # beside X.jpeg); none of them may be an input (a DEM of that name).
+        targets = {path: os.path.join(folder, name) for path, name in
+                   photos.output_names([m.path for m in setup.metas], ".tif").items()}
+        destinations.refuse_overwriting(
+            self.input_places(parameters, context),
+            [destinations.Place(self.OUTPUT, t, None) for t in targets.values()])
         written = []
         span = 90.0 / max(len(setup.metas), 1)
 
         def write(meta, mapper):
             start = feedback.progress()  # where map_photos put this photo
-            path = self._one(meta, mapper, setup, gsd, max_range, mask_hidden, folder,
-                             feedback, start, span)
+            path = self._one(meta, mapper, setup, gsd, max_range, mask_hidden,
+                             targets[meta.path], feedback, start, span)
             written.append(path)
             if context.project() is not None:
-                details = QgsProcessingContext.LayerDetails(os.path.splitext(meta.photo)[0],
-                                                            context.project(), self.OUTPUT)
+                details = QgsProcessingContext.LayerDetails(
+                    os.path.splitext(os.path.basename(path))[0], context.project(), self.OUTPUT)
                 context.addLayerToLoadOnCompletion(path, details)
 
         skipped = self.skipped + self.map_photos(setup, feedback, write)
@@ -100,7 +110,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             len(written), folder, skipped))
         return {self.OUTPUT: folder, self.COUNT: len(written), self.SKIPPED: skipped}
 
-    def _one(self, meta, mapper, setup, gsd, max_range, mask_hidden, folder, feedback, start,
+    def _one(self, meta, mapper, setup, gsd, max_range, mask_hidden, target, feedback, start,
              span):
         surface = setup.ground.surface(meta)
         vertices, _ = mapper.footprint(max_range)
@@ -112,7 +122,6 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         depth = georeference.depth_map_for(mapper, surface, max_range) if mask_hidden else None
         image = read_image(meta.path)
         bands = image.shape[0]
-        target = os.path.join(folder, os.path.splitext(meta.photo)[0] + ".tif")
         partial = target + ".part"
         # Cells go into memory first: overviews built there need no
         # decompression, and the compressed file is written once, with them.

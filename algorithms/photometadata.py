@@ -77,27 +77,22 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
     def process(self, parameters, context, feedback):
         folder = self.parameterAsFile(parameters, self.INPUT, context)
         recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
-        paths = self.list_photos(folder, recursive)
+        paths = self.list_photos(folder, recursive, feedback)
         fields = make_fields(PHOTO_FIELDS)
         sink, dest_id = self.output_sink(
             parameters, self.OUTPUT, context, fields, QgsWkbTypes.Type.Point,
             QgsCoordinateReferenceSystem("EPSG:4326"))
         feedback.pushInfo(self.tr("Reading {0} photos").format(len(paths)))
         count = 0
-        try:
-            for meta in self.read_photos(paths, feedback):
-                feature = QgsFeature(fields)
-                if meta.lat is not None and meta.lon is not None:
-                    feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon,
-                                                                           meta.lat)))
-                feature.setAttributes(metadata_attributes(meta))
-                sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
-                count += 1
-                if meta.warnings:
-                    feedback.pushWarning("{0}: {1}".format(meta.photo,
-                                                           "; ".join(meta.warnings)))
-        except BaseException:  # cancelled (or failed): no half-written layer is left behind
-            self.discard_output(sink, dest_id)
-            raise
+        # Cancelled (or failed): the boundary discards the half-written layer.
+        for meta in self.read_photos(paths, feedback):
+            feature = QgsFeature(fields)
+            if meta.lat is not None and meta.lon is not None:
+                feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon, meta.lat)))
+            feature.setAttributes(metadata_attributes(meta))
+            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
+            count += 1
+            if meta.warnings:
+                feedback.pushWarning("{0}: {1}".format(meta.photo, "; ".join(meta.warnings)))
         feedback.pushInfo(self.tr("{0} photos read, {1} skipped").format(count, self.skipped))
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: self.skipped}

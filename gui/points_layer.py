@@ -15,7 +15,6 @@ from qgis.core import (
     QgsProject,
     QgsVectorFileWriter,
     QgsVectorLayer,
-    QgsWkbTypes,
 )
 
 from ..adapter.fields import GROUND_POINT_FIELDS, make_fields
@@ -124,6 +123,12 @@ class PointsWriter:
 
     @staticmethod
     def _create_gpkg_layer(path: str, epsg: int):
+        """An empty points layer in the GeoPackage, written in one call that
+        opens and closes its own file handle: no writer is left open when the
+        layer is opened to be filled (a dangling writer crashed QGIS 3.40)."""
+        template = QgsVectorLayer("PointZ?crs=EPSG:%d" % epsg, GPKG_LAYER, "memory")
+        template.dataProvider().addAttributes(make_fields(GROUND_POINT_FIELDS).toList())
+        template.updateFields()
         options = QgsVectorFileWriter.SaveVectorOptions()
         options.driverName = "GPKG"
         options.layerName = GPKG_LAYER
@@ -131,14 +136,10 @@ class PointsWriter:
         # A new layer in an existing GeoPackage keeps the file's other layers.
         options.actionOnExistingFile = (action.CreateOrOverwriteLayer if os.path.exists(path)
                                         else action.CreateOrOverwriteFile)
-        writer = QgsVectorFileWriter.create(path, make_fields(GROUND_POINT_FIELDS),
-                                            QgsWkbTypes.Type.PointZ,
-                                            QgsCoordinateReferenceSystem("EPSG:%d" % epsg),
-                                            QgsProject.instance().transformContext(), options)
-        error = writer.errorMessage() if writer.hasError() else None
-        del writer  # closes the file
-        if error:
-            raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot create {0}: {1}"), path, error)
+        error, message = QgsVectorFileWriter.writeAsVectorFormatV3(
+            template, path, QgsProject.instance().transformContext(), options)[:2]
+        if error != QgsVectorFileWriter.WriterError.NoError:
+            raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot create {0}: {1}"), path, message)
 
     def _adopt(self, layer):
         """Put the layer in the project (if it is not) and write there next time."""

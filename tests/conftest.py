@@ -27,6 +27,11 @@ _LOADED_PLUGINS = []
 
 @pytest.fixture
 def provider(qgis_processing):
+    """The DirectGeo provider (``register_provider``)."""
+    return register_provider()
+
+
+def register_provider():
     """The DirectGeo provider, registered through the plugin's own
     initProcessing as qgis_process does (no iface) when it is not already."""
     from qgis.core import QgsApplication

@@ -218,6 +218,35 @@ def test_footprint_edge_off_the_dem_goes_on_to_the_level_ground(tmp_path):
     far = np.hypot(on_plane[:, 0] - x, on_plane[:, 1] - y) > 60.0
     assert far.any() and not far.all()  # some rays did leave the DEM
 
+
+def test_footprint_edge_off_a_sloping_dem_goes_on_at_the_height_it_left(tmp_path):
+    """A photo looking north over ground that rises northwards, on a DEM
+    that ends 60 m north of the camera: the far edge's rays leave the DEM
+    at the height of its northern border and go on at that height, so the
+    outline continues the terrain (no jump down to the ground below the
+    camera), flagged clipped.  (The DEM is 2 km wide: no ray leaves it
+    sideways.)"""
+    meta, model = model_for(tmp_path, pitch=-40.0, yaw=0.0)
+    x, y, _ = model.position
+    rows = np.arange(241)  # 0.5 m rows from 60 m north to 60 m south of the camera
+    y_cells = (y + 60.25) - (rows + 0.5) * 0.5
+    slope = 0.2
+    cells = np.repeat((meta.ground_z + slope * (y_cells - y))[:, None], 401, axis=1)
+    dem = terrain.Dem(cells, x - 1002.5, y + 60.25, 5.0, 0.5)
+    on_dem, clipped = projection.footprint(model, dem, per_edge=8)
+    assert clipped
+    north_edge_z = dem.height(x, dem.y0 - 0.25 - 1e-9)  # the last data to the north
+    beyond = on_dem[:, 1] > dem.y0
+    assert beyond.any()
+    np.testing.assert_allclose(on_dem[beyond, 2], north_edge_z, atol=0.05)
+    # Each such vertex lies on its ray: the camera, the vertex and the ray agree.
+    col, row = projection.image_outline(model.intrinsics, 8)
+    rays = projection.pixel_rays(model, col, row)
+    along = (on_dem[beyond] - model.position) / np.linalg.norm(
+        on_dem[beyond] - model.position, axis=1)[:, None]
+    np.testing.assert_allclose(along, rays[beyond], atol=1e-9)
+
+
 def test_nadir_footprint_size_and_gsd(tmp_path):
     meta, model = model_for(tmp_path, pitch=-90.0, yaw=0.0, dewarp=None,
                             calibrated_focal_px=3666.0, calibrated_center=(2736.0, 1824.0))

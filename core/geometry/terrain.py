@@ -252,6 +252,43 @@ def _height_above(dem, origin, direction, t):
     return p[..., 2] - dem.height(p[..., 0], p[..., 1])
 
 
+def exit_heights(ground, origin, direction, max_range_m, samples: int = 256,
+                 refinements: int = 30):
+    """The DEM's height where each ray last passes over data within
+    ``max_range_m``: the height at which a ray that met no ground *left* the
+    DEM (its extent, or data before no-data).  (N,) heights, NaN where a ray
+    never passes over data; always NaN for planes (nothing to leave).
+
+    The ray is sampled at ``samples`` distances up to where it leaves the
+    grid's extent, and the step from the last sample over data to the next
+    one without is bisected ``refinements`` times (to 1e-9 of the step)."""
+    direction = np.atleast_2d(np.asarray(direction, dtype=float))
+    out = np.full(len(direction), np.nan)
+    if not isinstance(ground, Dem) or not len(direction):
+        return out
+    origin = np.broadcast_to(np.asarray(origin, dtype=float), direction.shape)
+    t_end = np.minimum(_exit_distance(ground, origin, direction), max_range_m)
+    t = t_end[:, None] * np.linspace(0.0, 1.0, samples)[None, :]         # (N, S)
+    xy = origin[:, None, :2] + t[..., None] * direction[:, None, :2]
+    valid = np.isfinite(ground.height(xy[..., 0], xy[..., 1]))
+    seen = valid.any(axis=1)
+    if not seen.any():
+        return out
+    rays = np.nonzero(seen)[0]
+    last = samples - 1 - np.argmax(valid[rays, ::-1], axis=1)             # last sample over data
+    lo = t[rays, last]
+    hi = np.where(last < samples - 1, t[rays, np.minimum(last + 1, samples - 1)], lo)
+    o, d = origin[rays], direction[rays]
+    for _ in range(refinements):
+        mid = 0.5 * (lo + hi)
+        p = o[:, :2] + mid[:, None] * d[:, :2]
+        over = np.isfinite(ground.height(p[:, 0], p[:, 1]))
+        lo, hi = np.where(over, mid, lo), np.where(over, hi, mid)
+    p = o[:, :2] + lo[:, None] * d[:, :2]
+    out[rays] = ground.height(p[:, 0], p[:, 1])
+    return out
+
+
 def _exit_distance(dem, origin, direction):
     """Distance along each ray to where it leaves the DEM's extent (slab test
     on x and y); 0 when the ray starts outside."""

@@ -6,9 +6,9 @@ case-insensitively and with or without the extension (``DJI_0001.JPG``,
 """
 
 import os
-from typing import Dict, Iterable, List, Tuple
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
-from ..errors import QT_TRANSLATE_NOOP, PhotoFolderError
+from ..errors import QT_TRANSLATE_NOOP, DirectGeoError, PhotoFolderError
 
 PHOTO_EXTENSIONS = (".jpg", ".jpeg")
 
@@ -23,26 +23,62 @@ def photo_key(name: str) -> str:
     return base.lower()
 
 
-def list_photos(path: str, recursive: bool = False) -> List[str]:
-    """JPEG files of a folder (sorted, optionally with sub-folders), or
-    ``[path]`` when ``path`` is not a folder.  Every entry named like a JPEG
-    that is not a folder is listed, also one that cannot be a photo (a broken
-    link, a pipe): reading it then says why, instead of the photo silently
-    missing.  Raises ``PhotoFolderError`` (a ``FileNotFoundError``) naming
-    the path when it does not exist."""
+def list_photos(path: str, recursive: bool = False, skipped: Optional[list] = None) -> List[str]:
+    """JPEG files of a folder (sorted by name; with ``recursive`` the
+    sub-folders' after the folder's own, depth first), or ``[path]`` when
+    ``path`` is not a folder.  Every entry named like a JPEG that is not a
+    folder is listed, also one that cannot be a photo (a broken link, a
+    pipe): reading it then says why, instead of the photo silently missing.
+
+    The walk never dies because of one entry: a sub-folder that cannot be
+    read, or a link back to a folder already searched (a loop), is left out
+    and appended to ``skipped`` as ``(path, reason)`` (a ``DirectGeoError``);
+    it is iterative, so a tree of any depth is walked.  Raises
+    ``PhotoFolderError`` (a ``FileNotFoundError``) naming the path when it
+    does not exist or the folder itself cannot be read."""
     if os.path.isdir(path):
-        found = []
-        if recursive:
-            for root, dirs, files in os.walk(path):
-                dirs.sort()
-                found.extend(os.path.join(root, f) for f in sorted(files) if _is_photo(f))
-        else:
-            with os.scandir(path) as entries:
-                found = sorted(e.path for e in entries if _is_photo(e.name) and not e.is_dir())
-        return found
+        return _walk(path, recursive, [] if skipped is None else skipped)
     if os.path.lexists(path):
         return [path]
     raise PhotoFolderError(QT_TRANSLATE_NOOP("core", "no such photo or folder: {0}"), path)
+
+
+def _walk(top: str, recursive: bool, skipped: list) -> List[str]:
+    found = []
+    seen = set()       # (device, inode) of the folders searched: links may loop
+    stack = [top]
+    while stack:
+        folder = stack.pop()
+        try:
+            status = os.stat(folder)
+            with os.scandir(folder) as listing:
+                entries = sorted(listing, key=lambda e: e.name)
+        except OSError as err:
+            if folder == top:
+                raise PhotoFolderError(QT_TRANSLATE_NOOP(
+                    "core", "cannot read the folder {0} ({1})"), top, err.strerror or err) from None
+            skipped.append((folder, DirectGeoError(QT_TRANSLATE_NOOP(
+                "core", "cannot read the folder ({0})"), err.strerror or err)))
+            continue
+        key = (status.st_dev, status.st_ino)
+        if key in seen:
+            skipped.append((folder, DirectGeoError(QT_TRANSLATE_NOOP(
+                "core", "a link to a folder already searched (not searched again)"))))
+            continue
+        seen.add(key)
+        subfolders = []
+        for entry in entries:
+            try:
+                is_folder = entry.is_dir()  # follows links
+            except OSError:
+                is_folder = False           # unreadable: listed when named like a photo
+            if is_folder:
+                if recursive:
+                    subfolders.append(entry.path)
+            elif _is_photo(entry.name):
+                found.append(entry.path)
+        stack.extend(reversed(subfolders))  # depth first, in name order
+    return found
 
 
 def _is_photo(name: str) -> bool:
@@ -71,3 +107,31 @@ def common_folder(paths) -> str:
         return os.path.commonpath({os.path.dirname(p) for p in paths}) if paths else ""
     except ValueError:  # os.path.commonpath: no common folder (other drives, relative paths)
         return ""
+
+
+def output_names(paths: Sequence[str], suffix: str) -> Dict[str, str]:
+    """A file name per photo path for outputs written side by side (one
+    GeoTIFF per photo): ``<stem><suffix>``, or, where stems collide
+    (``X.JPG`` and ``X.jpeg``, or one name in two sub-folders; compared
+    without case, as Windows and macOS file systems do), the photo's path
+    relative to the photos' common folder with separators and the extension's
+    dot as underscores (``a_X_JPG.tif``); a number is appended should even
+    those collide."""
+    stems = [os.path.splitext(os.path.basename(p))[0] for p in paths]
+    counts = {}
+    for stem in stems:
+        counts[stem.lower()] = counts.get(stem.lower(), 0) + 1
+    root = common_folder(paths)
+    names, taken = {}, set()
+    for path, stem in zip(paths, stems):
+        name = stem
+        if counts[stem.lower()] > 1:
+            relative = os.path.relpath(path, root) if root else os.path.basename(path)
+            name = relative.replace(os.sep, "_").replace("/", "_").replace(".", "_")
+        unique, n = name, 1
+        while unique.lower() in taken:
+            n += 1
+            unique = "%s_%d" % (name, n)
+        taken.add(unique.lower())
+        names[path] = unique + suffix
+    return names

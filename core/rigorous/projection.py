@@ -218,12 +218,16 @@ def footprint(model: PhotoModel, ground, per_edge: int = 8,
               max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
     """The ground outline of the photo: ``(vertices (K, 3), clipped)``.
 
-    Border rays that miss the ground within ``max_range_m`` (off the DEM,
-    no-data, or oblique photos seeing the horizon) are carried on to the
-    horizontal plane at the ground height below the camera, or where they
-    miss that too, replaced by the point at ``max_range_m`` horizontally in
-    their direction at that height; then ``clipped`` is True: a footprint is
-    bounded, never a sliver to infinity.  Vertices follow the image border
+    Border rays that miss the ground within ``max_range_m`` go on: a ray
+    that leaves a DEM (its extent, or data before no-data) to the level
+    ground at the height where it left it (``terrain.exit_heights``), so the
+    outline continues the terrain it crossed instead of jumping between the
+    DEM and a plane at another height; a ray that never passed over data
+    (or sees the horizon over a plane) to the level of the ground below the
+    camera.  Where a ray misses that level too (the horizon), the point at
+    ``max_range_m`` horizontally in its direction at that height stands in;
+    any of these makes ``clipped`` True: a footprint is bounded, never a
+    sliver to infinity.  Vertices follow the image border
     clockwise from the top-left corner (``image_outline``); a camera looking
     down sees the ground unmirrored, so they run clockwise on the map too.
     """
@@ -248,18 +252,21 @@ def footprint_and_gsd(model: PhotoModel, ground, per_edge: int = 8,
         base_z = ground.height(model.position[0], model.position[1])
         if not np.isfinite(base_z):
             base_z = np.nanmin(points[:, 2]) if ok.any() else model.position[2]
-        base_z = float(base_z)
-        # A ray that leaves a DEM (or meets no-data) goes on to the level
-        # ground below the camera: the footprint's far side stays where the
-        # ground plausibly is, not at the range limit.
-        on_base, ok_base, _ = terrain.intersect(terrain.Plane(base_z), model.position,
-                                                rays, max_range_m)
+        level = terrain.exit_heights(ground, model.position, rays, max_range_m)
+        level = np.where(np.isfinite(level), level, float(base_z))
+        # Each missed ray goes on to its level: the ray–plane intersection
+        # in front of the camera within range, else the range limit.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (level - model.position[2]) / rays[:, 2]
+        meets = np.isfinite(t) & (t > 0.0) & (t <= max_range_m)
+        on_level = model.position + np.where(meets, t, 0.0)[:, None] * rays
         horizontal = rays[:, :2]
         norm = np.linalg.norm(horizontal, axis=1)
         norm = np.where(norm > 1e-12, norm, 1.0)
         far_xy = model.position[:2] + max_range_m * horizontal / norm[:, None]
-        far = np.column_stack([far_xy, np.full(len(far_xy), base_z)])
-        points = np.where(ok[:, None], points, np.where(ok_base[:, None], on_base, far))
+        far = np.column_stack([far_xy, level])
+        on_level[:, 2] = level
+        points = np.where(ok[:, None], points, np.where(meets[:, None], on_level, far))
     return points, clipped, gsd
 
 

@@ -32,7 +32,7 @@ bench: setup .venv-bench/.done
 	@touch $@
 
 fuzz: setup
-	@$(ENV); DIRECTGEO_FUZZ_EXAMPLES=$${DIRECTGEO_FUZZ_EXAMPLES:-20000} $(PY) -m pytest tests/test_fuzz.py -q -s
+	@$(ENV); DIRECTGEO_FUZZ_EXAMPLES=$${DIRECTGEO_FUZZ_EXAMPLES:-20000} $(PY) -m pytest tests/test_fuzz.py tests/test_calibration_file_fuzz.py -q -s
 
 clean:
 	rm -rf .build dist $(DEMO_OUT) .hypothesis

@@ -18,20 +18,28 @@ every file it can apply correctly and refuses, with a message, those it
 cannot.
 
 Files are written atomically (a temporary file in the same folder, then an
-atomic rename), so a crash or a cancelled run never leaves half a file; on
-reading, everything is validated and refused with a message naming the file
-and the reason.
+atomic rename), so a crash or a cancelled run never leaves half a file.  A
+file may come from anyone: on reading it is untrusted bytes, like a photo —
+only a regular file, bounded in size and nesting, every field the readers
+use type- and range-checked — and refused with one line naming the file and
+the field.
 """
 
 import json
 import math
 import os
+import re
+import stat
+import sys
 import tempfile
 from typing import Optional
+
+import numpy as np
 
 # CalibrationFileError (core.errors) is also imported from here by the readers.
 from ..codes import Method
 from ..errors import QT_TRANSLATE_NOOP, CalibrationFileError, OutputError
+from .metadata import MAX_IMAGE_SIDE_PX
 
 FORMAT = "directgeo-calibration"
 VERSION = 2  # the newest this version reads
@@ -42,6 +50,55 @@ _REQUIRED = {
     Method.PAPER.value: ("view", "tx_rad", "ty_rad"),
     Method.RIGOROUS.value: ("parameters",),
 }
+
+# Mirrors core.rigorous.projection.YAW_SOURCES (io may not import rigorous;
+# tests/test_calibration_file.py checks that they agree).
+YAW_SOURCES = ("gimbal", "flight")
+
+# A calibration file is a few hundred kilobytes and five levels deep; far
+# beyond these it is not one, and reading on would only cost memory and time
+# (or, nested deep enough, overflow the JSON parser's stack).
+MAX_FILE_BYTES = 16 * 1024 * 1024
+MAX_DEPTH = 32
+# JSON integers with more digits than this are beyond the range of a float
+# (and Python refuses to convert those over 4300 digits): they are read as
+# an infinite float, refused with its field.
+_MAX_INT_DIGITS = 309
+_UTF8_BOM = b"\xef\xbb\xbf"
+
+# The flags of os.open: binary on Windows, and non-blocking so that opening a
+# FIFO returns at once (it is then refused as not a regular file).
+_OPEN_FLAGS = os.O_RDONLY | getattr(os, "O_BINARY", 0) | getattr(os, "O_NONBLOCK", 0)
+
+# The fields the readers compute with, and the bounds that keep the mapping
+# finite.  They are generous: DirectGeo's fits find small corrections (their
+# typical sizes in core.rigorous.adjustment are 0.02 rad, 5 % of the focal
+# length, 5 m, 20 px, 0.05 of k1, a gimbal following 5 % of the lean,
+# 0.1 s); a file outside them was not written by a fit.  (A change of k1 by
+# 1 already folds an ordinary lens's image corners: the mapping then flags
+# them as misses, core.geometry.camera's fold radius.)
+_RIGOROUS_VECTORS = (  # name, length, largest magnitude
+    ("boresight_rad", 3, math.pi),
+    ("position_offset_m", 3, 1e4),
+    ("level_tilt_rad", 2, 0.5),
+)
+_RIGOROUS_NUMBERS = (  # name, lowest, highest
+    ("focal_scale", 0.2, 5.0),
+    ("k1_delta", -1.0, 1.0),
+    ("gimbal_follow", -1.0, 1.0),
+    ("time_offset_s", -10.0, 10.0),
+)
+# ``principal_offset_px`` (pixels of ``reference_size``, else of the camera)
+# keeps the principal point within the image: at most half its width and
+# height.  (Far beyond, the lens model's Newton iteration overflows.)
+MOUNTINGS = 24  # the axis-aligned camera mountings (core.geometry.rotation.mountings)
+# The paper's view angles are multiples of π/2 from −3π/2 to 3π/2 (Table 4);
+# a file may hold any angle, within a few turns.
+_PAPER_ANGLE_RAD = 10 * math.pi
+# Its fields of view t_x, t_y are the angles of rays from the camera axis
+# (core.paper.calibrated_basis): a lens's, from a long zoom's to nearly a
+# right angle (at 0 formula (5) divides zero by zero).
+_PAPER_FIELD_OF_VIEW_RAD = (1e-3, 1.57)
 
 
 def write_calibration(path: str, doc: dict) -> None:
@@ -73,79 +130,346 @@ def write_calibration(path: str, doc: dict) -> None:
 
 
 def read_calibration(path: str) -> dict:
-    """The validated document of the calibration file at ``path``."""
+    """The validated document of the calibration file at ``path``.
+
+    The file is untrusted bytes: only a regular file is read (a FIFO or a
+    device is refused without waiting on it), at most ``MAX_FILE_BYTES`` of
+    UTF-8 (a byte-order mark is allowed), JSON nested at most ``MAX_DEPTH``
+    deep, then every field is checked (``validate``).  Any refusal is a
+    CalibrationFileError naming the file and, where there is one, the field.
+    """
+    data = _read_bytes(path)
+    if data.startswith(_UTF8_BOM):
+        data = data[len(_UTF8_BOM):]
     try:
-        with open(path, "r", encoding="utf-8") as fh:
-            text = fh.read(16 * 1024 * 1024 + 1)
-    except OSError as err:
-        raise CalibrationFileError(QT_TRANSLATE_NOOP(
-            "core", "{0}: cannot read the calibration file ({1})"), path,
-            err.strerror or err) from err
+        text = data.decode("utf-8")
     except UnicodeDecodeError as err:
         raise CalibrationFileError(QT_TRANSLATE_NOOP(
             "core", "{0}: not a calibration file (not UTF-8 text)"), path) from err
-    if len(text) > 16 * 1024 * 1024:
+    if _nesting_depth(text) > MAX_DEPTH:
         raise CalibrationFileError(QT_TRANSLATE_NOOP(
-            "core", "{0}: too large to be a calibration file"), path)
-
-    def refuse_constant(name):
-        raise CalibrationFileError(QT_TRANSLATE_NOOP(
-            "core", "{0}: not a valid calibration file (non-finite number {1})"), path, name)
+            "core", "{0}: not a valid calibration file (nested deeper than {1:d} levels)"),
+            path, MAX_DEPTH)
 
     try:
-        doc = json.loads(text, parse_constant=refuse_constant)
-    except CalibrationFileError:
-        raise
-    except ValueError as err:
+        # NaN, Infinity and integers beyond a float are read as floats, so
+        # that ``validate`` refuses them naming their field.
+        doc = json.loads(text, parse_constant=float, parse_int=_parse_int)
+    except (ValueError, RecursionError, MemoryError) as err:
         raise CalibrationFileError(QT_TRANSLATE_NOOP(
-            "core", "{0}: not a valid calibration file ({1})"), path, err) from err
+            "core", "{0}: not a valid calibration file ({1})"), path,
+            _shown(err, str)) from None
     validate(doc, path)
     return doc
 
 
+def _read_bytes(path: str) -> bytes:
+    """The bytes of the regular file at ``path``, at most MAX_FILE_BYTES."""
+    try:
+        fd = os.open(path, _OPEN_FLAGS)
+    except OSError as err:
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: cannot read the calibration file ({1})"), path,
+            err.strerror or err) from err
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise CalibrationFileError(QT_TRANSLATE_NOOP(
+                "core", "{0}: not a calibration file (not a regular file)"), path)
+        if info.st_size > MAX_FILE_BYTES:
+            raise CalibrationFileError(QT_TRANSLATE_NOOP(
+                "core", "{0}: too large to be a calibration file"), path)
+        chunks, size = [], 0
+        while size <= MAX_FILE_BYTES:  # one more byte than allowed tells a file that grew
+            chunk = os.read(fd, MAX_FILE_BYTES + 1 - size)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as err:
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: cannot read the calibration file ({1})"), path,
+            err.strerror or err) from err
+    finally:
+        os.close(fd)
+    if size > MAX_FILE_BYTES:
+        raise CalibrationFileError(QT_TRANSLATE_NOOP(
+            "core", "{0}: too large to be a calibration file"), path)
+    return b"".join(chunks)
+
+
+# For the nesting depth: escapes (inside strings in valid JSON; outside, the
+# parser stops there anyway), then strings, then everything but brackets.
+_ESCAPE = re.compile(r"\\.", re.DOTALL)
+_STRING = re.compile(r'"[^"]*"')
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+_BRACKET_STEP = np.zeros(256, dtype=np.int8)
+_BRACKET_STEP[[ord("["), ord("{")]] = 1
+_BRACKET_STEP[[ord("]"), ord("}")]] = -1
+
+
+def _nesting_depth(text: str) -> int:
+    """How deep the arrays and objects of the JSON ``text`` nest, counted
+    before parsing (Python's parser recurses: a deep enough file would
+    exhaust its stack).  Brackets an invalid file leaves unclosed count."""
+    brackets = _NOT_BRACKET.sub("", _STRING.sub("", _ESCAPE.sub("", text)))
+    if not brackets:
+        return 0
+    steps = _BRACKET_STEP[np.frombuffer(brackets.encode("ascii"), dtype=np.uint8)]
+    return int(np.cumsum(steps, dtype=np.int64).max())
+
+
+def _parse_int(text: str):
+    """A JSON integer; one too long for a float is infinite (refused with its field)."""
+    if len(text.lstrip("-")) > _MAX_INT_DIGITS:
+        return -math.inf if text.startswith("-") else math.inf
+    return int(text)
+
+
+def _shown(value, show=repr, limit: int = 60) -> str:
+    """``show(value)`` cut to ``limit`` characters, for a message."""
+    try:
+        text = show(value)
+    except ValueError:  # an integer too long for Python to write out
+        text = "<%s>" % type(value).__name__
+    return text if len(text) <= limit else text[:limit - 1] + "…"
+
+
+def _field_name(key) -> str:
+    """A key of the document, as a field path shows it."""
+    return key if isinstance(key, str) and re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]{0,39}", key) \
+        else _shown(str(key), json.dumps, 42)
+
+
 def validate(doc, path: str = "calibration") -> None:
-    """Raise CalibrationFileError unless ``doc`` is a usable calibration."""
-    def fail(template, *arguments):
+    """Raise CalibrationFileError unless ``doc`` is a usable calibration: the
+    format, version, method and camera; every field a reader computes with,
+    of its type and within bounds that keep the mapping finite; the
+    informative fields (shown in reports) of their type when present; no
+    number anywhere that is not finite, nothing nested deeper than
+    MAX_DEPTH.  The message names ``path`` and the field."""
+    _Check(path).document(doc)
+
+
+class _Check:
+    """The checks of one document; ``fail`` raises naming the file."""
+
+    def __init__(self, path: str):
+        self.path = path
+
+    def fail(self, template, *arguments):
         # ``template`` starts with "{0}: ", the path; its other fields are the arguments.
-        raise CalibrationFileError(template, path, *arguments)
+        raise CalibrationFileError(template, self.path, *arguments)
 
-    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
-        fail(QT_TRANSLATE_NOOP("core", "{0}: not a DirectGeo calibration file "
-                                       "(no \"format\": \"{1}\")"), FORMAT)
-    version = doc.get("version")
-    if not isinstance(version, int) or isinstance(version, bool) or version < 1:
-        fail(QT_TRANSLATE_NOOP("core", "{0}: invalid version {1!r}"), version)
-    if version > VERSION:
-        fail(QT_TRANSLATE_NOOP("core", "{0}: written by a newer DirectGeo (file version {1:d}, "
-                                       "this version reads up to {2:d}); update the plugin"),
-             version, VERSION)
-    method = doc.get("method")
-    if method not in METHODS:
-        fail(QT_TRANSLATE_NOOP("core", "{0}: unknown method {1!r} (expected one of {2})"),
-             method, ", ".join(METHODS))
-    cam = doc.get("camera")
-    if not isinstance(cam, dict):
-        fail(QT_TRANSLATE_NOOP("core", "{0}: no camera description"))
-    for key in ("width", "height"):
-        if not _positive_int(cam.get(key)):
-            fail(QT_TRANSLATE_NOOP("core", "{0}: camera {1} must be a positive integer"), key)
-    missing = [key for key in _REQUIRED[method] if key not in doc]
-    if missing:
-        fail(QT_TRANSLATE_NOOP("core", "{0}: the {1} calibration lacks {2}"),
-             method, ", ".join(missing))
-    if not isinstance(doc.get("photos", []), list):
-        fail(QT_TRANSLATE_NOOP("core", "{0}: \"photos\" must be a list"))
-    rmse = doc.get("rmse_m")
-    if rmse is not None and not (_number(rmse) and math.isfinite(rmse)):
-        fail(QT_TRANSLATE_NOOP("core", "{0}: rmse_m must be a finite number"))
+    def document(self, doc) -> None:
+        self.everywhere(doc, [], 0)
+        if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: not a DirectGeo calibration file "
+                                                "(no \"format\": \"{1}\")"), FORMAT)
+        version = doc.get("version")
+        if not _is_int(version) or version < 1:
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: invalid version {1}"), _shown(version))
+        if version > VERSION:
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: written by a newer DirectGeo (file version {1}, this version "
+                        "reads up to {2:d}); update the plugin"), _shown(version, str), VERSION)
+        method = doc.get("method")
+        if method not in METHODS:
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: unknown method {1} (expected one of {2})"),
+                      _shown(method), ", ".join(METHODS))
+        self.camera(doc.get("camera"))
+        missing = [key for key in _REQUIRED[method] if key not in doc]
+        if missing:
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: the {1} calibration lacks {2}"),
+                      method, ", ".join(missing))
+        if method == Method.PAPER.value:
+            self.paper(doc)
+        else:
+            self.rigorous(doc["parameters"], doc["camera"])
+        self.informative(doc, _INFORMATIVE, "")
+        photos = doc.get("photos", [])
+        if not isinstance(photos, list) or not all(isinstance(p, dict) for p in photos):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of objects"), "photos")
+        for i, photo in enumerate(photos):
+            self.informative(photo, _PHOTO_INFORMATIVE, "photos[%d]." % i)
+
+    def everywhere(self, value, trail: list, depth: int) -> None:
+        """No number that is not finite (NaN, ±inf, an integer beyond a
+        float's range) and no nesting beyond MAX_DEPTH, anywhere, fields no
+        reader knows included: a document must be one JSON can write back."""
+        if isinstance(value, dict):
+            items = value.items()
+        elif isinstance(value, (list, tuple)):
+            items = enumerate(value)
+        else:
+            if _is_number(value) and not _finite(value):
+                self.fail(QT_TRANSLATE_NOOP(
+                    "core", "{0}: not a valid calibration file ({1} is not a finite number)"),
+                    _trail_text(trail))
+            return
+        if depth >= MAX_DEPTH:
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: not a valid calibration file (nested deeper than {1:d} levels)"),
+                MAX_DEPTH)
+        for key, item in items:
+            # Strings and finite floats, most of a file, are passed over here.
+            if not isinstance(item, str) and not (type(item) is float and math.isfinite(item)):
+                trail.append(key)
+                self.everywhere(item, trail, depth + 1)
+                trail.pop()
+
+    def camera(self, cam) -> None:
+        if not isinstance(cam, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: no camera description"))
+        for key in ("width", "height"):
+            value = cam.get(key)
+            if not _is_int(value) or not 0 < value <= MAX_IMAGE_SIDE_PX:
+                self.fail(QT_TRANSLATE_NOOP(
+                    "core", "{0}: camera {1} must be a positive integer (at most {2:d})"),
+                    key, MAX_IMAGE_SIDE_PX)
+        for key in ("make", "model"):
+            if not isinstance(cam.get(key), (str, type(None))):
+                self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a string or null"),
+                          "camera." + key)
+
+    def paper(self, doc) -> None:
+        view = doc["view"]
+        if not isinstance(view, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object"), "view")
+        self.vector(view.get("d"), "view.d", [_PAPER_ANGLE_RAD] * 3)
+        signs = view.get("s")
+        if not isinstance(signs, list) or len(signs) != 3 \
+                or not all(_is_int(v) and v in (-1, 1) for v in signs):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of three 1 or -1"),
+                      "view.s")
+        order = view.get("c")
+        if not isinstance(order, list) or not all(_is_int(v) for v in order) \
+                or sorted(order) != [0, 1, 2]:
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a permutation of 0, 1, 2"),
+                      "view.c")
+        for key in ("tx_rad", "ty_rad"):
+            self.number(doc[key], key, *_PAPER_FIELD_OF_VIEW_RAD)
+
+    def rigorous(self, p, cam) -> None:
+        """The Correction's fields (core.rigorous.calibration.correction_from_doc):
+        a missing one is its default (version 1 files have no flight biases);
+        ``cam`` is the checked camera."""
+        if not isinstance(p, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object"), "parameters")
+        if "mounting" in p:
+            mounting = p["mounting"]
+            if not _is_int(mounting) or not 0 <= mounting < MOUNTINGS:
+                self.fail(QT_TRANSLATE_NOOP(
+                    "core", "{0}: {1} must be an integer from 0 to {2:d}, not {3}"),
+                    "parameters.mounting", MOUNTINGS - 1, _shown(mounting))
+        if "yaw_source" in p and p["yaw_source"] not in YAW_SOURCES:
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be one of {2}, not {3}"),
+                      "parameters.yaw_source", ", ".join(YAW_SOURCES), _shown(p["yaw_source"]))
+        for name, length, largest in _RIGOROUS_VECTORS:
+            if name in p:
+                self.vector(p[name], "parameters." + name, [largest] * length)
+        for name, lowest, highest in _RIGOROUS_NUMBERS:
+            if name in p:
+                self.number(p[name], "parameters." + name, lowest, highest)
+        size = p.get("reference_size")
+        if size is not None and not (isinstance(size, list) and len(size) == 2 and all(
+                _is_int(v) and 0 < v <= MAX_IMAGE_SIDE_PX for v in size)):
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must be null or two positive integers (at most {2:d})"),
+                "parameters.reference_size", MAX_IMAGE_SIDE_PX)
+        if "principal_offset_px" in p:
+            self.vector(p["principal_offset_px"], "parameters.principal_offset_px",
+                        [side / 2.0 for side in size or (cam["width"], cam["height"])])
+        self.informative(p, _PARAMETERS_INFORMATIVE, "parameters.")
+
+    def number(self, value, field: str, lowest: float = -math.inf,
+               highest: float = math.inf) -> float:
+        if not _is_number(value) or not _finite(value):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a finite number, not {2}"),
+                      field, _shown(value))
+        if not lowest <= value <= highest:
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must be between {2:g} and {3:g}, not {4}"),
+                field, lowest, highest, _shown(value))
+        return value
+
+    def vector(self, value, field: str, largest) -> None:
+        """``value`` is a list of numbers, as many as ``largest`` holds
+        their largest magnitudes."""
+        if not isinstance(value, (list, tuple)) or len(value) != len(largest):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of {2:d} numbers"),
+                      field, len(largest))
+        for i, (v, bound) in enumerate(zip(value, largest)):
+            self.number(v, "%s[%d]" % (field, i), -bound, bound)
+
+    def informative(self, values: dict, kinds: dict, prefix: str) -> None:
+        """The fields of ``values`` named in ``kinds`` (name → kind) are of
+        their kind when present; others are not looked at."""
+        for name, kind in kinds.items():
+            if name in values and not _KIND_TEST[kind](values[name]):
+                self.fail(_KIND_MESSAGE[kind], prefix + name)
 
 
-def _positive_int(value) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool) and value > 0
+def _trail_text(trail) -> str:
+    """A field path (``parameters.boresight_rad[1]``) of keys and indices."""
+    text = ""
+    for key in trail:
+        text += "[%d]" % key if isinstance(key, int) else ("." if text else "") + _field_name(key)
+    return text or "the document"
 
 
-def _number(value) -> bool:
+def _is_int(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _finite(value) -> bool:
+    """A finite float, or an integer a float can hold."""
+    return math.isfinite(value) if isinstance(value, float) else abs(value) <= sys.float_info.max
+
+
+# The informative fields: shown in reports, never computed with, so only of
+# the right kind when present.
+_TEXT, _TEXTS, _NUMBER, _NUMBERS, _NAMED_NUMBERS, _MATRIX, _ORDER = range(7)
+_KIND_TEST = {
+    _TEXT: lambda v: isinstance(v, str),
+    _TEXTS: lambda v: isinstance(v, list) and all(isinstance(x, str) for x in v),
+    _NUMBER: lambda v: v is None or _is_number(v),
+    _NUMBERS: lambda v: isinstance(v, list) and all(_is_number(x) for x in v),
+    _NAMED_NUMBERS: lambda v: isinstance(v, dict) and all(_is_number(x) for x in v.values()),
+    _MATRIX: lambda v: isinstance(v, list) and all(
+        isinstance(r, list) and all(_is_number(x) for x in r) for r in v),
+    # a corner order: null or an index (rigorous), a list of indices (paper)
+    _ORDER: lambda v: v is None or _is_int(v) or (isinstance(v, list)
+                                                  and all(_is_int(x) for x in v)),
+}
+_KIND_MESSAGE = {
+    _TEXT: QT_TRANSLATE_NOOP("core", "{0}: {1} must be a string"),
+    _TEXTS: QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of strings"),
+    _NUMBER: QT_TRANSLATE_NOOP("core", "{0}: {1} must be a number or null"),
+    _NUMBERS: QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of numbers"),
+    _NAMED_NUMBERS: QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object of numbers"),
+    _MATRIX: QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of lists of numbers"),
+    _ORDER: QT_TRANSLATE_NOOP("core", "{0}: {1} must be null, an integer or a list of "
+                                      "integers"),
+}
+_INFORMATIVE = {
+    "software": _TEXT, "created": _TEXT, "view_text": _TEXT, "fov_source": _TEXT,
+    "notes": _TEXTS, "free": _TEXTS, "fixed": _TEXTS, "candidates": _TEXTS,
+    "rmse_m": _NUMBER, "rmse_px": _NUMBER, "uncalibrated_rmse_m": _NUMBER,
+    "loo_rmse_m": _NUMBER, "loo_median_m": _NUMBER, "candidate_costs_m": _NUMBERS,
+    "sigma": _NAMED_NUMBERS,
+}
+_PARAMETERS_INFORMATIVE = {"mounting_matrix": _MATRIX}
+_PHOTO_INFORMATIVE = {
+    "photo": _TEXT, "kind": _TEXT, "residuals_px": _NUMBERS, "residuals_m": _NUMBERS,
+    "uncalibrated_m": _NUMBERS, "loo_m": _NUMBERS, "rmse_m": _NUMBER, "corner_order": _ORDER,
+    "x0": _NUMBER, "y0": _NUMBER, "gamma_rad": _NUMBER, "theta_rad": _NUMBER,
+    "psi_rad": _NUMBER, "A": _MATRIX,
+}
 
 
 def camera_of(meta) -> dict:

@@ -29,8 +29,13 @@ from photofactory import (
     RATIONAL,
     SHORT,
     PhotoSpec,
+    app1,
+    dji_maker_note_ifd,
+    dji_maker_note_records,
     dji_properties,
     exif_ifds,
+    extended_xmp_guid,
+    extended_xmp_segments,
     ifd_offset,
     jpeg,
     patched,
@@ -222,6 +227,70 @@ def _exif_cases() -> List[Case]:
              kept=("lat", "focal_mm", "make", "time")),
         Case("exifread_slow_path", _with_tiff(slow), warning="missing focal length",
              none=("focal_mm", "time"), kept=("lat", "yaw", "make")),
+        # GPS values exiftool flags as "Suspicious offset", and corrupt ones:
+        # never beat the valid XMP position.
+        Case("gps_offset_into_its_table",
+             _with_tiff(patched(tiff, "gps", 0x0002, value=gps + 2)),
+             warning="suspicious offset", kept=("lat", "lon")),
+        Case("gps_offset_into_tiff_header", _with_tiff(patched(tiff, "gps", 0x0004, value=0)),
+             warning="inside the TIFF header", kept=("lat", "lon")),
+        Case("gps_degrees_4294967295", _with_tiff(_gps_changed({0x0002: [
+            (4294967295, 1), (0, 1), (0, 1)]})), warning="using the XMP position",
+             kept=("lat", "lon", "utm_x")),
+        Case("gps_missing_latitude_ref", _with_tiff(_gps_changed({0x0001: None})),
+             warning="hemisphere is unknown", kept=("lat", "lon")),
+    ] + _maker_note_cases()
+
+
+def _gps_changed(changes) -> bytes:
+    """The good photo's EXIF block with GPS entries replaced (None: left out)."""
+    ifds = exif_ifds(GOOD)
+    ifds["gps"] = [(t, k, changes.get(t, v)) for t, k, v in ifds["gps"]
+                   if changes.get(t, v) is not None]
+    return tiff_block(ifds)
+
+
+def _maker_note_cases() -> List[Case]:
+    """DJI maker notes in photos without XMP (where they are read)."""
+    def without_xmp(note: bytes, byte_order: str = "<") -> bytes:
+        spec = PhotoSpec(xmp=False, maker_note=note)
+        return photo_bytes(spec, tiff=tiff_block(exif_ifds(spec), byte_order=byte_order))
+
+    note = dji_maker_note_ifd()
+    spec = PhotoSpec(xmp=False, maker_note=note)
+    tiff = tiff_block(exif_ifds(spec))
+    lying = bytearray(note)
+    lying[0:2] = b"\xff\xff"
+    array = bytearray(note)
+    struct.pack_into("<I", array, 2 + 12 * 2 + 4, 1000)  # the first FLOAT claims 1000 values
+    records = dji_maker_note_records()
+    return [
+        Case("maker_note_big_endian_block", without_xmp(note, ">"),
+             warning="maker note IFD", kept=("yaw", "pitch", "flight_yaw", "speed_ned")),
+        Case("maker_note_past_block",
+             photo_bytes(spec, tiff=patched(tiff, "exif", 0x927C, count=0xFFFFFFF0)),
+             warning="MakerNote dropped", none=("yaw",), kept=("lat", "focal_mm")),
+        Case("maker_note_into_its_table",
+             photo_bytes(spec, tiff=patched(tiff, "exif", 0x927C,
+                                            value=ifd_offset(tiff, "exif"))),
+             warning="suspicious offset", none=("yaw",), kept=("lat",)),
+        Case("maker_note_count_lies", without_xmp(bytes(lying)),
+             warning="not a readable IFD", none=("yaw", "flight_yaw"), kept=("lat",)),
+        Case("maker_note_float_array", without_xmp(bytes(array)),
+             warning="1000 values instead of one FLOAT", none=("speed_ned",),
+             kept=("yaw", "flight_yaw")),
+        Case("maker_note_records", without_xmp(records), warning="maker note records",
+             kept=("yaw", "pitch", "flight_roll")),
+        Case("maker_note_records_unterminated", without_xmp(
+            b"[GimbalDegree(Y,P,R):-5,-899,0" + bytes(64)), warning="missing gimbal yaw",
+             none=("yaw",), kept=("lat",)),
+        Case("maker_note_records_only_brackets", without_xmp(b"[" + b"][" * 30000 + b"]"),
+             warning="missing gimbal yaw", none=("yaw",), kept=("lat",)),
+        Case("maker_note_records_huge_tenths", without_xmp(dji_maker_note_records(
+            gimbal_tenths=(10 ** 6, 0, 0))), refused="gimbal yaw 100000°"),
+        Case("maker_note_records_not_ascii", without_xmp(
+            records.replace(b"-5,-899,0", "-5,-\uff18\uff19\uff19,0".encode())),
+             warning="GimbalDegree(Y,P,R) is malformed", none=("yaw",), kept=("flight_yaw",)),
     ]
 
 
@@ -256,6 +325,56 @@ def _xmp_cases(tmp_secret: str) -> List[Case]:
         Case("xmp_deeply_nested", _with_xmp(deep), kept=("yaw",)),
         Case("xmp_huge_number", _xmp(GimbalYawDegree="9" * 30000),
              warning="GimbalYawDegree", none=("yaw",), kept=("pitch",)),
+        Case("xmp_arabic_indic_digits", _xmp(GimbalYawDegree="\u0669\u0662.\u0669"),
+             warning="GimbalYawDegree", none=("yaw",), kept=("pitch",)),
+        Case("xmp_fullwidth_digits", _xmp(RelativeAltitude="\uff19\uff19.\uff19\uff16"),
+             warning="RelativeAltitude", none=("rel_alt",), kept=("abs_alt",)),
+        Case("xmp_underscore_digits", _xmp(GimbalPitchDegree="-6_0"),
+             warning="GimbalPitchDegree", none=("pitch",), kept=("yaw",)),
+        Case("xmp_dji_namespace_without_slash",
+             photo_bytes(PhotoSpec(dji_namespace="http://www.dji.com/drone-dji/1.0")),
+             clean=True, kept=("yaw", "rel_alt", "lat")),
+        Case("xmp_second_packet_whole",
+             photo_bytes(PhotoSpec(extra_segments=(app1(b"http://ns.adobe.com/xap/1.0/\x00"
+                                                        + packet),)),
+                         xmp=packet[:len(packet) // 2]),
+             warning="XMP packet 1 of 2 ignored", kept=("yaw", "rel_alt")),
+    ] + _extended_xmp_cases()
+
+
+def _extended_xmp_cases() -> List[Case]:
+    """ExtendedXMP segments whose pieces lie about themselves; the main
+    packet (the good photo's, naming the extended one) is read regardless."""
+    extended = xmp_packet(PhotoSpec(extra_xmp={"DewarpData": "2018-09-07;" + ",".join(
+        ["3657.02"] * 2 + ["0"] * 7), "SelfData": "x" * 70_000}))
+    guid = extended_xmp_guid(extended)
+    pieces = extended_xmp_segments(extended)
+
+    def photo(segments, named=True) -> bytes:
+        return photo_bytes(PhotoSpec(extra_segments=tuple(segments),
+                                     has_extended_xmp=guid if named else None))
+
+    def lie(at: int, value: int) -> List[bytes]:
+        first = bytearray(pieces[0])
+        struct.pack_into(">I", first, 4 + 35 + at, value)
+        return [bytes(first)] + pieces[1:]
+
+    tiny = extended_xmp_segments(extended[:9000], chunk=10, guid=guid)
+    return [
+        Case("extended_xmp", photo(pieces), clean=True, kept=("dewarp", "yaw")),
+        Case("extended_xmp_length_lies", photo(lie(32, 0xFFFFFFFF)),
+             warning="impossible length", none=("dewarp",), kept=("yaw",)),
+        Case("extended_xmp_offset_lies", photo(lie(36, 0xFFFFFF00)),
+             warning="do not fit together", none=("dewarp",), kept=("yaw",)),
+        Case("extended_xmp_piece_missing", photo(pieces[:1]), warning="incomplete",
+             none=("dewarp",), kept=("yaw",)),
+        Case("extended_xmp_no_guid", photo([app1(b"http://ns.adobe.com/xmp/extension/\x00ab")]),
+             warning="no GUID", none=("dewarp",), kept=("yaw",)),
+        Case("extended_xmp_not_named", photo(pieces, named=False), warning="not named",
+             kept=("dewarp", "yaw")),
+        # 900 pieces of 10 bytes of a cut packet: all joined, then refused as XML.
+        Case("extended_xmp_many_pieces", photo(tiny), warning="ExtendedXMP ignored: malformed",
+             none=("dewarp",), kept=("yaw",)),
     ]
 
 
@@ -290,6 +409,21 @@ def _value_cases() -> List[Case]:
              none=("time",), kept=("lat",)),
         Case("rtk_flag_out_of_range", _xmp(RtkFlag="1e20"), warning="RtkFlag",
              none=("rtk_flag",), kept=("yaw",)),
+        # Metadata that contradicts itself.
+        Case("exif_size_1x1", spec_bytes(exif_width=1, exif_height=1),
+             warning="does not fit the frame", kept=("width", "height")),
+        Case("rotated_copy", spec_bytes(width=300, height=400, exif_width=400, exif_height=300),
+             refused="rotated copy"),
+        Case("orientation_6", spec_bytes(orientation=6), warning="Orientation is 6",
+             kept=("orientation", "yaw")),
+        Case("gimbal_pitch_1000", _xmp(GimbalPitchDegree="1000"),
+             refused="gimbal pitch 1000° is outside"),
+        Case("gimbal_roll_1e6", _xmp(GimbalRollDegree="1e6"),
+             refused="gimbal roll 1e+06° is outside"),
+        Case("flight_yaw_720", _xmp(FlightYawDegree="+720.00"),
+             refused="flight yaw 720° is outside"),
+        Case("below_sea_level_exif_only", photo_bytes(PhotoSpec(xmp=False, abs_alt=-5.777)),
+             warning="not a camera height", none=("abs_alt",), kept=("exif_alt", "lat")),
         Case("dewarp_too_long", _xmp(DewarpData="2018-09-07;" + "1," * 20000 + "1"),
              warning="DewarpData", none=("dewarp",), kept=("yaw",)),
         Case("width_out_of_range", spec_bytes(exif_width=4_000_000_000),

@@ -13,9 +13,13 @@ block rewritten) are public so hostile variants can be assembled from them.
 (the Phantom 4 Pro/RTK layout: some fifty EXIF tags with a maker note,
 interoperability IFD and thumbnail, the full ``drone-dji`` XMP packet padded
 to 8 kB, an MPF segment), for benchmarks and for tests that need a realistic
-header.
+header.  DJI's two maker note layouts (``dji_maker_note_ifd``: the older
+IFD of FLOATs, ``dji_maker_note_records``: the newer ``[name:value]``
+records) go into ``PhotoSpec.maker_note``; ``extended_xmp_segments`` splits a
+packet into ExtendedXMP segments, written with ``PhotoSpec.extra_segments``.
 """
 
+import hashlib
 import math
 import struct
 from dataclasses import dataclass, field
@@ -69,6 +73,11 @@ class PhotoSpec:
     xmp: bool = True
     grey: Optional[np.ndarray] = None   # grey level per 8 × 8 block (rows, cols)
     dji_full: bool = False              # everything else a DJI camera writes, too
+    orientation: Optional[int] = 1      # EXIF Orientation
+    maker_note: Optional[bytes] = None  # EXIF MakerNote (0x927C) bytes (dji_full: DJI's IFD)
+    dji_namespace: str = "http://www.dji.com/drone-dji/1.0/"
+    has_extended_xmp: Optional[str] = None  # xmpNote:HasExtendedXMP GUID in the packet
+    extra_segments: Tuple[bytes, ...] = ()  # more segments after the XMP (ExtendedXMP, …)
 
 
 def write_photo(path, spec: PhotoSpec) -> str:
@@ -98,6 +107,7 @@ def header_segments(spec: PhotoSpec, tiff: Optional[bytes] = None,
     if spec.xmp or xmp is not None:
         xmp = xmp_packet(spec) if xmp is None else xmp
         segments.append(app1(b"http://ns.adobe.com/xap/1.0/\x00" + xmp))
+    segments.extend(spec.extra_segments)
     if spec.dji_full:
         segments.append(segment(0xE2, _MPF_PAYLOAD))
     return segments
@@ -137,7 +147,8 @@ def exif_ifds(spec: PhotoSpec) -> Dict[str, List[Entry]]:
         ifd0.append((0x010F, ASCII, spec.make))
     if spec.model is not None:
         ifd0.append((0x0110, ASCII, spec.model))
-    ifd0.append((0x0112, SHORT, [1]))
+    if spec.orientation is not None:
+        ifd0.append((0x0112, SHORT, [spec.orientation]))
     if spec.time is not None:
         ifd0.append((0x0132, ASCII, spec.time))
     exif: List[Entry] = []
@@ -157,6 +168,9 @@ def exif_ifds(spec: PhotoSpec) -> Dict[str, List[Entry]]:
     ifds: Dict[str, object] = {"ifd0": ifd0, "exif": exif}
     if spec.dji_full:
         _add_dji_exif(spec, ifds)
+    if spec.maker_note is not None:
+        ifds["exif"] = [e for e in ifds["exif"] if e[0] != 0x927C] + [
+            (0x927C, UNDEFINED, spec.maker_note)]
     gps: List[Entry] = []
     if spec.exif_gps and spec.lat is not None and spec.lon is not None:
         gps.append((0x0000, BYTE, [2, 3, 0, 0]))
@@ -175,14 +189,47 @@ def _utf16(text: str) -> List[int]:
     return list(text.encode("utf-16-le") + b"\x00\x00")
 
 
-def _dji_maker_note() -> bytes:
-    """A DJI maker note: an IFD of FLOAT speeds and angles (values inline)."""
-    values = [(0x0001, 2, 4, b"DJI\x00")] + [(tag, 11, 1, struct.pack("<f", v)) for tag, v in (
-        (0x0003, 7.8), (0x0004, 0.0), (0x0005, 0.0), (0x0006, 3.3), (0x0007, -104.6),
-        (0x0008, 10.7), (0x0009, -89.9), (0x000A, -111.3), (0x000B, 0.0))]
-    body = struct.pack("<H", len(values)) + b"".join(
-        struct.pack("<HHI", tag, kind, count) + raw for tag, kind, count, raw in values)
-    return body + struct.pack("<I", 0)
+# DJI's older maker note tags (exiftool's names): speeds m/s, angles degrees.
+DJI_SPEED_X, DJI_SPEED_Y, DJI_SPEED_Z = 0x03, 0x04, 0x05
+DJI_PITCH, DJI_YAW, DJI_ROLL = 0x06, 0x07, 0x08
+DJI_CAMERA_PITCH, DJI_CAMERA_YAW, DJI_CAMERA_ROLL = 0x09, 0x0A, 0x0B
+# The values of a Phantom 4 Pro photo.
+DJI_NOTE_SAMPLE = {DJI_SPEED_X: 7.8, DJI_SPEED_Y: 0.0, DJI_SPEED_Z: 0.0, DJI_PITCH: 3.3,
+                   DJI_YAW: -104.6, DJI_ROLL: 10.7, DJI_CAMERA_PITCH: -89.9,
+                   DJI_CAMERA_YAW: -111.3, DJI_CAMERA_ROLL: 0.0}
+
+
+def dji_maker_note_ifd(values: Optional[Dict[int, float]] = None, byte_order: str = "<",
+                       padding: int = 132) -> bytes:
+    """DJI's older maker note as the Phantom 3 writes it: an IFD without a
+    header, "DJI" Make (0x01), the flag bytes of 0x02, then one FLOAT
+    (type 11, in its entry) per tag of ``values`` (default: the sample);
+    little-endian unless ``byte_order`` is ">", zero-padded behind."""
+    values = DJI_NOTE_SAMPLE if values is None else values
+    entries = [(0x0001, 2, 4, b"DJI\x00"), (0x0002, 1, 4, b"\x01\x00\x00\x00")] + [
+        (tag, 11, 1, struct.pack(byte_order + "f", v)) for tag, v in sorted(values.items())]
+    body = struct.pack(byte_order + "H", len(entries)) + b"".join(
+        struct.pack(byte_order + "HHI", tag, kind, count) + raw
+        for tag, kind, count, raw in entries)
+    return body + struct.pack(byte_order + "I", 0) + bytes(padding)
+
+
+def dji_maker_note_records(gimbal_tenths=(-5, -899, 0), flight_tenths=(-4, 28, 15),
+                           records: Sequence[Tuple[bytes, bytes]] = ()) -> bytes:
+    """DJI's newer maker note as the Zenmuse P1 writes it: ``[name:value]``
+    records, binary debug blocks around ``GimbalDegree(Y,P,R)`` and
+    ``FlightDegree(Y,P,R)`` (yaw, pitch, roll in tenths of a degree, NUL
+    padded; ``None`` leaves one out); ``records`` are put in before them."""
+    blob = bytes(range(256)) * 16  # a debug block: any byte, "[" and "]" too
+    out = [(b"ae_dbg_info", blob), (b"awb_dbg_info", blob[:1024])] + list(records)
+    for name, tenths in ((b"GimbalDegree(Y,P,R)", gimbal_tenths),
+                         (b"FlightDegree(Y,P,R)", flight_tenths)):
+        if tenths is not None:
+            out.append((name, (",".join("%d" % t for t in tenths)).encode().ljust(21, b"\x00")))
+    out += [(b"sensor_id", b"3XMDK7H0012P38".ljust(32, b"\x00")),
+            (b"FlightSpeed(X,Y,Z)", b"1,0,0".ljust(20, b"\x00")),
+            (b"hyperlapse_dbg_info", bytes(8))]
+    return b"".join(b"[" + name + b":" + value + b"]" for name, value in out)
 
 
 def _add_dji_exif(spec: PhotoSpec, ifds: Dict[str, object]) -> None:
@@ -201,7 +248,8 @@ def _add_dji_exif(spec: PhotoSpec, ifds: Dict[str, object]) -> None:
         (0x9102, RATIONAL, [(3225411, 1000000)]), (0x9201, SRATIONAL, [(-7643, 1000)]),
         (0x9202, RATIONAL, [(448, 100)]), (0x9204, SRATIONAL, [(0, 10)]),
         (0x9205, RATIONAL, [(280, 100)]), (0x9206, RATIONAL, [(0, 1)]), (0x9207, SHORT, [2]),
-        (0x9208, SHORT, [0]), (0x9209, SHORT, [32]), (0x927C, UNDEFINED, _dji_maker_note()),
+        (0x9208, SHORT, [0]), (0x9209, SHORT, [32]),
+        (0x927C, UNDEFINED, dji_maker_note_ifd(padding=0)),
         (0xA000, UNDEFINED, b"0010"), (0xA001, SHORT, [1]), (0xA215, RATIONAL, [(0, 0)]),
         (0xA300, UNDEFINED, b"\x03"), (0xA301, UNDEFINED, b"\x01"), (0xA401, SHORT, [0]),
         (0xA402, SHORT, [0]), (0xA403, SHORT, [0]), (0xA404, RATIONAL, [(0, 0)]),
@@ -397,14 +445,17 @@ def xmp_packet(spec: PhotoSpec, props: Optional[Dict[str, str]] = None,
     if spec.model is not None:
         tiff.append('   tiff:Model="%s"\n' % _xml_attr(spec.model))
     namespaces = head = tail = ""
+    if spec.has_extended_xmp is not None:
+        namespaces = '    xmlns:xmpNote="http://ns.adobe.com/xmp/note/"\n'
+        head = '   xmpNote:HasExtendedXMP="%s"\n' % spec.has_extended_xmp
     padding = " " * 200
     if spec.dji_full:
-        namespaces = ('    xmlns:exif="http://ns.adobe.com/exif/1.0/"\n'
-                      '    xmlns:xmpMM="http://ns.adobe.com/xap/1.0/mm/"\n'
-                      '    xmlns:dc="http://purl.org/dc/elements/1.1/"\n'
-                      '    xmlns:crs="http://ns.adobe.com/camera-raw-settings/1.0/"\n')
+        namespaces += ('    xmlns:exif="http://ns.adobe.com/exif/1.0/"\n'
+                       '    xmlns:xmpMM="http://ns.adobe.com/xap/1.0/mm/"\n'
+                       '    xmlns:dc="http://purl.org/dc/elements/1.1/"\n'
+                       '    xmlns:crs="http://ns.adobe.com/camera-raw-settings/1.0/"\n')
         date = (spec.time or "2019:04:11")[:10].replace(":", "-")
-        head = '   xmp:ModifyDate="%s"\n   xmp:CreateDate="%s"\n' % (date, date)
+        head += '   xmp:ModifyDate="%s"\n   xmp:CreateDate="%s"\n' % (date, date)
         tail = ('   crs:Version="7.0"\n   crs:HasSettings="False"\n   crs:HasCrop="False"\n'
                 '   crs:AlreadyApplied="False"\n')
         padding = "\n".join([" " * 100] * 60)  # DJI pads its packet to about 8 kB
@@ -422,11 +473,30 @@ def xmp_packet(spec: PhotoSpec, props: Optional[Dict[str, str]] = None,
         '  <rdf:Description rdf:about="DJI Meta Data"\n'
         '    xmlns:tiff="http://ns.adobe.com/tiff/1.0/"\n'
         '    xmlns:xmp="http://ns.adobe.com/xap/1.0/"\n' + namespaces +
-        '    xmlns:drone-dji="http://www.dji.com/drone-dji/1.0/"\n'
+        '    xmlns:drone-dji="%s"\n' % spec.dji_namespace
         + head + "".join(tiff) + attrs + tail + "   >\n" + body +
         '  </rdf:Description>\n </rdf:RDF>\n</x:xmpmeta>\n' + padding +
         '\n<?xpacket end="w"?>')
     return xml.encode("utf-8")
+
+
+EXTENDED_XMP_HEADER = b"http://ns.adobe.com/xmp/extension/\x00"
+
+
+def extended_xmp_guid(packet: bytes) -> str:
+    """The GUID of an extended packet: its MD5 as 32 upper-case hex digits
+    (XMP Specification Part 3, 1.1.3.1)."""
+    return hashlib.md5(packet).hexdigest().upper()
+
+
+def extended_xmp_segments(packet: bytes, chunk: int = 65000,
+                          guid: Optional[str] = None) -> List[bytes]:
+    """``packet`` as ExtendedXMP APP1 segments of at most ``chunk`` bytes of
+    it each: signature, GUID, full length and offset (big-endian), piece."""
+    guid = extended_xmp_guid(packet) if guid is None else guid
+    return [app1(EXTENDED_XMP_HEADER + guid.encode("ascii")
+                 + struct.pack(">II", len(packet), at) + packet[at:at + chunk])
+            for at in range(0, len(packet), chunk)]
 
 
 # -- JPEG -------------------------------------------------------------------

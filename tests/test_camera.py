@@ -125,3 +125,40 @@ def test_rays_behind_the_camera_have_no_pixel():
     assert in_front.tolist() == [True, False]
     assert (col[0], row[0]) == (50.0, 40.0)
     assert np.isnan(col[1]) and np.isnan(row[1])
+
+
+def test_focal_from_the_35mm_equivalent_of_a_16_9_photo_uses_the_sensor_frame(tmp_path):
+    """The rule of ``camera.WIDE_ASPECT``: the 35 mm equivalent (Exif
+    FocalLengthIn35mmFilm; the focal of equal diagonal angle of view, CIPA
+    DCG-001) describes the sensor's full frame.  DJI states the Phantom 3
+    Professional camera (FC300S, 6.17 × 4.55 mm 4:3 sensor, 3.61 mm lens) as
+    "20 mm equivalent, FOV 94°": 94° is the diagonal of the 4:3 frame
+    (2·atan(43.27 / 40) = 94.5°), not of its 16:9 photos (88.9°), which keep
+    the sensor's width and crop its height.  So the diagonal is W·5/4."""
+    intr = intrinsics(tmp_path, width=4000, height=2250, model="FC300S", focal_mm=3.61,
+                      focal35_mm=20)
+    assert intr.source == camera.SOURCE_FOCAL35
+    assert intr.fx == pytest.approx(20 * 4000 * 5 / 4 / 43.2666, rel=1e-4)
+    assert round(intr.fx) == 2311  # the 16:9 diagonal gave 2121 px
+    physics = 3.61 / (6.17 / 4000)  # 2340 px; an SfM of that flight: 2224 px
+    assert abs(intr.fx / physics - 1) < 0.015
+    assert abs(20 * math.hypot(4000, 2250) / 43.2666 / physics - 1) > 0.09
+    # The same camera without its focal in mm: the sensor is taken as 4:3.
+    assert intrinsics(tmp_path, width=4000, height=2250, focal_mm=None,
+                      focal35_mm=20).fx == pytest.approx(intr.fx)
+
+
+def test_a_16_9_photo_of_a_3_2_sensor_uses_the_3_2_frame(tmp_path):
+    # Phantom 4 Pro (FC6310, 1-inch 13.2 × 8.8 mm, 8.8 mm lens, 24 mm
+    # equivalent: crop 2.73) in 16:9, 5472 × 3078: the physics gives 3648 px.
+    intr = intrinsics(tmp_path, width=5472, height=3078, focal_mm=8.8, focal35_mm=24)
+    assert intr.fx == pytest.approx(8.8 / (13.2 / 5472), rel=2e-3)
+
+
+@pytest.mark.parametrize("width, height, focal_mm, focal35", [
+    (4000, 3000, 3.61, 20), (5472, 3648, 8.8, 24), (8192, 5460, 35.0, 35),
+    (5280, 3956, 12.29, 24), (3000, 4000, 3.61, 20), (1000, 1000, 4.0, 24)])
+def test_full_frames_keep_their_own_diagonal(tmp_path, width, height, focal_mm, focal35):
+    intr = intrinsics(tmp_path, width=width, height=height, focal_mm=focal_mm,
+                      focal35_mm=focal35)
+    assert intr.fx == pytest.approx(focal35 * math.hypot(width, height) / 43.2666, rel=1e-4)

@@ -1,17 +1,20 @@
 """Property-based fuzzing of the metadata parsers: the JPEG header reader,
-the EXIF block check, the XMP parser and ``read_photo``.
+the EXIF block check, DJI's maker notes, the XMP parser, the ExtendedXMP
+join and ``read_photo``.
 
-Inputs are valid photos, EXIF blocks and XMP packets from ``photofactory``
-mutated byte by byte (flips, interesting 16- and 32-bit values over
-lengths, offsets and counts, truncations, inserted segments with lying
-lengths, deleted and duplicated slices), random XMP text, DJI packets with
-spliced-in DTDs and entities or with odd property values (NaN, 1e309, out
-of range, not numbers); ``read_photo`` also gets mutated EXIF blocks and
-packets inside a well-formed JPEG, to reach their contents.
+Inputs are valid photos, EXIF blocks, XMP packets, DJI maker notes (both
+layouts) and ExtendedXMP pieces from ``photofactory`` mutated byte by byte
+(flips, interesting 16- and 32-bit values over lengths, offsets and counts,
+truncations, inserted segments with lying lengths, deleted and duplicated
+slices), random XMP text, DJI packets with spliced-in DTDs and entities or
+with odd property values (NaN, 1e309, out of range, not numbers);
+``read_photo`` also gets mutated EXIF blocks and packets inside a
+well-formed JPEG, to reach their contents.
 
 The properties: only the documented exceptions (``JpegError``, ``XmpError``,
-``PhotoError``; the EXIF check raises nothing), bounded time per input, and
-every float of a record finite or None.
+``PhotoError``; the EXIF check, the maker note reader and the ExtendedXMP
+join raise nothing), bounded time per input, and every float of a record
+(and of a maker note) finite or None.
 
 Deterministic (``derandomize``); ``DIRECTGEO_FUZZ_EXAMPLES`` inputs per test
 (300 by default, ``make fuzz`` runs 20 000).  The number of inputs tried is
@@ -30,18 +33,23 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from photofactory import (
     PhotoSpec,
+    app1,
+    dji_maker_note_ifd,
+    dji_maker_note_records,
     dji_properties,
     exif_ifds,
+    extended_xmp_guid,
+    extended_xmp_segments,
     jpeg,
     photo_bytes,
     tiff_block,
     xmp_packet,
 )
 
-from directgeo.core.io.exif import exif_tags
-from directgeo.core.io.jpeg import JpegError, read_header
+from directgeo.core.io.exif import DjiMakerNote, dji_maker_note, exif_tags
+from directgeo.core.io.jpeg import EXTENDED_XMP_HEADER, JpegError, read_header
 from directgeo.core.io.metadata import PhotoError, PhotoMetadata, read_photo
-from directgeo.core.io.xmp import XmpError, parse_xmp
+from directgeo.core.io.xmp import XmpError, join_extended, parse_xmp
 
 EXAMPLES = int(os.environ.get("DIRECTGEO_FUZZ_EXAMPLES", "300"))
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None, database=None,
@@ -51,27 +59,45 @@ MAX_SECONDS = 1.0
 
 DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
           -0.0331614)
+NOTES = [dji_maker_note_ifd(), dji_maker_note_ifd(byte_order=">"), dji_maker_note_records()]
 SPECS = [
     PhotoSpec(),
-    PhotoSpec(dji_full=True, width=320, height=240, exif_width=5472, exif_height=3648,
+    PhotoSpec(dji_full=True, width=342, height=228, exif_width=5472, exif_height=3648,
               dewarp=DEWARP, calibrated_focal_px=3666.67, calibrated_center=(2736, 1824),
               rtk_flag=50, rtk_std=(0.01, 0.01, 0.02)),
     PhotoSpec(xmp_as_elements=True, lat=-33.4, lon=-70.6, focal_plane_res=(2898.5, 3)),
     PhotoSpec(xmp_gps=False, yaw=None, pitch=None, roll=None),
+    # DJI's two maker note layouts, read where the XMP has no angles.
+    PhotoSpec(xmp=False, model="FC300S", width=400, height=225, maker_note=NOTES[0]),
+    PhotoSpec(yaw=None, pitch=None, roll=None, flight_yaw=None, maker_note=NOTES[2],
+              dji_namespace="http://www.dji.com/drone-dji/1.0", orientation=6),
 ]
+EXTENDED = xmp_packet(PhotoSpec(dewarp=DEWARP, extra_xmp={"SelfData": "x" * 3000}))
+EXTENDED_PIECES = [s[4 + len(EXTENDED_XMP_HEADER):]
+                   for s in extended_xmp_segments(EXTENDED, chunk=1000)]
 PHOTOS = [photo_bytes(spec) for spec in SPECS] + [
     photo_bytes(PhotoSpec(), tiff=tiff_block(exif_ifds(PhotoSpec()), byte_order=">")),
+    photo_bytes(SPECS[4], tiff=tiff_block(exif_ifds(SPECS[4]), byte_order=">")),
+    # ExtendedXMP named by the main packet; a second whole packet after a cut one.
+    photo_bytes(PhotoSpec(has_extended_xmp=extended_xmp_guid(EXTENDED),
+                          extra_segments=tuple(extended_xmp_segments(EXTENDED, chunk=1000)))),
+    photo_bytes(PhotoSpec(extra_segments=(app1(b"http://ns.adobe.com/xap/1.0/\x00"
+                                               + xmp_packet(PhotoSpec())),)),
+                xmp=xmp_packet(PhotoSpec())[:900]),
     jpeg(64, 48),
 ]
 TIFFS = [tiff_block(exif_ifds(spec)) for spec in SPECS] + [
-    tiff_block(exif_ifds(PhotoSpec()), byte_order=">")]
+    tiff_block(exif_ifds(PhotoSpec()), byte_order=">"),
+    tiff_block(exif_ifds(SPECS[4]), byte_order=">")]
 PACKETS = [xmp_packet(spec) for spec in SPECS]
 # Named, so that hypothesis reports a failing input without the bases' bytes.
-BASES = {"photos": PHOTOS, "tiffs": TIFFS, "packets": PACKETS}
+BASES = {"photos": PHOTOS, "tiffs": TIFFS, "packets": PACKETS, "notes": NOTES,
+         "pieces": EXTENDED_PIECES}
 
 INTERESTING_16 = (0, 1, 2, 3, 4, 0x7F, 0xFF, 0x100, 0x7FFF, 0x8000, 0xFFFE, 0xFFFF)
 INTERESTING_32 = (0, 1, 2, 4, 7, 8, 9, 0xFF, 0xFFFF, 0x10000, 0x7FFFFFFF, 0x80000000,
-                  0xFFFFFFF8, 0xFFFFFFFE, 0xFFFFFFFF)
+                  0xFFFFFFF8, 0xFFFFFFFE, 0xFFFFFFFF,
+                  0x7F7FFFFF, 0xFF7FFFFF, 0x7F800000, 0x00000001)  # FLOATs: max, -max, inf, tiny
 XML_PIECES = (
     BILLION_LAUGHS, '<!DOCTYPE x [<!ENTITY e SYSTEM "file:///etc/passwd">]>', "&e;", "&lol9;",
     "&#0;", "&#x110000;", "&amp;", "<![CDATA[", "]]>", "<!--", "-->", "<?xml version='1.0' "
@@ -235,6 +261,33 @@ def test_exif_block_check(block, tried):
     warnings = []
     tags = timed(exif_tags, block, warnings)
     assert isinstance(tags, dict)
+    assert all(isinstance(w, str) for w in warnings)
+
+
+@FUZZ
+@given(note=st.one_of(mutated("notes"), st.binary(max_size=512).map(lambda b: b"[" + b)),
+       made_by_dji=st.booleans())
+def test_dji_maker_note(note, made_by_dji, tried):
+    tried["maker note"] += 1
+    warnings = []
+    found = timed(dji_maker_note, note, made_by_dji, warnings)
+    assert all(isinstance(w, str) for w in warnings)
+    if found is None:
+        return
+    assert isinstance(found, DjiMakerNote)
+    for trio in (found.gimbal, found.flight, found.speed):
+        assert trio is None or (len(trio) == 3 and all(math.isfinite(v) for v in trio))
+
+
+@FUZZ
+@given(pieces=st.lists(st.sampled_from(EXTENDED_PIECES) | mutated("pieces"), max_size=8),
+       named=st.booleans())
+def test_extended_xmp_join(pieces, named, tried):
+    tried["extended xmp"] += 1
+    warnings = []
+    joined = timed(join_extended, pieces, extended_xmp_guid(EXTENDED) if named else None,
+                   warnings)
+    assert joined is None or (isinstance(joined, bytes) and len(joined) <= len(b"".join(pieces)))
     assert all(isinstance(w, str) for w in warnings)
 
 

@@ -82,6 +82,20 @@ def test_exif_defects_keep_what_the_rest_of_the_header_says(tmp_path):
     assert not any("disagree" in w for w in meta.warnings)
 
 
+@pytest.mark.parametrize("name", ["gps_offset_into_its_table", "gps_offset_into_tiff_header",
+                                  "gps_degrees_4294967295", "gps_missing_latitude_ref"])
+def test_corrupt_exif_gps_never_beats_the_xmp_position(tmp_path, name):
+    # As exiftool flags a suspicious GPS offset: the valid XMP position is the
+    # record's, exactly, with a warning saying EXIF's was not used.
+    case = READ[name + ".JPG"]
+    path = tmp_path / case.file_name
+    path.write_bytes(case.data)
+    meta = read_photo(str(path))
+    assert (meta.lat, meta.lon) == (GOOD.lat, GOOD.lon)
+    assert "EXIF GPS position is unusable; using the XMP position" in meta.warnings
+    assert not any("disagree" in w for w in meta.warnings)
+
+
 def test_loops_are_never_followed(tmp_path):
     # IFD chains and sub-IFD pointers that loop give the same record as the
     # good photo: DirectGeo reads IFD0, EXIF and GPS once each, nothing else.

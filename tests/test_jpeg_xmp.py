@@ -3,10 +3,18 @@
 import struct
 
 import pytest
-from photofactory import PhotoSpec, app1, jpeg, photo_bytes, xmp_packet
+from photofactory import (
+    PhotoSpec,
+    app1,
+    extended_xmp_guid,
+    extended_xmp_segments,
+    jpeg,
+    photo_bytes,
+    xmp_packet,
+)
 
-from directgeo.core.io.jpeg import JpegError, read_header
-from directgeo.core.io.xmp import XmpError, parse_xmp
+from directgeo.core.io.jpeg import EXTENDED_XMP_HEADER, JpegError, read_header
+from directgeo.core.io.xmp import MAX_EXTENDED_BYTES, XmpError, join_extended, parse_xmp
 
 
 def write(tmp_path, name, data):
@@ -117,3 +125,75 @@ def test_undeclared_entity_is_a_malformed_packet():
 def test_malformed_xmp_is_an_xmp_error():
     with pytest.raises(XmpError, match="malformed"):
         parse_xmp(b'<x:xmpmeta xmlns:x="adobe:ns:meta/"><rdf:RDF>')
+
+
+def test_header_keeps_every_xmp_packet_and_the_extended_xmp_pieces(tmp_path):
+    first, second = b"<x:xmpmeta>first", xmp_packet(PhotoSpec())
+    extended = xmp_packet(PhotoSpec(yaw=1.0))
+    pieces = extended_xmp_segments(extended, chunk=1000)
+    spec = PhotoSpec(extra_segments=(app1(b"http://ns.adobe.com/xap/1.0/\x00" + second),
+                                     *pieces))
+    header = read_header(write(tmp_path, "x.jpg", photo_bytes(spec, xmp=first)))
+    assert header.xmp == first and header.xmp_packets == (first, second)
+    assert len(header.extended_xmp) == len(pieces) > 1
+    assert header.extended_xmp[0][:32].decode() == extended_xmp_guid(extended)
+    assert all(len(p) - 40 <= 1000 for p in header.extended_xmp)
+    plain = read_header(write(tmp_path, "y.jpg", photo_bytes(PhotoSpec())))
+    assert (len(plain.xmp_packets), plain.extended_xmp) == (1, ())
+
+
+def payloads(packet, chunk=100, guid=None):
+    return [s[4 + len(EXTENDED_XMP_HEADER):] for s in extended_xmp_segments(packet, chunk, guid)]
+
+
+def test_join_extended_puts_the_pieces_back_in_order():
+    packet = xmp_packet(PhotoSpec(yaw=12.5))
+    parts = payloads(packet)
+    guid = extended_xmp_guid(packet)
+    warnings = []
+    assert join_extended(parts[::-1] + parts[:2], guid.lower(), warnings) == packet
+    assert warnings == []
+    assert parse_xmp(join_extended(parts, guid, []))["drone-dji:GimbalYawDegree"] == "+12.50"
+
+
+@pytest.mark.parametrize("mangle, warning", [
+    (lambda p: p[:-1], "incomplete"),
+    (lambda p: p[1:], "do not fit together"),
+    (lambda p: [p[0][:32] + struct.pack(">II", MAX_EXTENDED_BYTES + 1, 0) + p[0][40:]] + p[1:],
+     "impossible length"),
+    (lambda p: [p[0][:36] + struct.pack(">I", 5) + p[0][40:]] + p[1:], "do not fit together"),
+    (lambda p: [p[1][:40] + b"X" + p[1][41:]] + p, "do not fit together"),
+])
+def test_join_extended_refuses_pieces_that_do_not_add_up(mangle, warning):
+    packet = xmp_packet(PhotoSpec())
+    warnings = []
+    assert join_extended(mangle(payloads(packet)), extended_xmp_guid(packet), warnings) is None
+    assert any(warning in w for w in warnings), warnings
+
+
+def test_join_extended_skips_a_segment_without_guid():
+    packet = xmp_packet(PhotoSpec())
+    warnings = []
+    assert join_extended([b"short"] + payloads(packet), extended_xmp_guid(packet),
+                         warnings) == packet
+    assert warnings == ["an ExtendedXMP segment has no GUID; ignored"]
+
+
+def test_join_extended_reads_only_the_packet_the_main_one_names():
+    a, b = xmp_packet(PhotoSpec(yaw=1.0)), xmp_packet(PhotoSpec(yaw=2.0))
+    both = payloads(a) + payloads(b)
+    warnings = []
+    assert join_extended(both, extended_xmp_guid(b), warnings) == b
+    assert any("another packet" in w for w in warnings)
+    warnings = []
+    assert join_extended(both, None, warnings) is None
+    assert any("none named" in w for w in warnings)
+    assert join_extended(payloads(a), "0" * 32, []) is None
+
+
+def test_dji_namespace_without_trailing_slash_is_drone_dji():
+    packet = (b'<x:xmpmeta xmlns:x="adobe:ns:meta/"><rdf:RDF '
+              b'xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#">'
+              b'<rdf:Description xmlns:drone-dji="http://www.dji.com/drone-dji/1.0" '
+              b'drone-dji:GimbalPitchDegree="-90.0"/></rdf:RDF></x:xmpmeta>')
+    assert parse_xmp(packet) == {"drone-dji:GimbalPitchDegree": "-90.0"}

@@ -32,6 +32,30 @@ import numpy as np
 # Diagonal of the 36 × 24 mm "full frame" the 35 mm equivalent focal refers to.
 FULL_FRAME_DIAGONAL_MM = math.hypot(36.0, 24.0)  # 43.27 mm
 
+# The 35 mm equivalent focal on a cropped frame.  The equivalent (Exif
+# FocalLengthIn35mmFilm) is the focal giving a 36 × 24 mm frame the same
+# diagonal angle of view (CIPA DCG-001), and a camera states it for its
+# sensor's full frame: DJI's Phantom 3 Professional camera (FC300S: 6.17 ×
+# 4.55 mm 4:3 sensor, 3.61 mm lens) is "20 mm (35 mm format equivalent),
+# FOV 94°", and 2·atan(43.27 / 2 / 20) = 94.5° is the diagonal of its 4:3
+# frame, not of the 16:9 photos it also takes (4000 × 2250, 89°).  DJI's 16:9
+# modes keep the sensor's width and crop its height, so the diagonal the
+# equivalent belongs to is the native frame's, W·√(1 + 1/a²) for a sensor of
+# aspect a: W·5/4 on a 4:3 sensor.  For that FC300S photo this gives
+# f = 2311 px where the 16:9 diagonal gives 2121 px (the physics, 3.61 mm on
+# 1.5425 µm pixels: 2340 px; an SfM of the flight: 2224 px).  No DJI sensor
+# is 16:9, so a 16:9 frame is always such a crop; any other aspect is taken
+# as the sensor's own (4:3 and 3:2 photos are full frames).
+WIDE_ASPECT = 16.0 / 9.0
+WIDE_ASPECT_TOLERANCE = 0.01
+# A sensor's aspect from its crop factor (35 mm equivalent / focal): DJI's
+# 1-inch type cameras (crop ≈ 2.7: Phantom 4 Pro/RTK FC6310, Mavic 2 Pro,
+# Air 2S) and APS-C or full-frame ones (crop ≤ 1.6: Zenmuse X7, P1) are 3:2;
+# all others (1/2.3" to 4/3", crop 2 and from 3.5 on) are 4:3, which is also
+# taken when the focal in mm is not known.
+ONE_INCH_CROP = (2.5, 2.95)
+LARGE_SENSOR_MAX_CROP = 1.75
+
 # Where the interior orientation came from, best first.
 SOURCE_DEWARP = "dewarp"            # DJI DewarpData: focal, centre and lens
 SOURCE_CALIBRATED = "calibrated"    # DJI CalibratedFocalLength/OpticalCenter
@@ -114,7 +138,8 @@ class Intrinsics:
 def intrinsics_from_metadata(meta) -> Optional[Intrinsics]:
     """Interior orientation of a photo from its metadata, best source first:
     DewarpData > CalibratedFocalLength/OpticalCenter > EXIF focal with the
-    focal-plane resolution > 35 mm equivalent (``f_px = f35 · diag_px / 43.27``).
+    focal-plane resolution > 35 mm equivalent (``f_px = f35 · diag_px / 43.27``,
+    the diagonal of the sensor's full frame: see ``focal35_diagonal_px``).
 
     The numbers refer to the size the metadata describes (``width``/``height``)
     and are scaled to the file's pixels when a resized copy differs from it.
@@ -153,9 +178,25 @@ def _reference_intrinsics(meta, width: int, height: int) -> Optional[Intrinsics]
         return Intrinsics(width, height, f, f, width / 2.0, height / 2.0,
                           source=SOURCE_FOCAL_PLANE)
     if meta.focal35_mm is not None:
-        f = meta.focal35_mm * math.hypot(width, height) / FULL_FRAME_DIAGONAL_MM
+        f = meta.focal35_mm * focal35_diagonal_px(width, height, meta.focal_mm,
+                                                  meta.focal35_mm) / FULL_FRAME_DIAGONAL_MM
         return Intrinsics(width, height, f, f, width / 2.0, height / 2.0, source=SOURCE_FOCAL35)
     return None
+
+
+def focal35_diagonal_px(width: int, height: int, focal_mm: Optional[float],
+                        focal35_mm: float) -> float:
+    """The diagonal (pixels) of the frame a 35 mm equivalent focal refers
+    to: the image's own, except for a 16:9 photo, a crop of a 4:3 or 3:2
+    sensor that kept its width (see ``WIDE_ASPECT``): then the native frame's."""
+    if width < height or abs(width / height - WIDE_ASPECT) >= WIDE_ASPECT_TOLERANCE:
+        return math.hypot(width, height)
+    aspect = 4.0 / 3.0
+    if focal_mm is not None and focal_mm > 0.0:
+        crop = focal35_mm / focal_mm
+        if ONE_INCH_CROP[0] <= crop <= ONE_INCH_CROP[1] or crop <= LARGE_SENSOR_MAX_CROP:
+            aspect = 3.0 / 2.0
+    return width * math.hypot(1.0, 1.0 / aspect)
 
 
 def distort(intr: Lens, x, y):
@@ -256,6 +297,14 @@ def _newton(intr, xd, yd, x, y, iterations, tol):
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
     x = np.array(x, dtype=float)
     y = np.array(y, dtype=float)
+    # Far outside the lens model's range the iteration diverges and may
+    # overflow: such points end as no inverse (``undistort``'s checks).
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _newton_steps(x, y, xd, yd, k1, k2, k3, p1, p2, iterations, tol)
+
+
+def _newton_steps(x, y, xd, yd, k1, k2, k3, p1, p2, iterations, tol):
+    step = np.zeros_like(x)
     for _ in range(iterations):
         r2 = x * x + y * y
         radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))

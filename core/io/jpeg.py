@@ -17,12 +17,15 @@ import os
 import re
 import stat
 from dataclasses import dataclass
-from typing import Optional
+from typing import Optional, Tuple
 
 from ..errors import QT_TRANSLATE_NOOP, DirectGeoError
 
 EXIF_HEADER = b"Exif\x00\x00"
 XMP_HEADER = b"http://ns.adobe.com/xap/1.0/\x00"
+# XMP part 3 (2016), 1.1.3.1: a packet too large for one APP1 continues in
+# segments of this signature (then GUID, full length, offset: see core.xmp).
+EXTENDED_XMP_HEADER = b"http://ns.adobe.com/xmp/extension/\x00"
 
 # Start Of Frame markers that carry the image size (all but DHT C4, JPG C8, DAC CC).
 _SOF_MARKERS = frozenset((0xC0, 0xC1, 0xC2, 0xC3, 0xC5, 0xC6, 0xC7,
@@ -64,6 +67,10 @@ class JpegHeader:
     ``complete`` says whether the file ends with an end-of-image marker
     (``FF D9``, optionally followed by zero padding): ``False`` for a copy cut
     short inside its pixels, whose header is still whole.
+    ``xmp_packets`` holds every standard XMP packet in file order (``xmp`` is
+    the first: a later one may be whole where the first is cut short), and
+    ``extended_xmp`` the payloads of the ExtendedXMP segments after their
+    signature, unchecked (``core.xmp.join_extended`` checks and joins them).
     """
 
     exif: Optional[bytes]
@@ -71,6 +78,8 @@ class JpegHeader:
     width: Optional[int]
     height: Optional[int]
     complete: bool = True
+    xmp_packets: Tuple[bytes, ...] = ()
+    extended_xmp: Tuple[bytes, ...] = ()
 
 
 def read_header(path: str) -> JpegHeader:
@@ -133,7 +142,8 @@ def _parse(src: _FilePrefix) -> JpegHeader:
     if src.data[:2] != b"\xff\xd8":
         src.need(12)
         raise JpegError(QT_TRANSLATE_NOOP("core", "not a JPEG file ({0})"), _sniff(src.data[:12]))
-    exif = xmp = None
+    exif = None
+    packets, extended = [], []
     width = height = None
     pos = 2
     for _ in range(MAX_SEGMENTS):
@@ -172,7 +182,7 @@ def _parse(src: _FilePrefix) -> JpegHeader:
                 raise JpegError(QT_TRANSLATE_NOOP(
                     "core", "truncated JPEG: the file ends before the image data"))
             break
-        if marker in _SOF_MARKERS or (marker == _APP1 and (exif is None or xmp is None)):
+        if marker in _SOF_MARKERS or marker == _APP1:
             if not src.need(end):
                 raise JpegError(QT_TRANSLATE_NOOP(
                     "core", "truncated JPEG: the file ends inside segment FF{0:02X}"), marker)
@@ -183,17 +193,21 @@ def _parse(src: _FilePrefix) -> JpegHeader:
                                                       "corrupt JPEG: frame header too short"))
                 height = (body[1] << 8) | body[2]
                 width = (body[3] << 8) | body[4]
-            elif exif is None and body.startswith(EXIF_HEADER):
-                exif = body[len(EXIF_HEADER):]
-            elif xmp is None and body.startswith(XMP_HEADER):
-                xmp = body[len(XMP_HEADER):]
+            elif body.startswith(EXIF_HEADER):
+                if exif is None:
+                    exif = body[len(EXIF_HEADER):]
+            elif body.startswith(XMP_HEADER):
+                packets.append(body[len(XMP_HEADER):])
+            elif body.startswith(EXTENDED_XMP_HEADER):
+                extended.append(body[len(EXTENDED_XMP_HEADER):])
         pos = end
     else:
         raise JpegError(QT_TRANSLATE_NOOP(
             "core", "corrupt JPEG: more than {0:d} segments before the image data"), MAX_SEGMENTS)
     complete = src.tail(_TAIL_BYTES).rstrip(b"\x00").endswith(b"\xff\xd9")
-    return JpegHeader(exif=exif, xmp=xmp, width=width or None, height=height or None,
-                      complete=complete)
+    return JpegHeader(exif=exif, xmp=packets[0] if packets else None, width=width or None,
+                      height=height or None, complete=complete, xmp_packets=tuple(packets),
+                      extended_xmp=tuple(extended))
 
 
 def _skip_fill(src: _FilePrefix, pos: int) -> int:

@@ -8,6 +8,13 @@ refuses any document type declaration: no entity is ever declared, expanded
 or loaded from outside ("billion laughs", external entities), and a packet
 that tries is rejected as a whole.
 
+A packet too large for one APP1 segment continues in ExtendedXMP segments
+(XMP Specification Part 3, 2016, 1.1.3.1): each carries the GUID the main
+packet names in ``xmpNote:HasExtendedXMP``, the full length of the extended
+packet and the offset of its piece.  ``join_extended`` puts the pieces back
+together, every length and offset checked, and the result is parsed as a
+packet of its own.
+
 XMP in JPEG is UTF-8.  A packet with bytes that are not (a Latin-1 model
 name) or with control characters XML forbids (stray NULs) is read a second
 time with those bytes replaced or dropped, with a warning, so that one bad
@@ -15,18 +22,31 @@ byte in an unused property does not cost the photo its angles.
 """
 
 import re
-from typing import Dict, List, Optional
+import struct
+from typing import Dict, Iterable, List, Optional
 from xml.parsers import expat
 
 from ..errors import QT_TRANSLATE_NOOP, DirectGeoError
 
 DJI_NS = "http://www.dji.com/drone-dji/1.0/"
+# Some DJI firmware and tools write the namespace without its trailing slash;
+# exiftool reads both as drone-dji.
+DJI_NS_NO_SLASH = "http://www.dji.com/drone-dji/1.0"
 TIFF_NS = "http://ns.adobe.com/tiff/1.0/"
 XMP_NS = "http://ns.adobe.com/xap/1.0/"
+XMP_NOTE_NS = "http://ns.adobe.com/xmp/note/"
 RDF_NS = "http://www.w3.org/1999/02/22-rdf-syntax-ns#"
 
 # Namespace of a property -> prefix used for its key in the result.
-_KEPT = {DJI_NS: "drone-dji", TIFF_NS: "tiff", XMP_NS: "xmp"}
+_KEPT = {DJI_NS: "drone-dji", DJI_NS_NO_SLASH: "drone-dji", TIFF_NS: "tiff", XMP_NS: "xmp",
+         XMP_NOTE_NS: "xmpNote"}
+
+# An extended packet larger than this is refused: it cannot be whole in a
+# JPEG header core.jpeg accepts (core.jpeg.MAX_HEADER_BYTES).
+MAX_EXTENDED_BYTES = 4 * 1024 * 1024
+# GUID (32 hex digits: the MD5 of the extended packet), full length, offset.
+_EXTENDED_PREFIX = 40
+_GUID = re.compile(b"[0-9A-Fa-f]{32}")
 
 # Characters XML 1.0 does not allow anywhere in a document.
 _INVALID_XML_CHARS = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
@@ -40,9 +60,10 @@ class XmpError(DirectGeoError, ValueError):
 def parse_xmp(packet: bytes, warnings: Optional[List[str]] = None) -> Dict[str, str]:
     """Properties of an XMP packet as ``{"prefix:Name": "text"}``.
 
-    Keys use fixed prefixes (``drone-dji``, ``tiff``, ``xmp``) whatever the
-    packet declares, so ``drone-dji:GimbalYawDegree`` is found even when a
-    writer bound the DJI namespace to another prefix.  Values are the raw
+    Keys use fixed prefixes (``drone-dji``, ``tiff``, ``xmp``, ``xmpNote``)
+    whatever the packet declares, so ``drone-dji:GimbalYawDegree`` is found
+    even when a writer bound the DJI namespace to another prefix (or wrote
+    its URI without the trailing slash).  Values are the raw
     strings, stripped of surrounding white space.  The first occurrence wins.
     Raises ``XmpError``; a packet read only after repairing its text adds a
     line to ``warnings`` (when given).
@@ -131,3 +152,56 @@ def _packet_body(packet: bytes) -> bytes:
     if end > start >= 0:
         return packet[start:end + len(_ROOT_END)]
     return packet[max(start, 0):].rstrip(b"\x00 \r\n\t")
+
+
+def join_extended(payloads: Iterable[bytes], guid: Optional[str],
+                  warnings: List[str]) -> Optional[bytes]:
+    """The extended XMP packet put together from the ExtendedXMP segment
+    payloads (after their signature, ``core.jpeg.JpegHeader.extended_xmp``)
+    of the GUID ``guid`` that the main packet names (``xmpNote:HasExtendedXMP``;
+    ``None`` when it names none: then the pieces of a single GUID are read,
+    with a warning).  ``None`` with a warning when the pieces are missing,
+    do not fit together or claim more than ``MAX_EXTENDED_BYTES``."""
+    pieces: Dict[str, list] = {}
+    for payload in payloads:
+        if len(payload) < _EXTENDED_PREFIX or not _GUID.fullmatch(payload[:32]):
+            warnings.append("an ExtendedXMP segment has no GUID; ignored")
+            continue
+        total, offset = struct.unpack_from(">II", payload, 32)
+        pieces.setdefault(payload[:32].decode("ascii").upper(), []).append(
+            (offset, total, payload[_EXTENDED_PREFIX:]))
+    if not pieces:
+        return None
+    if guid is None:
+        if len(pieces) > 1:
+            warnings.append("ExtendedXMP of %d packets, none named by the main XMP packet; "
+                            "ignored" % len(pieces))
+            return None
+        guid = next(iter(pieces))
+        warnings.append("ExtendedXMP not named by the main XMP packet (HasExtendedXMP); "
+                        "read anyway")
+    guid = guid.strip().upper()
+    if set(pieces) - {guid}:
+        warnings.append("ExtendedXMP of another packet than the main one names; ignored")
+    if guid not in pieces:
+        if len(guid) == 32:
+            warnings.append("the ExtendedXMP the main XMP packet names is missing")
+        return None
+    parts = sorted(pieces[guid], key=lambda part: part[0])
+    total = parts[0][1]
+    if total > MAX_EXTENDED_BYTES or any(t != total for _, t, _ in parts):
+        warnings.append("ExtendedXMP pieces claim an impossible length; ignored")
+        return None
+    joined = bytearray()
+    for offset, _, data in parts:
+        if offset == len(joined) and offset + len(data) <= total:
+            joined += data
+        elif not (offset + len(data) <= len(joined)
+                  and joined[offset:offset + len(data)] == data):  # else a repeated piece
+            warnings.append("ExtendedXMP pieces do not fit together; ignored")
+            return None
+    if len(joined) != total:
+        warnings.append("ExtendedXMP is incomplete (%d of %d bytes); ignored"
+                        % (len(joined), total))
+        return None
+    return bytes(joined)

@@ -4,7 +4,7 @@ mapping them one by one with progress, cancel and one line per bad photo,
 and output sinks that a cancelled run removes again."""
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Optional
 
 from osgeo import ogr
@@ -324,6 +324,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
     TARGET_CRS = "TARGET_CRS"
     ALTITUDE = "ALTITUDE"
     TAKEOFF_Z = "TAKEOFF_Z"
+    FLYING_HEIGHT = "FLYING_HEIGHT"
     YAW_SOURCE = "YAW_SOURCE"
 
     ALTITUDE_OPTIONS = ("Absolute altitude (AbsoluteAltitude / GPS altitude)",
@@ -369,6 +370,12 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             type=QgsProcessingParameterNumber.Type.Double, optional=True),
             "Ground height at the take-off point, for the take-off + relative mode.",
             advanced=True)
+        self.add(QgsProcessingParameterNumber(
+            self.FLYING_HEIGHT, self.tr("Flying height for photos without one (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, optional=True),
+            "The camera's height above the take-off ground, for photos whose metadata has "
+            "no relative altitude (older DJI cameras): used as their relative altitude, with "
+            "the take-off + relative mode (ALTITUDE, TAKEOFF_Z or a DEM).", advanced=True)
         self.add(QgsProcessingParameterEnum(
             self.YAW_SOURCE, self.tr("Yaw angle"), options=[self.tr(o) for o in
                                                              self.YAW_OPTIONS],
@@ -394,6 +401,14 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             raise QgsProcessingException(self.tr("Cancelled."))
         if not metas:
             raise QgsProcessingException(self.tr("None of the photos could be read."))
+        if parameters.get(self.FLYING_HEIGHT) not in (None, ""):
+            height = self.parameterAsDouble(parameters, self.FLYING_HEIGHT, context)
+            lacking = [m for m in metas if m.rel_alt is None]
+            metas = [replace(m, rel_alt=height) if m.rel_alt is None else m for m in metas]
+            if lacking:
+                feedback.pushInfo(self.tr("{0} photos without a relative altitude fly {1:.2f} m "
+                                          "above the take-off ground (FLYING_HEIGHT)").format(
+                    len(lacking), height))
         cal_path = self.parameterAsFile(parameters, self.CALIBRATION, context) \
             if self.CALIBRATION in parameters else ""
         doc = qgis_io.load_calibration(cal_path, metas, feedback)

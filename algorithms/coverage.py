@@ -11,10 +11,9 @@ from qgis.core import (
     QgsProcessingParameterEnum,
     QgsProcessingParameterFeatureSink,
     QgsProcessingParameterFeatureSource,
-    QgsWkbTypes,
 )
 
-from ..adapter import qgis_io
+from ..adapter import compat, qgis_io
 from ..adapter.fields import make_fields
 from ..core import mapping
 from .base import MappingAlgorithm
@@ -61,8 +60,7 @@ class CoverageAlgorithm(MappingAlgorithm):
         if not source.sourceCrs().isValid():
             raise QgsProcessingException(self.tr("The layer has no CRS."))
         setup = self.mapping_setup(parameters, context, feedback)
-        polygons = QgsWkbTypes.geometryType(source.wkbType()) == \
-            QgsWkbTypes.GeometryType.PolygonGeometry
+        polygons = compat.geometry_type(source.wkbType()) == compat.POLYGON_GEOMETRY
         overlaps = self.parameterAsEnum(parameters, self.MODE, context) == 1
 
         if polygons:
@@ -92,7 +90,7 @@ class CoverageAlgorithm(MappingAlgorithm):
                     if hit:
                         seen_by[i].append(meta.photo)
             else:
-                points = mapping.ground_points(xy, given_z, setup.ground.surface(meta))
+                points = mapping.ground_points(xy, given_z, mapper.surface)
                 visible = mapper.sees(points)[4]
                 for i in visible.nonzero()[0]:
                     seen_by[i].append(meta.photo)

@@ -112,7 +112,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
 
     def _one(self, meta, mapper, setup, gsd, max_range, mask_hidden, target, feedback, start,
              span):
-        surface = setup.ground.surface(meta)
+        surface = mapper.surface
         vertices, _ = mapper.footprint(max_range)
         cell = gsd if gsd > 0 else mapper.gsd_m()
         if not math.isfinite(cell):

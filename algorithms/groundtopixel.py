@@ -92,7 +92,7 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
         def locate(meta, mapper):
             idx = np.arange(len(features)) if wanted is None else np.array(
                 [i for i, key in enumerate(wanted) if key == photo_key(meta.photo)], dtype=int)
-            points = mapping.ground_points(xy[idx], given_z[idx], setup.ground.surface(meta))
+            points = mapping.ground_points(xy[idx], given_z[idx], mapper.surface)
             col, row, _, _, visible, rng = mapper.sees(points)
             for j, i in enumerate(idx):
                 if wanted is not None or visible[j]:

@@ -82,14 +82,16 @@ class GroundSpec:
     value: Optional[float] = None
     dem: Optional[terrain.Dem] = None
 
-    def surface(self, meta):
-        """The ground surface for one photo (a plane, vertical plane or DEM)."""
+    def surface(self, meta, takeoff_z: Optional[float] = None):
+        """The ground surface for one photo (a plane, vertical plane or DEM).
+        The metadata plane is ``abs_alt − rel_alt``; without it, in the
+        take-off + relative altitude mode, the take-off height ``takeoff_z``."""
         if self.known == Ground.PLANE:
-            if meta.ground_z is None:
-                raise ModelError(QT_TRANSLATE_NOOP(
-                    "core", "no absolute and relative altitude: the metadata ground plane is "
-                    "unknown"))
-            return terrain.Plane(meta.ground_z)
+            if meta.ground_z is not None:
+                return terrain.Plane(meta.ground_z)
+            if takeoff_z is not None and meta.rel_alt is not None:
+                return terrain.Plane(float(takeoff_z))
+            raise _no_ground_plane(meta)
         if self.known == Ground.DEM:
             if self.dem is None:
                 raise GroundError(QT_TRANSLATE_NOOP("core", "KNOWN=DEM needs a DEM"))
@@ -102,6 +104,31 @@ class GroundSpec:
             return terrain.VerticalPlane(self.known - Ground.X, float(self.value))
         # programming error: GroundSpec is made from a Ground member
         raise ValueError("unknown ground choice %r" % (self.known,))
+
+
+def _no_ground_plane(meta) -> ModelError:
+    """What the metadata lacks for a ground plane, and what to give instead."""
+    missing = meta.missing_altitudes
+    if missing == ("rel_alt",):
+        return ModelError(QT_TRANSLATE_NOOP(
+            "core", "no relative altitude in the metadata (the absolute altitude was read): the "
+            "take-off ground plane (absolute − relative altitude) is unknown; give a DEM or a "
+            "fixed ground height (KNOWN=Z with VALUE)"))
+    if missing == ("abs_alt",):
+        return ModelError(QT_TRANSLATE_NOOP(
+            "core", "no absolute altitude in the metadata (the relative altitude was read): "
+            "give the take-off ground height (TAKEOFF_Z with ALTITUDE = take-off + relative "
+            "altitude) or a DEM"))
+    if getattr(meta, "exif_alt", None) is not None:
+        return ModelError(QT_TRANSLATE_NOOP(
+            "core", "no usable absolute altitude (the EXIF altitude {0} m is not a camera "
+            "height) and no relative altitude: the camera height is unknown; give the flying "
+            "height above the take-off ground (FLYING_HEIGHT) with the take-off height "
+            "(TAKEOFF_Z and ALTITUDE = take-off + relative altitude) or a DEM"), meta.exif_alt)
+    return ModelError(QT_TRANSLATE_NOOP(
+        "core", "no absolute and no relative altitude in the metadata: the camera height is "
+        "unknown; give the flying height above the take-off ground (FLYING_HEIGHT) with the "
+        "take-off height (TAKEOFF_Z and ALTITUDE = take-off + relative altitude) or a DEM"))
 
 
 def ground_points(xy, given_z, surface) -> np.ndarray:
@@ -365,7 +392,7 @@ def mapper_for(meta, doc: Optional[dict], ground: GroundSpec, epsg: int,
     (None: the uncalibrated rigorous model).  ``yaw_source`` overrides the
     calibration's.  Raises ModelError when the photo's metadata cannot give
     a model, with the reason."""
-    surface = ground.surface(meta)
+    surface = ground.surface(meta, takeoff_z)
     if doc is not None and doc["method"] == Method.PAPER:
         return PaperMapper(meta, surface, doc, epsg)
     correction = Correction() if doc is None else calibration.correction_from_doc(doc)

@@ -83,3 +83,26 @@ def test_p1_frame_matches_xmp_and_exiftool():
     assert m.utm_epsg == 32636
     assert m.dewarp is None
     assert intrinsics_from_metadata(m).source == "focal35"
+
+
+def test_an_old_dji_photo_maps_once_its_flying_height_is_given(run_alg, feedback, tmp_path):
+    """The Phantom 3 frame has its angles in the maker note and no usable
+    altitude (EXIF: 5.777 m below sea level): refused with what to give;
+    given a flying height of 40 m above a take-off ground at 0 m, its
+    footprint lies where a camera 40 m up, looking 75.1° down to the east
+    (yaw 90.5°), sees."""
+    import math
+
+    from qgis.core import QgsVectorLayer
+    folder = os.path.dirname(shared_path("p3-makernote", "DJI_0120.JPG"))
+    result = run_alg("footprints", {"PHOTOS": folder, "OUTPUT": "memory:"}, feedback)
+    assert result["COUNT"] == 0 and "FLYING_HEIGHT" in feedback.errors[0]
+    out = run_alg("footprints", {"PHOTOS": folder, "FLYING_HEIGHT": 40.0, "ALTITUDE": 1,
+                                 "TAKEOFF_Z": 0.0, "TARGET_CRS": "EPSG:32617",
+                                 "OUTPUT": str(tmp_path / "p3.gpkg")})["OUTPUT"]
+    feature = next(QgsVectorLayer(out, "p3", "ogr").getFeatures())
+    assert feature["cam_z"] == pytest.approx(40.0)
+    centre = feature.geometry().centroid().asPoint()
+    east, north = centre.x() - feature["cam_x"], centre.y() - feature["cam_y"]
+    assert math.hypot(east, north) > 40.0 / math.tan(math.radians(75.1)) * 0.8
+    assert east > 5 * abs(north)

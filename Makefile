@@ -1,4 +1,4 @@
-# DirectGeo — make setup | demo | test | zip | bench | fuzz
+# DirectGeo — make setup | demo | test | test-qgis340 | test-qgis344 | zip | bench | fuzz
 SHELL := /bin/bash
 .ONESHELL:
 .SHELLFLAGS := -euo pipefail -c
@@ -6,7 +6,7 @@ PY := .venv/bin/python
 ENV := source tools/env.sh
 DEMO_OUT ?= demo_output
 
-.PHONY: setup demo test test-fast zip bench fuzz clean
+.PHONY: setup demo test test-fast test-qgis340 test-qgis344 zip bench fuzz clean
 
 setup:
 	@tools/setup.sh
@@ -17,6 +17,15 @@ demo: setup
 test: setup
 	@.venv/bin/ruff check --no-cache .
 	@$(ENV); $(PY) -m pytest $(PYTEST_ARGS)
+
+# The same suite on newer QGIS, in Debian root filesystems built once under
+# ~/.cache/directgeo (tools/qgis_root.sh; needs root): 3.40 LTR gates CI,
+# 3.44 (sid, which moves) is for developers.
+test-qgis340:
+	@tools/qgis_root.sh trixie test PYTEST_ARGS="$(PYTEST_ARGS)"
+
+test-qgis344:
+	@tools/qgis_root.sh sid test PYTEST_ARGS="$(PYTEST_ARGS)"
 
 zip: setup
 	@$(PY) tools/make_zip.py --output dist

@@ -5,23 +5,16 @@ the values that go in (NULL, never NaN)."""
 import math
 
 from qgis.core import QgsField, QgsFields
-from qgis.PyQt.QtCore import QDateTime, Qt, QVariant
+from qgis.PyQt.QtCore import QDateTime, Qt
 
-
-def _variant_type(name: str):
-    """A field type that QgsField accepts on Qt5 (QVariant.Type) and Qt6 (QMetaType)."""
-    if hasattr(QVariant, "Type"):
-        return getattr(QVariant.Type, name)
-    from qgis.PyQt.QtCore import QMetaType
-    return getattr(QMetaType.Type, name)
-
+from .compat import field_type
 
 FIELD_TYPES = {
-    "double": _variant_type("Double"),
-    "int": _variant_type("Int"),
-    "string": _variant_type("String"),
-    "datetime": _variant_type("DateTime"),
-    "bool": _variant_type("Bool"),
+    "double": field_type("Double"),
+    "int": field_type("Int"),
+    "string": field_type("String"),
+    "datetime": field_type("DateTime"),
+    "bool": field_type("Bool"),
 }
 
 # photometadata: one point per photo at the camera.

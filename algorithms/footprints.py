@@ -11,10 +11,9 @@ from qgis.core import (
     QgsProcessing,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
-    QgsWkbTypes,
 )
 
-from ..adapter import qgis_io, styles
+from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import (
     FOOTPRINT_FIELDS,
     PAPER_BASIS_FIELDS,
@@ -64,7 +63,7 @@ class FootprintsAlgorithm(MappingAlgorithm):
         paper = setup.method == Method.PAPER
         fields = make_fields(FOOTPRINT_FIELDS + (PAPER_BASIS_FIELDS if paper else ()))
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
-                                         QgsWkbTypes.Type.Polygon, setup.target_crs)
+                                         compat.WkbType.Polygon, setup.target_crs)
         to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
         written = []
 

@@ -11,9 +11,9 @@ from qgis.core import (
     QgsProcessingParameterBoolean,
     QgsProcessingParameterFeatureSink,
     QgsProcessingParameterFile,
-    QgsWkbTypes,
 )
 
+from ..adapter import compat
 from ..adapter.fields import PHOTO_FIELDS, finite_or_none, make_fields, qdatetime
 from ..core.geometry.camera import intrinsics_from_metadata
 from .base import DirectGeoAlgorithm
@@ -80,7 +80,7 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
         paths = self.list_photos(folder, recursive, feedback)
         fields = make_fields(PHOTO_FIELDS)
         sink, dest_id = self.output_sink(
-            parameters, self.OUTPUT, context, fields, QgsWkbTypes.Type.Point,
+            parameters, self.OUTPUT, context, fields, compat.WkbType.Point,
             QgsCoordinateReferenceSystem("EPSG:4326"))
         feedback.pushInfo(self.tr("Reading {0} photos").format(len(paths)))
         count = 0

@@ -17,10 +17,9 @@ from qgis.core import (
     QgsProcessingParameterFeatureSource,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
-    QgsWkbTypes,
 )
 
-from ..adapter import qgis_io, styles
+from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import (
     GROUND_POINT_FIELDS,
     find_field,
@@ -115,7 +114,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         for i in kept:
             fields.append(in_fields[i])
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
-                                         QgsWkbTypes.Type.PointZ, setup.target_crs)
+                                         compat.WkbType.PointZ, setup.target_crs)
         to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
 
         # Rows grouped by photo, so each photo's pixels are mapped in one call.

@@ -12,10 +12,11 @@ from qgis.core import (
     QgsGeometry,
     QgsPointXY,
     QgsProject,
-    QgsWkbTypes,
 )
 from qgis.gui import QgsRubberBand, QgsVertexMarker
 from qgis.PyQt.QtGui import QColor
+
+from ..adapter import compat
 
 FOOTPRINT_COLOR = QColor(255, 140, 0)
 CAMERA_COLOR = QColor(60, 111, 180)
@@ -39,23 +40,23 @@ class CanvasOverlay:
         self._target = None      # map → photo point (x, y)
         self.removed = False
 
-        self.footprint = QgsRubberBand(canvas, QgsWkbTypes.GeometryType.PolygonGeometry)
+        self.footprint = QgsRubberBand(canvas, compat.POLYGON_GEOMETRY)
         self.footprint.setStrokeColor(FOOTPRINT_COLOR)
         self.footprint.setFillColor(QColor(255, 140, 0, 40))
         self.footprint.setWidth(2)
-        self.heading = QgsRubberBand(canvas, QgsWkbTypes.GeometryType.LineGeometry)
+        self.heading = QgsRubberBand(canvas, compat.LINE_GEOMETRY)
         self.heading.setColor(CAMERA_COLOR)
         self.heading.setWidth(2)
         self.camera = self._marker(QgsVertexMarker.IconType.ICON_CIRCLE, CAMERA_COLOR, 12)
         self.camera.setFillColor(QColor(220, 232, 247))
-        self.measure_line = QgsRubberBand(canvas, QgsWkbTypes.GeometryType.LineGeometry)
+        self.measure_line = QgsRubberBand(canvas, compat.LINE_GEOMETRY)
         self.measure_line.setColor(MEASURE_COLOR)
         self.measure_line.setWidth(2)
-        self.measure_area = QgsRubberBand(canvas, QgsWkbTypes.GeometryType.PolygonGeometry)
+        self.measure_area = QgsRubberBand(canvas, compat.POLYGON_GEOMETRY)
         self.measure_area.setStrokeColor(MEASURE_COLOR)
         self.measure_area.setFillColor(QColor(255, 210, 0, 60))
         self.measure_area.setWidth(2)
-        self.points = QgsRubberBand(canvas, QgsWkbTypes.GeometryType.PointGeometry)
+        self.points = QgsRubberBand(canvas, compat.POINT_GEOMETRY)
         self.points.setIcon(QgsRubberBand.IconType.ICON_CIRCLE)
         self.points.setIconSize(9)
         self.points.setColor(POINT_COLOR)
@@ -74,11 +75,11 @@ class CanvasOverlay:
         return marker
 
     def _bands(self):
-        polygon, line = (QgsWkbTypes.GeometryType.PolygonGeometry,
-                         QgsWkbTypes.GeometryType.LineGeometry)
+        polygon, line = (compat.POLYGON_GEOMETRY,
+                         compat.LINE_GEOMETRY)
         return ((self.footprint, polygon), (self.heading, line), (self.measure_line, line),
                 (self.measure_area, polygon),
-                (self.points, QgsWkbTypes.GeometryType.PointGeometry))
+                (self.points, compat.POINT_GEOMETRY))
 
     def items(self):
         return [self.footprint, self.heading, self.camera, self.measure_line,

@@ -5,9 +5,12 @@ session; the plugin is imported as the package ``directgeo`` from
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import tempfile
+import traceback
+import warnings
 
 import pytest
 from pluginpath import PLUGINS, ROOT, SHARED_DATA  # noqa: F401  (ROOT for the tests)
@@ -23,6 +26,42 @@ def shared_path(*parts):
 
 
 _LOADED_PLUGINS = []
+
+# The plugin's own code (not its tests): a DeprecationWarning raised while
+# one of these is on the stack is ours to fix.
+_PLUGIN_CODE = tuple(os.path.join(os.path.realpath(ROOT), name)
+                     for name in ("core", "adapter", "algorithms", "gui", "plugin.py",
+                                  "__init__.py"))
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                       "deprecations_allowed.txt"), encoding="utf-8") as _fh:
+    _ALLOWED_DEPRECATIONS = [re.compile(line.strip()) for line in _fh
+                             if line.strip() and not line.startswith("#")]
+
+
+@pytest.fixture(autouse=True)
+def no_deprecation_from_our_code():
+    """Fail a test on any DeprecationWarning whose traceback passes through
+    the plugin's code (QGIS and Qt APIs deprecated on newer QGIS, NumPy's
+    through pyproj…), but those in tests/deprecations_allowed.txt."""
+    found = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", DeprecationWarning)
+        warnings.simplefilter("always", PendingDeprecationWarning)
+        shown = warnings.showwarning
+
+        def check(message, category, filename, lineno, file=None, line=None):
+            if issubclass(category, (DeprecationWarning, PendingDeprecationWarning)):
+                text = "%s: %s" % (category.__name__, message)
+                ours = [f for f in traceback.extract_stack()[:-1]
+                        if os.path.realpath(f.filename).startswith(_PLUGIN_CODE)]
+                if ours and not any(p.search(text) for p in _ALLOWED_DEPRECATIONS):
+                    found.append("%s (from %s:%d)" % (text, ours[-1].filename,
+                                                      ours[-1].lineno))
+            shown(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = check
+        yield found
+    assert found == [], "deprecated calls in DirectGeo's code:\n" + "\n".join(found)
 
 
 @pytest.fixture

@@ -65,12 +65,22 @@ def transformer(src_epsg: int, dst_epsg: int) -> Transformer:
 
 def lonlat_to_utm(lon_deg, lat_deg, epsg: int):
     """WGS 84 longitude/latitude (degrees) to easting/northing (m) in ``epsg``."""
-    return transformer(WGS84_EPSG, epsg).transform(lon_deg, lat_deg)
+    return _transform(transformer(WGS84_EPSG, epsg), lon_deg, lat_deg)
 
 
 def utm_to_lonlat(x_m, y_m, epsg: int):
     """Easting/northing (m) in ``epsg`` to WGS 84 longitude/latitude (degrees)."""
-    return transformer(epsg, WGS84_EPSG).transform(x_m, y_m)
+    return _transform(transformer(epsg, WGS84_EPSG), x_m, y_m)
+
+
+def _transform(t: Transformer, a, b):
+    """``t.transform(a, b)``, but a pair of 1-element arrays goes through as
+    floats and comes back as arrays of their shape: pyproj ≥ 3.7 converts
+    such arrays to scalars itself, which NumPy ≥ 1.25 deprecates."""
+    if isinstance(a, np.ndarray) and a.ndim and a.size == 1 and np.size(b) == 1:
+        x, y = t.transform(float(a.reshape(-1)[0]), float(np.reshape(b, -1)[0]))
+        return np.full(a.shape, x), np.full(np.shape(b), y)
+    return t.transform(a, b)
 
 
 def utm_and_convergence(lon_deg: float, lat_deg: float, epsg: int):

@@ -67,7 +67,12 @@ def measure(points_xy, epsg: int, closed: bool = False) -> Measurement:
     lon, lat = geodesy.utm_to_lonlat(ring[:, 0], ring[:, 1], epsg)
     lon, lat = np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
     geod = Geod(ellps="WGS84")
-    _, _, geodesic = geod.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
+    if n == 2 and not closed:
+        # One segment as plain floats: pyproj 3.7 turns 1-element arrays into
+        # scalars itself, a conversion NumPy ≥ 1.25 deprecates.
+        geodesic = geod.inv(float(lon[0]), float(lat[0]), float(lon[1]), float(lat[1]))[2]
+    else:
+        _, _, geodesic = geod.inv(lon[:-1], lat[:-1], lon[1:], lat[1:])
     grid = np.hypot(*np.diff(ring, axis=0).T)
     area = area_grid = None
     if closed:

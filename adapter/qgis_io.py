@@ -51,20 +51,39 @@ def transform_geometry(geometry, ct) -> bool:
     return finite_geometry(geometry)
 
 
+def gdal_call(call, *args, **kwargs):
+    """``call(*args, **kwargs)`` of a GDAL function or method, None where it
+    fails: GDAL returns None, or raises RuntimeError where its exceptions are
+    on (newer QGIS's Python turns them on), on a file it cannot read."""
+    try:
+        return call(*args, **kwargs)
+    except RuntimeError:  # user file: GDAL's failure on it is the None the callers check
+        return None
+
+
+def read_image(path):
+    """A photo's pixels as (bands, rows, cols) uint8, decoded by GDAL."""
+    dataset = gdal_call(gdal.Open, path)
+    data = gdal_call(dataset.ReadAsArray) if dataset is not None else None
+    if data is None:
+        raise ModelError(QT_TRANSLATE_NOOP("core", "GDAL cannot decode the image"))
+    return data[None] if data.ndim == 2 else data
+
+
 def read_dem(layer, epsg: int, feedback=None) -> terrain.Dem:
     """A raster layer's first band as a Dem in the UTM grid ``epsg``
     (warped with GDAL, bilinear, when the raster is in another CRS)."""
     if layer is None:
         raise GroundError(QT_TRANSLATE_NOOP("core", "No DEM layer given."))
     source = layer.source()
-    dataset = gdal.Open(source)
+    dataset = gdal_call(gdal.Open, source)
     if dataset is None:
         raise GroundError(QT_TRANSLATE_NOOP("core", "Cannot open the DEM {0}."), source)
     target = utm_crs(epsg)
     if layer.crs().authid() != target.authid():
         if feedback:
             feedback.pushInfo("Warping the DEM to {0}".format(target.authid()))
-        dataset = gdal.Warp("", dataset, format="MEM", dstSRS="EPSG:%d" % epsg,
+        dataset = gdal_call(gdal.Warp, "", dataset, format="MEM", dstSRS="EPSG:%d" % epsg,
                             resampleAlg="bilinear", dstNodata=float("nan"),
                             outputType=gdal.GDT_Float64)
         if dataset is None:
@@ -74,7 +93,10 @@ def read_dem(layer, epsg: int, feedback=None) -> terrain.Dem:
     if rx or ry or dy >= 0:
         raise GroundError(QT_TRANSLATE_NOOP("core", "The DEM {0} is not north-up."), source)
     band = dataset.GetRasterBand(1)
-    heights = band.ReadAsArray().astype(np.float64)
+    heights = gdal_call(band.ReadAsArray)
+    if heights is None:
+        raise GroundError(QT_TRANSLATE_NOOP("core", "Cannot read the DEM {0}."), source)
+    heights = heights.astype(np.float64)
     nodata = band.GetNoDataValue()
     if nodata is not None and not math.isnan(nodata):
         heights[heights == nodata] = np.nan

@@ -14,24 +14,15 @@ from qgis.core import (
     QgsProcessingParameterNumber,
 )
 
-from ..adapter import destinations
+from ..adapter import destinations, qgis_io
 from ..core import georeference, mapping
-from ..core.errors import QT_TRANSLATE_NOOP, GroundError, ModelError, OutputError
+from ..core.errors import QT_TRANSLATE_NOOP, GroundError, OutputError
 from ..core.io import photos
 from .base import MappingAlgorithm
 
 BLOCK_ROWS = 256
 CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "BIGTIFF=IF_SAFER",
                   "BLOCKXSIZE=256", "BLOCKYSIZE=256", "NUM_THREADS=ALL_CPUS"]
-
-
-def read_image(path):
-    """The photo's pixels as (bands, rows, cols) uint8, decoded by GDAL."""
-    dataset = gdal.Open(path)
-    data = dataset.ReadAsArray() if dataset is not None else None
-    if data is None:
-        raise ModelError(QT_TRANSLATE_NOOP("core", "GDAL cannot decode the image"))
-    return data[None] if data.ndim == 2 else data
 
 
 class GeoreferenceAlgorithm(MappingAlgorithm):
@@ -120,7 +111,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
                 "core", "the image centre does not see the ground (no own GSD); give GSD"))
         grid = georeference.grid_for(vertices[:, :2], cell)
         depth = georeference.depth_map_for(mapper, surface, max_range) if mask_hidden else None
-        image = read_image(meta.path)
+        image = qgis_io.read_image(meta.path)
         bands = image.shape[0]
         partial = target + ".part"
         # Cells go into memory first: overviews built there need no
@@ -148,7 +139,8 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
                                     "ALPHA=YES", "COPY_SRC_OVERVIEWS=YES"]
         try:
-            dataset = gdal.GetDriverByName("GTiff").CreateCopy(partial, memory, 0, options)
+            dataset = qgis_io.gdal_call(gdal.GetDriverByName("GTiff").CreateCopy, partial,
+                                        memory, 0, options)
             if dataset is None:
                 raise OutputError(QT_TRANSLATE_NOOP("core", "cannot write {0}"), partial)
             dataset.FlushCache()

@@ -85,7 +85,8 @@ def test_every_family_error_is_raised_with_a_marked_template():
 def test_the_qgis_layers_catch_only_the_family():
     """No ``except ValueError`` / ``RuntimeError`` (or Exception outside the
     two boundaries) in algorithms/, adapter/ or gui/, except around parsing
-    a user's text, which says ``# user text``."""
+    a user's text or a library reading a user's file, which say
+    ``# user text`` / ``# user file``."""
     bad = []
     for path, text in sources("algorithms", "adapter", "gui"):
         lines = text.splitlines()
@@ -96,7 +97,7 @@ def test_the_qgis_layers_catch_only_the_family():
                 node.type, ast.Tuple) else [node.type])]
             line = lines[node.lineno - 1]
             if {"ValueError", "RuntimeError", "TypeError"} & set(names) \
-                    and "# user text" not in line:
+                    and "# user text" not in line and "# user file" not in line:
                 bad.append("%s:%d" % (os.path.relpath(path, ROOT), node.lineno))
             if "Exception" in names and "# a bug" not in line:
                 bad.append("%s:%d" % (os.path.relpath(path, ROOT), node.lineno))

@@ -9,13 +9,14 @@ import os
 from typing import NamedTuple
 
 import numpy as np
-from qgis.core import QgsPointXY, QgsWkbTypes
+from qgis.core import QgsCoordinateReferenceSystem, QgsCsException, QgsPointXY, QgsWkbTypes
 
 from ..core.calibration_run import reference_heights
 from ..core.codes import ObservationKind
-from ..core.errors import QT_TRANSLATE_NOOP, CalibrationError, PaperError
+from ..core.errors import QT_TRANSLATE_NOOP, CalibrationError, DirectGeoError, PaperError
 from ..core.io.photos import photo_key
 from ..core.rigorous import calibration
+from . import qgis_io
 from .fields import number
 from .messages import tr
 
@@ -44,9 +45,11 @@ def kind_of(source):
 
 def read_features(source, kind_label, field_name, index, folder, feedback):
     """The checked features of a reference layer: a CRS, a known photo (by
-    ``photo_key`` in ``index``), a geometry, 4 corners for a polygon.
+    ``photo_key`` in ``index``), a geometry whose vertices have a longitude
+    and latitude, 4 corners for a polygon, numeric col and row for a point.
     ``to_utm`` holds the layer's id until the run's UTM zone is known.
-    None when cancelled; CalibrationError names a bad layer or feature."""
+    None when cancelled; CalibrationError names a bad layer, or every bad
+    feature of it at once (a user fixes them all in one go)."""
     if not source.sourceCrs().isValid():
         raise CalibrationError(QT_TRANSLATE_NOOP(
             "core", "The {0} layer has no CRS: set one so its coordinates can be used."),
@@ -60,34 +63,91 @@ def read_features(source, kind_label, field_name, index, folder, feedback):
         raise CalibrationError(QT_TRANSLATE_NOOP(
             "core", "The {0} layer must hold polygons (footprints) or points (control "
             "points)."), kind_label)
-    out = []
+    out, problems = [], []
     fields = source.fields()
+    to_lonlat = qgis_io.transform(source.sourceCrs(), QgsCoordinateReferenceSystem("EPSG:4326"),
+                                  None)
     for feature in source.getFeatures():
         if feedback.isCanceled():
             return None
-        name = feature.attributes()[field_index]
-        if name is None or (hasattr(name, "isNull") and name.isNull()) or not str(name):
-            raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0} feature {1} names no photo."),
-                                   kind_label.capitalize(), feature.id())
-        label = tr("{0} feature {1} (photo '{2}')").format(kind_label.capitalize(),
-                                                           feature.id(), name)
-        path = index.get(photo_key(str(name)))
-        if path is None:
-            raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0}: no such photo in {1}."),
-                                   label, folder)
-        geometry = feature.geometry()
-        if geometry is None or geometry.isEmpty():
-            raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0} has no geometry."), label)
-        if kind == ObservationKind.CORNER and len(polygon_vertices(geometry)) != 4:
-            raise CalibrationError(QT_TRANSLATE_NOOP(
-                "core", "{0} has {1} corners; a footprint polygon needs exactly 4 (the image "
-                "corners)."), label, len(polygon_vertices(geometry)))
-        out.append(Reference(os.path.abspath(path), geometry, feature.attributes(), fields,
-                             label, kind, id(source)))
+        try:
+            path = _photo_of(feature, field_index, kind, kind_label, index, folder, to_lonlat)
+        except CalibrationError as err:  # this feature's: named with the others
+            problems.append(err)
+            continue
+        out.append(Reference(os.path.abspath(path), feature.geometry(), feature.attributes(),
+                             fields, _label(feature, field_index, kind_label), kind,
+                             id(source)))
+    if problems:
+        raise _all_of(problems, kind_label)
     if not out:
         raise CalibrationError(QT_TRANSLATE_NOOP("core", "The {0} layer has no features."),
                                kind_label)
     return out
+
+
+def _label(feature, field_index, kind_label) -> str:
+    return tr("{0} feature {1} (photo '{2}')").format(
+        kind_label.capitalize(), feature.id(), feature.attributes()[field_index])
+
+
+def _photo_of(feature, field_index, kind, kind_label, index, folder, to_lonlat) -> str:
+    """The photo path of a reference feature, checked (``read_features``);
+    CalibrationError says what is wrong with it."""
+    name = feature.attributes()[field_index]
+    if name is None or (hasattr(name, "isNull") and name.isNull()) or not str(name):
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0} feature {1} names no photo"),
+                               kind_label.capitalize(), feature.id())
+    label = _label(feature, field_index, kind_label)
+    path = index.get(photo_key(str(name)))
+    if path is None:
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0}: no such photo in {1}"), label,
+                               folder)
+    geometry = feature.geometry()
+    if geometry is None or geometry.isEmpty():
+        raise CalibrationError(QT_TRANSLATE_NOOP("core", "{0} has no geometry"), label)
+    vertices = polygon_vertices(geometry) if kind == ObservationKind.CORNER \
+        else [_point(geometry)]
+    if kind == ObservationKind.CORNER and len(vertices) != 4:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "{0} has {1} corners: a footprint polygon needs exactly 4 (the image "
+                    "corners)"), label, len(vertices))
+    if kind == ObservationKind.GCP and any(
+            number(_attribute(feature, name)) is None for name in ("col", "row")):
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "{0}: a control point needs numeric col and row fields"), label)
+    # Vertices outside the CRS's area have no longitude and latitude.
+    lonlat = transformed(vertices, to_lonlat, label)
+    if not (np.all(np.abs(lonlat[:, 0]) <= 180.0) and np.all(np.abs(lonlat[:, 1]) <= 90.0)):
+        raise _untransformable(label)
+    return path
+
+
+def _attribute(feature, name):
+    idx = feature.fields().lookupField(name)
+    return feature.attributes()[idx] if idx >= 0 else None
+
+
+def _point(geometry):
+    """The (x, y, z) of a point geometry (its first part), z NaN for 2D."""
+    point = geometry.constGet()
+    if geometry.isMultipart():
+        point = point.geometryN(0)
+    return (point.x(), point.y(), point.z() if point.is3D() else math.nan)
+
+
+def _untransformable(label):
+    return CalibrationError(QT_TRANSLATE_NOOP(
+        "core", "{0} has vertices its layer's CRS cannot transform (outside the CRS's "
+                "area): check the layer's CRS"), label)
+
+
+def _all_of(problems, kind_label):
+    """One CalibrationError naming each of ``problems`` (DirectGeoErrors)."""
+    if len(problems) == 1:
+        return problems[0]
+    return CalibrationError(QT_TRANSLATE_NOOP("core", "{0:d} {1} features cannot be used: {2}"),
+                            len(problems), kind_label, calibration.joined_errors(problems))
 
 
 def paper_polygons(metas, references):
@@ -95,32 +155,46 @@ def paper_polygons(metas, references):
     method, in the UTM grid of the references' transforms."""
     by_path = {m.path: i for i, m in enumerate(metas)}
     polygons = [None] * len(metas)
+    problems = []
     for ref in references:
         i = by_path[ref.path]
         if polygons[i] is not None:
-            raise PaperError(QT_TRANSLATE_NOOP(
-                "core", "{0}: the paper method takes one footprint per photo."), ref.label)
-        polygons[i] = transformed(polygon_vertices(ref.geometry), ref.to_utm)[:, :2]
+            problems.append(PaperError(QT_TRANSLATE_NOOP(
+                "core", "{0}: the paper method takes one footprint per photo"), ref.label))
+            continue
+        try:
+            polygons[i] = transformed(polygon_vertices(ref.geometry), ref.to_utm,
+                                      ref.label)[:, :2]
+        except CalibrationError as err:
+            problems.append(err)
+    if problems:
+        raise _all_of(problems, tr("reference"))
     return polygons
 
 
 def observations(metas, references, dem, order: int):
     """The rigorous method's observations of ``references`` (of the photos
     ``metas``): a footprint's corners in ``order`` (a
-    ``calibration.CORNER_ORDER_*``), control points with their heights."""
+    ``calibration.CORNER_ORDER_*``), control points with their heights;
+    CalibrationError names every reference that cannot be used."""
     by_path = {m.path: i for i, m in enumerate(metas)}
-    out = []
+    out, problems = [], []
     for ref in references:
         i = by_path[ref.path]
         meta = metas[i]
-        if ref.kind == ObservationKind.CORNER:
-            xy = transformed(polygon_vertices(ref.geometry), ref.to_utm)[:, :2]
-            z = reference_heights(xy, None, dem, meta, ref.label)
-            out.append(calibration.corner_observation(
-                i, np.column_stack([xy, z]), meta.frame_width or meta.width,
-                meta.frame_height or meta.height, order, feature=ref.label))
-        else:
-            out.append(_control_point(i, ref, dem, meta))
+        try:
+            if ref.kind == ObservationKind.CORNER:
+                xy = transformed(polygon_vertices(ref.geometry), ref.to_utm, ref.label)[:, :2]
+                z = reference_heights(xy, None, dem, meta, ref.label)
+                out.append(calibration.corner_observation(
+                    i, np.column_stack([xy, z]), meta.frame_width or meta.width,
+                    meta.frame_height or meta.height, order, feature=ref.label))
+            else:
+                out.append(_control_point(i, ref, dem, meta))
+        except DirectGeoError as err:  # a feature's: named with the others
+            problems.append(err)
+    if problems:
+        raise _all_of(problems, tr("reference"))
     return out
 
 
@@ -129,17 +203,11 @@ def _control_point(i, ref, dem, meta):
     for name in ("col", "row", "z"):
         idx = ref.fields.lookupField(name)
         values[name] = number(ref.attrs[idx]) if idx >= 0 else None
-    if values["col"] is None or values["row"] is None:
-        raise CalibrationError(QT_TRANSLATE_NOOP(
-            "core", "{0}: a control point needs numeric col and row fields."), ref.label)
-    point = ref.geometry.constGet()
-    if ref.geometry.isMultipart():
-        point = point.geometryN(0)
-    xyz = transformed([(point.x(), point.y(), point.z() if point.is3D() else math.nan)],
-                      ref.to_utm)
+    x, y, z_point = _point(ref.geometry)
+    xyz = transformed([(x, y, z_point)], ref.to_utm, ref.label)
     z = values["z"]
-    if z is None and point.is3D() and math.isfinite(point.z()):
-        z = point.z()
+    if z is None and math.isfinite(z_point):
+        z = z_point
     heights = reference_heights(xyz[:, :2], None if z is None else np.array([z]), dem, meta,
                                 ref.label)
     return calibration.Observation(i, np.array([values["col"]]), np.array([values["row"]]),
@@ -167,10 +235,19 @@ def polygon_vertices(geometry):
     return out
 
 
-def transformed(points, transform):
-    """[(x, y, z)] through a QgsCoordinateTransform → (N, 3) array."""
+def transformed(points, transform, label):
+    """[(x, y, z)] through a QgsCoordinateTransform → (N, 3) array; a
+    CalibrationError names the reference ``label`` when a vertex cannot be
+    transformed (outside the CRS's area: an exception, or no finite
+    coordinates)."""
     out = []
     for x, y, z in points:
-        p = transform.transform(QgsPointXY(x, y))
+        try:
+            p = transform.transform(QgsPointXY(x, y))
+        except QgsCsException:
+            raise _untransformable(label) from None
         out.append((p.x(), p.y(), z))
-    return np.array(out, dtype=float)
+    xy = np.array(out, dtype=float).reshape(-1, 3)
+    if not np.all(np.isfinite(xy[:, :2])):
+        raise _untransformable(label)
+    return xy

@@ -50,21 +50,21 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
     GROUP = "Calibration"
     GROUP_ID = "calibration"
     ICON = "calibrate.svg"
-    HELP = ("Learns what the metadata of a camera gets wrong from a few reference photos "
-            "whose ground footprint (a polygon of the photo's 4 image corners) or ground "
-            "control points (points with photo, col, row and optionally z) you know, and "
-            "writes a calibration file for footprints, pixels to ground and the other "
-            "algorithms. The rigorous method (default) fits boresight, focal scale, "
-            "principal point, lens k1 and a camera position offset by robust least squares, "
-            "after trying the 24 axis-aligned camera mountings and both yaw sources, and, "
-            "when the references show them clearly, a level tilt of all cameras, the "
-            "part of the aircraft's lean the gimbal follows and the delay between the "
-            "position fix and the exposure; parameters the references "
-            "cannot determine stay fixed and are reported. The "
-            "paper method reproduces Richter & Chuklin (2024): a search over angle 'views' "
-            "and the calibrated basis of formulas (5)–(9). The optional HTML report has "
-            "every parameter with its uncertainty, the residuals per photo in metres and "
-            "pixels, leave-one-photo-out errors and a picture of the residuals.")
+    HELP = ("Learns what the metadata of a camera gets wrong from a few reference photos whose "
+            "ground footprint (a polygon of the photo's 4 image corners) or ground control points "
+            "(points with photo, col, row and optionally z) you know, and writes a calibration "
+            "file for footprints, pixels to ground and the other algorithms. The rigorous method "
+            "(default) fits boresight, focal scale, principal point, lens k1 and a camera "
+            "position offset by robust least squares, after trying the 24 axis-aligned camera "
+            "mountings and both yaw sources, and, when the references show them clearly, a level "
+            "tilt of all cameras, the part of the aircraft's lean the gimbal follows and the "
+            "delay between the position fix and the exposure; parameters the references cannot "
+            "determine stay fixed and are reported, and a reference photo far out from the others "
+            "is left out of the fit, with a warning. The paper method reproduces Richter & "
+            "Chuklin (2024): a search over angle 'views' and the calibrated basis of formulas "
+            "(5)–(9). The optional HTML report has every parameter with its uncertainty, the "
+            "residuals per photo in metres and pixels, leave-one-out errors and a picture of "
+            "them.")
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFile(
@@ -140,7 +140,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             raise QgsProcessingException(self.tr(
                 "The paper method calibrates from footprint polygons, not control points."))
 
-        index, duplicates = index_by_key(self.list_photos(folder, recursive))
+        index, duplicates = index_by_key(self.list_photos(folder, recursive, feedback))
         for dropped, kept in duplicates:
             feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
                                  .format(dropped, kept))
@@ -161,8 +161,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         transforms = {id(layer): qgis_io.transform(layer.sourceCrs(), utm, context)
                       for layer in (source, extra) if layer is not None}
         features = [f._replace(to_utm=transforms[f.to_utm]) for f in features]
-        dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context) \
-            if parameters.get(self.DEM) else None
+        dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context)
         dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
         feedback.setProgress(15)
 
@@ -185,8 +184,9 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                                        err) from None
         if feedback.isCanceled():
             raise QgsProcessingException(self.tr("Cancelled: no calibration written."))
-        for line in run.log:
-            feedback.pushInfo(line)
+        for push, lines in ((feedback.pushInfo, run.log), (feedback.pushWarning, run.warnings)):
+            for line in lines:
+                push(line)
         run.doc = calibration_run.finish_doc(run.doc, metas[0], "DirectGeo %s"
                                              % qgis_io.plugin_version())
         write_calibration(out_path, run.doc)

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import paper, report
 from .codes import Method, ObservationKind
-from .errors import QT_TRANSLATE_NOOP, GroundError
+from .errors import QT_TRANSLATE_NOOP, GroundError, PaperError
 from .geometry import terrain
 from .io.calibration_file import camera_of
 from .mapping import RigorousMapper, view_to_doc
@@ -38,8 +38,9 @@ REPORT_COLUMNS = ("photo", "kind", "calibrated (ground)", "calibrated (image)", 
 class CalibrationRun:
     """A finished calibration: ``doc`` (the calibration file's content but
     camera and software, see ``finish_doc``), the report's ``parameters``
-    rows, per-photo ``rows`` and ``pictures``, ``notes`` for report and log,
-    and ``log`` lines for the log only."""
+    rows, per-photo ``rows`` and ``pictures``, ``notes`` for the report (the
+    file has them too), ``log`` lines for the log as information and
+    ``warnings`` for the log as warnings (among the notes as well)."""
 
     doc: dict
     parameters: List[list]
@@ -47,6 +48,7 @@ class CalibrationRun:
     pictures: List[report.PhotoPicture]
     notes: List[str]
     log: List[str] = field(default_factory=list)
+    warnings: List[str] = field(default_factory=list)
 
 
 def reference_heights(xy, given, dem, meta, label: str) -> np.ndarray:
@@ -111,6 +113,12 @@ def rigorous_run(metas: Sequence, observations: Sequence[calibration.Observation
     ground errors on ``dem`` (else the plane through each photo's reference
     points); ``feedback`` as ``calibration.calibrate`` takes it."""
     result = calibration.calibrate(metas, observations, epsg, ground=dem, feedback=feedback)
+    warnings = list(result.warnings)
+    if result.determines_nothing:
+        comparison = _paper_comparison(metas, observations, epsg, result.rmse_m)
+        if comparison:
+            warnings.append(comparison)
+    notes = warnings + [n for n in result.notes if n not in result.warnings]
     pictures, rows = [], []
     for obs in result.observations:
         meta = metas[obs.photo_index]
@@ -124,7 +132,8 @@ def rigorous_run(metas: Sequence, observations: Sequence[calibration.Observation
             outline=outline, labels=["TL", "TR", "BR", "BL"] if corner else []))
     for p in result.photos:
         px = np.asarray(p.residuals_px)
-        rows.append([p.photo, p.kind, report.stats_text(p.residuals_m),
+        kind = p.kind + (" (left out of the fit)" if p.left_out else "")
+        rows.append([p.photo, kind, report.stats_text(p.residuals_m),
                      "rms %.2f px, max %.2f px" % (np.sqrt(np.mean(px ** 2)), px.max()),
                      report.stats_text(p.uncalibrated_m), report.stats_text(p.loo_m)])
     parameters = []
@@ -133,12 +142,55 @@ def rigorous_run(metas: Sequence, observations: Sequence[calibration.Observation
             parameters.append([name, result.values[name], result.sigma[name], "fitted"])
         else:
             parameters.append([name, result.values[name], "—", "held fixed"])
-    parameters.append(["mounting", str(result.correction.mounting), "—",
-                       "searched (24 axis-aligned)"])
-    parameters.append(["yaw source", result.correction.yaw_source, "—", "searched"])
-    log = list(result.notes) + ["Fitted: {0}; held fixed: {1}".format(
-        ", ".join(result.free) or "-", ", ".join(result.fixed) or "-")]
-    return CalibrationRun(result.to_doc(), parameters, rows, pictures, result.notes, log)
+    searched = "searched (24 axis-aligned)"
+    chosen = ""
+    if result.search_rms_px is not None:
+        evidence = "chosen by the search: RMS %.1f px" % result.search_rms_px[0]
+        if result.search_rms_px[1] is not None:
+            evidence += " against %.1f px with DJI's standard" % result.search_rms_px[1]
+        searched = evidence + " (24 axis-aligned tried)"
+        chosen = "Determined by the search: camera mounting {0}, {1} yaw; ".format(
+            result.correction.mounting, result.correction.yaw_source)
+    parameters.append(["mounting", str(result.correction.mounting), "—", searched])
+    parameters.append(["yaw source", result.correction.yaw_source, "—",
+                       searched if chosen else "searched"])
+    log = [n for n in notes if n not in warnings] + [
+        "{0}{1}: {2}; held fixed: {3}".format(chosen, "fitted" if chosen else "Fitted",
+                                              ", ".join(result.free) or "-",
+                                              ", ".join(result.fixed) or "-")]
+    doc = dict(result.to_doc(), notes=notes, warnings=warnings)
+    return CalibrationRun(doc, parameters, rows, pictures, notes, log, warnings)
+
+
+# The paper method is compared with a rigorous calibration that learnt
+# nothing when it fits the same footprints this much better (RMS ratio).
+PAPER_CLEARLY_BETTER = 0.5
+
+
+def _paper_comparison(metas, observations, epsg, rigorous_rmse_m) -> Optional[str]:
+    """When the references are footprints, one per photo, what the paper
+    method makes of them — a likely reason why the rigorous model learnt
+    nothing — as a warning; None when it does not apply, fails, or fits
+    no clearly better."""
+    if not all(o.kind == ObservationKind.CORNER for o in observations):
+        return None
+    indices = [o.photo_index for o in observations]
+    if len(set(indices)) != len(indices):
+        return None
+    auto = all(o.candidates is not None for o in observations)
+    # A named order's ground points are already TL, TR, BR, BL.
+    order = calibration.CORNER_ORDER_AUTO if auto else calibration.CORNER_ORDER_TL_TR_BR_BL
+    try:
+        run = paper_run([metas[i] for i in indices], [o.ground[:, :2] for o in observations],
+                        epsg, order)
+    except PaperError:
+        return None
+    paper_m = run.doc["rmse_m"]
+    if not paper_m < PAPER_CLEARLY_BETTER * rigorous_rmse_m:
+        return None
+    return ("the paper method fits these references with RMS %.2f m against %.1f m: they "
+            "follow its model far better than a camera's — calibrate them with the paper "
+            "method" % (paper_m, rigorous_rmse_m))
 
 
 def finish_doc(doc: dict, meta, software: str) -> dict:
@@ -153,13 +205,17 @@ def report_page(run: CalibrationRun, photo_count: int) -> str:
     summary = [["method", doc["method"]], ["camera", "%s %s, %d × %d" % (
         doc["camera"]["make"], doc["camera"]["model"], doc["camera"]["width"],
         doc["camera"]["height"])], ["reference photos", str(photo_count)],
-        ["RMS residual", "%.3f m" % doc["rmse_m"]]]
+        ["RMS residual", _shown(doc["rmse_m"], "%.3f m")]]
     if doc["method"] == Method.RIGOROUS:
-        loo = doc["loo_rmse_m"]
-        summary += [["uncalibrated RMS", "%.3f m" % doc["uncalibrated_rmse_m"]],
-                    ["leave-one-photo-out RMS", "%.3f m" % loo
-                     if loo is not None and math.isfinite(loo) else "—"],
-                    ["RMS residual (pixels)", "%.2f px" % doc["rmse_px"]]]
+        summary += [["uncalibrated RMS", _shown(doc["uncalibrated_rmse_m"], "%.3f m")],
+                    ["leave-one-photo-out RMS", _shown(doc["loo_rmse_m"], "%.3f m")],
+                    ["RMS residual (pixels)", _shown(doc["rmse_px"], "%.2f px")]]
     return report.html_report(
         "DirectGeo calibration — %s method" % doc["method"], summary, run.parameters,
         run.rows, REPORT_COLUMNS, report.residual_svg(run.pictures), run.notes)
+
+
+def _shown(value, text: str) -> str:
+    """A figure of the document in ``text`` ("—" when there is none: the
+    file holds None for a figure without data)."""
+    return text % value if value is not None and math.isfinite(value) else "—"

@@ -22,6 +22,8 @@ def test_nadir_rtk_survey_with_four_reference_footprints(tmp_path):
     # RTK positions are trusted: no offset is fitted to absorb noise.
     assert not {"offset_east_m", "offset_north_m", "offset_up_m"} & set(result.free)
     assert result.correction.mounting == 0 and result.correction.yaw_source == "gimbal"
+    # A good flight loses no reference photo, and nothing to warn about.
+    assert not any(p.left_out for p in result.photos) and result.warnings == []
 
 
 def test_oblique_flight_over_hills_with_control_points(tmp_path):
@@ -29,6 +31,7 @@ def test_oblique_flight_over_hills_with_control_points(tmp_path):
     assert all(scenarios.meets("hills", cal, unc).values()), scenarios.meets("hills", cal, unc)
     # The barometric bias (+3 m) is found.
     assert result.values["offset_up_m"] == pytest.approx(-3.0, abs=1.0)
+    assert not any(p.left_out for p in result.photos) and result.warnings == []
 
 
 def test_injected_parameters_are_recovered_within_their_sigma(tmp_path):
@@ -104,15 +107,15 @@ def test_too_few_observations_fit_fewer_parameters_and_say_so(tmp_path):
     drone = make_flight(flight, height_agl=100.0, pitch=-60.0)
     metas = scenarios.read_photos(drone, tmp_path)
     rng = np.random.default_rng(9)
-    obs = gcp_observations(drone, [3], rng, per_photo=2)
-    result = calibration.calibrate([metas[3]], obs, drone.epsg)
+    ref = [3, 14]
+    obs = gcp_observations(drone, ref, rng, per_photo=2)
+    result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg)
     assert len(result.free) <= 3
     assert any("too few observations" in n for n in result.notes)
-    assert any("leave-one-photo-out" in n for n in result.notes)
-    assert math.isnan(result.loo_rmse_m)
-    # Not asked for, it is not missed.
-    quiet = calibration.calibrate([metas[3]], obs, drone.epsg, leave_one_out=False)
-    assert not any("leave-one-photo-out" in n for n in quiet.notes)
+    assert all(len(photo.loo_m) == 2 for photo in result.photos)
+    # Not asked for, it is not computed.
+    quiet = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg, leave_one_out=False)
+    assert math.isnan(quiet.loo_rmse_m) and quiet.to_doc()["loo_rmse_m"] is None
 
 
 def test_leave_one_out_and_uncalibrated_errors_are_reported(tmp_path):
@@ -142,6 +145,7 @@ def test_real_p4rtk_frames_leave_one_frame_out():
     # exposure lags the RTK fix (about 80 ms at 7 m/s): every fold finds both.
     assert all("gimbal_follow" in r.free for r in results)
     assert all(0.03 < r.values["time_offset_s"] < 0.15 for r in results)
+    assert not any(p.left_out for r in results for p in r.photos)
     for result in results:
         # The GPS-to-SfM shift (about 1.5 m south-west) is learnt every time.
         assert result.values["offset_east_m"] < -0.8
@@ -277,7 +281,9 @@ def test_references_that_determine_nothing_keep_the_metadata(tmp_path):
                                    drone.epsg)
     assert result.free == []
     assert not any(result.values.values())
-    assert any("determine no parameter" in n for n in result.notes)
+    # Not a silent success: a warning, with the likely reason.
+    warning = next(w for w in result.warnings if "determine no parameter" in w)
+    assert warning in result.notes and "within what the photos' own errors" in warning
     assert result.loo_rmse_m == pytest.approx(result.uncalibrated_rmse_m)
 
 

@@ -251,6 +251,18 @@ def with_flight(drone: VirtualDrone, **changes) -> VirtualDrone:
     return replace(drone, flight=replace(drone.flight, **changes))
 
 
+def with_yaw_error(drone: VirtualDrone, indices, error_deg: float) -> VirtualDrone:
+    """The drone with the metadata of shots ``indices`` written with both
+    yaws (gimbal and flight) ``error_deg`` off — a grossly wrong photo, as
+    a compass or an XMP writer can make one (the truth is unchanged)."""
+    for i in indices:
+        shot = drone.shots[i]
+        spec = shot.meta_spec
+        shot.meta_spec = replace(spec, yaw=round(_wrap(spec.yaw + error_deg), 2),
+                                 flight_yaw=round(_wrap(spec.flight_yaw + error_deg), 2))
+    return drone
+
+
 def write_geojson(path, features, epsg: int):
     """A GeoJSON FeatureCollection in EPSG ``epsg`` (named CRS member, which
     GDAL reads): ``features`` are (geometry dict, properties dict)."""
@@ -265,12 +277,13 @@ def write_geojson(path, features, epsg: int):
 
 
 def reference_polygons(drone: VirtualDrone, shots: Sequence[Shot], path, noise_m=0.0,
-                       rng=None, start_vertex=0, reverse=False):
+                       rng=None, start_vertex=0, reverse=False, shift_m=(0.0, 0.0)):
     """The true footprints of ``shots`` as polygons (TL, TR, BR, BL from
-    ``start_vertex``, optionally reversed), with digitising noise."""
+    ``start_vertex``, optionally reversed), with digitising noise, moved by
+    ``shift_m`` (east, north) as if digitised on a map in another datum."""
     feats = []
     for shot in shots:
-        corners = drone.footprint_polygon(shot)[:, :2]
+        corners = drone.footprint_polygon(shot)[:, :2] + np.asarray(shift_m, dtype=float)
         if noise_m:
             corners = corners + rng.normal(0.0, noise_m, corners.shape)
         order = [(start_vertex + k) % 4 for k in range(4)]

@@ -247,7 +247,8 @@ class Problem:
         m = np.transpose(r @ bore, (0, 2, 1))              # M = (E·G·R·B)ᵀ, (N, 3, 3)
         d = self.ground - centre
         cam = np.einsum("nij,nj->ni", m, d)
-        z = np.where(cam[:, 2] > 1e-9, cam[:, 2], 1e-9)
+        front = cam[:, 2] > 1e-9
+        z = np.where(front, cam[:, 2], 1e-9)
         x, y = cam[:, 0] / z, cam[:, 1] / z
         fx, fy, _, _, lens = self._interior(v)
         k1, k2, k3, p1, p2 = lens.k1, lens.k2, lens.k3, lens.p1, lens.p2
@@ -266,6 +267,9 @@ class Problem:
         dpix = np.empty_like(dxy)                           # d(col, row)/dc
         dpix[:, 0] = fx[:, None] * (j11[:, None] * dxy[:, 0] + j12[:, None] * dxy[:, 1])
         dpix[:, 1] = fy[:, None] * (j12[:, None] * dxy[:, 0] + j22[:, None] * dxy[:, 1])
+        # A point behind the camera has the constant residual ``project``
+        # gives it: no slope (1/z there would swamp the normal equations).
+        dpix[~front] = 0.0
 
         def skew(a):
             out = np.zeros((n, 3, 3))
@@ -296,6 +300,7 @@ class Problem:
         shared[:, 1, c["principal_row_px"]] = self.height / self.ref_size[1]
         shared[:, 0, c["k1_delta"]] = fx * x * r2
         shared[:, 1, c["k1_delta"]] = fy * y * r2
+        shared[~front] = 0.0
         jac_e = dpix @ photo / self.sigma_px[:, None, None]
         jac_p = shared / self.sigma_px[:, None, None]
         return (np.concatenate([jac_p[:, 0], jac_p[:, 1]]),
@@ -562,11 +567,62 @@ def leave_one_photo_out(problem: Problem, solution: Solution, free) -> dict:
     total = s_i.sum(axis=0) + np.diag(_prior_terms(solution.p, free)[0] ** 2)
     out = {}
     for i in np.unique(problem.obs_photo):
-        step = np.linalg.solve(total - s_i[i] + 1e-9 * np.eye(m), b_i[i])
+        # A parameter only photo i determined does not move without it.
+        step = symmetric_inverse(total - s_i[i] + 1e-9 * np.eye(m))[0] @ b_i[i]
         p = solution.p.copy()
         p[free_idx] += step * SCALE[free_idx]
         out[int(i)] = p
     return out
+
+
+def photo_misfit(problem: Problem, p, photo_sigma, floor_sigma) -> np.ndarray:
+    """Per photo (n_photos,; NaN without observations), its reprojection
+    residuals under the shared parameters ``p`` alone — its own errors not
+    fitted — in units of what they are expected to be: the observation's
+    error, and the photo's own attitude and position errors of σ
+    ``photo_sigma`` (n_photos, 6; the fit's variance components, never
+    below ``floor_sigma``) — an attitude error δ moves a pixel by about f·δ,
+    a position error s by f·s/range.  The rms over the photo's residuals:
+    about 1 for a photo the model explains, however far from the camera and
+    whatever its kind of reference."""
+    col, row = problem.project(p)
+    sigma = np.maximum(np.asarray(photo_sigma, dtype=float), floor_sigma)
+    attitude = sigma[:, :3].max(axis=1)[problem.obs_photo]
+    position = sigma[:, 3:].max(axis=1)[problem.obs_photo]
+    f = 0.5 * (problem.fx + problem.fy)
+    rng = np.maximum(np.linalg.norm(problem.ground - problem.C, axis=1), 1.0)
+    expected = problem.sigma_px ** 2 + (f * attitude) ** 2 + (f * position / rng) ** 2
+    squares = ((col - problem.col) ** 2 + (row - problem.row) ** 2) / expected
+    n = problem.n_photos
+    count = 2 * np.bincount(problem.obs_photo, minlength=n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.sqrt(_per_photo(problem.obs_photo, n, squares) / count)
+
+
+def free_resection(problem: Problem, max_iter: int = 60) -> np.ndarray:
+    """The pixel residuals (N,) of the observations when each photo's
+    position and attitude are free (its own errors without a prior) and the
+    focal length too: how well *any* camera pose fits a photo's references,
+    whatever its metadata say.  Each photo's heading is started at the
+    metadata's and at a quarter, half and three quarters of a turn from it,
+    and the best is kept, so a yaw written half a turn off still finds its
+    pose."""
+    n = problem.n_photos
+    free = np.zeros(len(NAMES), dtype=bool)
+    free[_COLUMN["focal_scale"]] = True
+    # σ far above any pose change: the photo errors' prior does not hold them.
+    sigma = np.tile([1.0, 1.0, 1.0, 1000.0, 1000.0, 1000.0], (n, 1))
+    best, best_cost = None, np.inf
+    for quarter in range(4):
+        trial = copy.copy(problem)
+        trial.R = rotation.rot_z(quarter * math.pi / 2.0) @ problem.R
+        p, e, cost = _levenberg_marquardt(trial, np.zeros(len(NAMES)), np.zeros((n, 6)), free,
+                                          sigma, max_iter, 1e-9)
+        if cost < best_cost:
+            best, best_cost = (trial, p, e), cost
+    trial, p, e = best
+    col, row = trial.project(p, e)
+    return np.hypot(col - problem.col, row - problem.row)
 
 
 def _damped_step(a_pp, a_pe, a_ee, g_p, g_e, lam):
@@ -592,20 +648,58 @@ def _damped_step(a_pp, a_pe, a_ee, g_p, g_e, lam):
 
 def _marginals(a_pp, a_pe, a_ee):
     """Covariance of the shared parameters (units of SCALE) and posterior
-    variances of the photo errors (n, 6; in units of their σ²)."""
+    variances of the photo errors (n, 6; in units of their σ²).
+
+    A parameter the equations leave undetermined (it takes part in a
+    direction without information: references that cannot tell it from
+    others) gets an infinite variance, so ``worst_determined`` holds it
+    first; the photo errors' variances leave such directions out, as if
+    they were held."""
     m = len(a_pp)
     if a_ee is None:
-        cov = np.linalg.inv(a_pp + 1e-9 * np.eye(m)) if m else np.zeros((0, 0))
-        return cov, None
-    inv_ee = np.linalg.inv(a_ee)
+        return _with_infinite(*symmetric_inverse(a_pp + 1e-9 * np.eye(m))), None
+    inv_ee = np.linalg.inv(a_ee)  # regular: A_ee ≥ I, the photo errors' prior
     t = np.einsum("mnk,nkl->mnl", a_pe, inv_ee)
     s = a_pp - np.einsum("mnl,qnl->mq", t, a_pe)
-    cov = np.linalg.inv(s + 1e-9 * np.eye(m)) if m else np.zeros((0, 0))
+    inverse, undetermined = symmetric_inverse(s + 1e-9 * np.eye(m))
     # Var(e) = A_ee⁻¹ + A_ee⁻¹ A_ep S⁻¹ A_pe A_ee⁻¹ (diagonal), in σ units.
     var = np.einsum("nkk->nk", inv_ee)
     if m:
-        var = var + np.einsum("mnk,mq,qnk->nk", t, cov, t)
-    return cov, var
+        var = var + np.einsum("mnk,mq,qnk->nk", t, inverse, t)
+    return _with_infinite(inverse, undetermined), var
+
+
+def _with_infinite(inverse, undetermined):
+    cov = inverse.copy()
+    cov[undetermined, undetermined] = np.inf
+    return cov
+
+
+# Below this eigenvalue of a normal matrix scaled to a unit diagonal (whose
+# largest eigenvalue is at least 1) a direction carries rounding, not data.
+RANK_TOLERANCE = 1e-12
+
+
+def symmetric_inverse(normal):
+    """The inverse of a symmetric positive semi-definite normal matrix (m,
+    m) on the directions it determines (a pseudo-inverse, taken on the
+    matrix scaled to a unit diagonal so that parameters of any unit
+    compare), and which parameters take part in a direction it leaves
+    undetermined ((m,) bool).  A regular matrix gets its inverse and none."""
+    m = len(normal)
+    if not m:
+        return np.zeros((0, 0)), np.zeros(0, dtype=bool)
+    if not np.all(np.isfinite(normal)):
+        # Only a residual that is not finite (a bug upstream) gets here.
+        raise np.linalg.LinAlgError("normal equations that are not finite")
+    diag = np.diag(normal)
+    scale = np.where(diag > 0, 1.0 / np.sqrt(np.where(diag > 0, diag, 1.0)), 0.0)
+    scaled = normal * np.outer(scale, scale)
+    values, vectors = np.linalg.eigh(0.5 * (scaled + scaled.T))
+    kept = values > RANK_TOLERANCE * max(float(values.max()), 1.0)
+    inverse = (vectors[:, kept] / values[kept]) @ vectors[:, kept].T
+    undetermined = (diag <= 0) | (np.sum(vectors[:, ~kept] ** 2, axis=1) > 1e-6)
+    return inverse * np.outer(scale, scale), undetermined
 
 
 NO_INFORMATION = 1e-9  # a parameter's data precision below this: the data say nothing
@@ -660,7 +754,7 @@ def bias_test(problem: Problem, solution: Solution, free, group, nu=math.inf) ->
     factor = _variance_factor(problem, solution.p, solution.e if solution.photo_sigma.any()
                               else None, free)
     # The group's posterior precision (SCALE units, before the variance factor).
-    q = np.linalg.inv((solution.cov / factor)[np.ix_(in_group, in_group)])
+    q = symmetric_inverse((solution.cov / factor)[np.ix_(in_group, in_group)])[0]
     prior = np.diag(_prior_terms(solution.p, free)[0][in_group] ** 2)
     data = q - prior
     informed = np.diag(data) > NO_INFORMATION * np.diag(q)
@@ -669,7 +763,7 @@ def bias_test(problem: Problem, solution: Solution, free, group, nu=math.inf) ->
         return 0.0, 0, math.inf
     m = solution.p[idx[in_group]] / SCALE[idx[in_group]]
     qm = (q @ m)[informed]
-    stat = float(qm @ np.linalg.solve(data[np.ix_(informed, informed)], qm)) / factor
+    stat = float(qm @ symmetric_inverse(data[np.ix_(informed, informed)])[0] @ qm) / factor
     return stat, dof, statistics.wald_bound(dof, nu)
 
 
@@ -686,11 +780,12 @@ def worst_determined(cov, free, p=None, significance=None, max_correlation=0.995
     idx = np.nonzero(free)[0]
     sig = np.sqrt(np.clip(np.diag(cov), 0.0, None)) * SCALE[idx]
     ratio = np.where(np.isfinite(sig), sig / DETERMINED_SIGMA[idx], np.inf)
-    if p is not None and significance is not None:
-        weak = (significance[idx] > 0) & (np.abs(p[idx]) < significance[idx] * sig)
-        ratio = np.where(weak, np.maximum(ratio, 1.0), ratio)
-    d = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
-    corr = cov / np.outer(d, d)
+    with np.errstate(invalid="ignore"):  # an undetermined parameter's infinite σ
+        if p is not None and significance is not None:
+            weak = (significance[idx] > 0) & (np.abs(p[idx]) < significance[idx] * sig)
+            ratio = np.where(weak, np.maximum(ratio, 1.0), ratio)
+        d = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
+        corr = cov / np.outer(d, d)
     flat = ~np.isfinite(PRIOR_SIGMA[idx])
     for a in range(len(idx)):
         for b in range(a + 1, len(idx)):

@@ -36,6 +36,18 @@ that would override trusted metadata (RTK positions, DJI's factory lens
 calibration) without a clear (3σ) reason are held at zero, and reported.
 Uncertainties come from the Jacobian; every photo also gets a
 leave-one-photo-out ground error.
+
+The references are the user's own data, often wrong.  What cannot
+calibrate is refused with a CalibrationError saying what is wrong and what
+to check, every bad photo named at once: references on one photo only, on
+one line or at one place, above the cameras out of their view, farther
+from a photo's footprint than its metadata can be off, control points no
+camera pose fits.  A reference photo whose residuals stand far out from the
+others' (a yaw half a turn off, another photo's references) is left out of
+the fit and named in the warnings, its residuals shown under the
+calibration without it.  References that determine nothing are a warning,
+with the likely reason; a mounting or yaw source the search chose is a
+determined parameter, reported with its evidence.
 """
 
 import math
@@ -57,7 +69,10 @@ from .adjustment import (
     SCALE,
     Problem,
     bias_test,
+    free_resection,
     leave_one_photo_out,
+    mounting_swap,
+    photo_misfit,
     position_prior,
     scale_dof,
     soft_l1_cost,
@@ -108,6 +123,7 @@ class PhotoResult:
     uncalibrated_m: List[float]
     loo_m: List[float] = field(default_factory=list)
     corner_order: Optional[int] = None
+    left_out: bool = False  # left out of the fit (an outlier), its residuals under it
 
 
 @dataclass
@@ -123,8 +139,18 @@ class RigorousCalibration:
     uncalibrated_rmse_m: float
     loo_rmse_m: float
     loo_median_m: float
-    notes: List[str]
+    notes: List[str]   # the warnings first
     observations: List[Observation] = field(default_factory=list)  # corner orders chosen
+    warnings: List[str] = field(default_factory=list)  # the notes the user must see
+    # A mounting or yaw source other than DJI's standard chosen: the RMS (px,
+    # a boresight fitted) of the chosen and of the standard (None: not tried).
+    search_rms_px: Optional[tuple] = None
+
+    @property
+    def determines_nothing(self) -> bool:
+        """No parameter fitted and DJI's standard mounting and yaw kept: the
+        metadata are used as they are."""
+        return not self.free and self.search_rms_px is None
 
     def to_doc(self) -> dict:
         """The method's part of the calibration file (core.calibration_file);
@@ -151,18 +177,24 @@ class RigorousCalibration:
             "free": self.free,
             "fixed": self.fixed,
             "sigma": self.sigma,
-            "rmse_m": self.rmse_m,
-            "rmse_px": self.rmse_px,
-            "uncalibrated_rmse_m": self.uncalibrated_rmse_m,
-            "loo_rmse_m": self.loo_rmse_m,
-            "loo_median_m": self.loo_median_m,
+            "rmse_m": _finite_or_none(self.rmse_m),
+            "rmse_px": _finite_or_none(self.rmse_px),
+            "uncalibrated_rmse_m": _finite_or_none(self.uncalibrated_rmse_m),
+            "loo_rmse_m": _finite_or_none(self.loo_rmse_m),
+            "loo_median_m": _finite_or_none(self.loo_median_m),
             "notes": self.notes,
+            "warnings": self.warnings,
             "photos": [{"photo": p.photo, "kind": p.kind, "residuals_px": p.residuals_px,
                         "residuals_m": p.residuals_m, "uncalibrated_m": p.uncalibrated_m,
-                        "loo_m": p.loo_m,
-                        "rmse_m": _rms(p.residuals_m), "corner_order": p.corner_order}
+                        "loo_m": p.loo_m, "rmse_m": _finite_or_none(_rms(p.residuals_m)),
+                        "corner_order": p.corner_order, "left_out": p.left_out}
                        for p in self.photos],
         }
+
+
+def _finite_or_none(value):
+    """A number for the calibration file, which holds no NaN (None instead)."""
+    return value if math.isfinite(value) else None
 
 
 def correction_from_doc(doc: dict) -> Correction:
@@ -289,12 +321,39 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     or None: the horizontal plane through each reference point) is what
     ground errors are measured on.  ``feedback`` optionally gets
     ``progress(fraction, text)`` calls and is asked ``canceled()``.
+
+    References that cannot calibrate are refused with a CalibrationError
+    saying what is wrong and what to check (``_check_spread``,
+    ``_check_references``); a reference photo whose residuals stand far out
+    from the others' is left out of the fit, named in the warnings
+    (``_outlier``).
     """
+    try:
+        return _calibrate(metas, observations, epsg, ground, takeoff_z, mountings,
+                          yaw_sources, leave_one_out, feedback)
+    except np.linalg.LinAlgError as err:
+        # The last resort: the checks of the references and the adjustment's
+        # pseudo-inverses leave no singular system; should one be left, the
+        # user reads what to check, not a traceback.
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "the references give equations that cannot be solved ({0}): check that "
+                    "each lies on the photo it names and that they spread over the photos"),
+            str(err)) from err
+
+
+def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sources,
+               leave_one_out, feedback) -> RigorousCalibration:
     notes: List[str] = []
+    warnings: List[str] = []
     if not observations:
         raise CalibrationError(QT_TRANSLATE_NOOP("core", "no reference observations"))
     used = sorted({o.photo_index for o in observations})
-    n_obs = sum(len(o.col) for o in observations)
+    if len(used) < 2:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "references on one photo only ({0}): the camera's errors cannot be told "
+                    "from that photo's own attitude and position errors; add references on "
+                    "more photos (best several, on both flight directions)"),
+            metas[used[0]].photo)
     mountings = list(range(24)) if mountings is None else list(mountings)
     base = {}
     for yaw_source in yaw_sources:
@@ -310,43 +369,407 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
     if not base:
         raise CalibrationError(QT_TRANSLATE_NOOP(
             "core", "no reference photo has the metadata a camera model needs"))
+    metadata_models = base.get("gimbal") or next(iter(base.values()))
+    _check_spread(metadata_models, observations)
+    _check_heights(metas, metadata_models, observations)
 
     # 1. Mounting, yaw source and polygon corner orders, with zero correction.
+    mounting, yaw_source, observations, search_rms_px = _search(base, observations, mountings)
+    models = base[yaw_source]
+    chosen = mounting != 0 or yaw_source != "gimbal"
+    if chosen:
+        evidence = "" if search_rms_px[1] is None else (
+            ": with a boresight fitted, the references fit it with RMS %.1f px against "
+            "%.1f px under DJI's standard (mounting 0, gimbal yaw)" % search_rms_px)
+        notes.append("camera mounting %d with %s yaw chosen, fitting clearly better than DJI's "
+                     "standard%s" % (mounting, yaw_source, evidence))
+    _progress(feedback, 0.3, "mounting and yaw source chosen")
+    _check_references(metas, models, observations, mounting)
+
+    # 2. Which parameters to fit (``_fit``); a reference photo whose residuals
+    # stand far out is left out and the fit redone without it (``_outlier``).
+    convergence = [m.convergence_deg for m in models]
+    motion = (projection.body_tilts(metas, convergence),
+              projection.velocities(metas, convergence))
+    prior_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
+                             position_prior(metas)])
+    kept = list(observations)
+    left_out: List[int] = []
+    while True:
+        solution, free, fit_notes = _fit(metas, models, kept, mounting, motion, feedback)
+        outlier = _outlier(metas, Problem(models, kept, mounting, *motion), solution,
+                           prior_sigma, len(used), len(left_out))
+        if outlier is None:
+            break
+        left_out.append(outlier)
+        kept = [o for o in kept if o.photo_index != outlier]
+    notes += fit_notes
+    p, cov = solution.p, solution.cov
+    fixed = [n for n, f in zip(NAMES, free) if not f]
+    _progress(feedback, 0.6, "parameters fitted")
+
+    sig_all = np.full(len(NAMES), np.nan)
+    sig_all[free] = np.sqrt(np.clip(np.diag(cov), 0, None)) * SCALE[free]
+    everything = Problem(models, observations, mounting, *motion)
+    correction = correction_from_vector(p, mounting, yaw_source, everything.ref_size)
+    uncalibrated = Correction()
+
+    # 3. Residuals per photo, in pixels and on the ground; uncalibrated too;
+    # the photos left out of the fit as well (under the calibration without them).
+    col, row = everything.project(p)
+    px = np.hypot(col - everything.col, row - everything.row)
+    photos: Dict[int, PhotoResult] = {}
+    start = 0
+    for o in observations:
+        n = len(o.col)
+        meta = metas[o.photo_index]
+        res = photos.setdefault(o.photo_index, PhotoResult(
+            photo=meta.photo, kind=o.kind, residuals_px=[], residuals_m=[], uncalibrated_m=[],
+            corner_order=o.corner_order, left_out=o.photo_index in left_out))
+        res.residuals_px += [float(v) for v in px[start:start + n]]
+        res.residuals_m += _ground_errors(meta, o, correction, epsg, ground, takeoff_z)
+        res.uncalibrated_m += _ground_errors(meta, o, uncalibrated, epsg, ground, takeoff_z)
+        start += n
+
+    # 4. Leave one photo out: the fit without it, measured on it.  A photo
+    # left out of the fit already is: its leave-one-out errors are its residuals.
+    fitted = [i for i in used if i not in left_out]
+    if leave_one_out:
+        loo_p = leave_one_photo_out(Problem(models, kept, mounting, *motion), solution, free)
+        for k, photo_index in enumerate(fitted):
+            if _canceled(feedback):
+                raise CalibrationError(QT_TRANSLATE_NOOP("core", "cancelled"))
+            loo = correction_from_vector(loo_p[photo_index], mounting, yaw_source,
+                                         correction.reference_size)
+            photos[photo_index].loo_m = [
+                e for o in observations if o.photo_index == photo_index
+                for e in _ground_errors(metas[photo_index], o, loo, epsg, ground, takeoff_z)]
+            _progress(feedback, 0.6 + 0.4 * (k + 1) / len(fitted), "leave-one-out")
+        for photo_index in left_out:
+            photos[photo_index].loo_m = list(photos[photo_index].residuals_m)
+
+    results = [photos[i] for i in used]
+    inside = [photos[i] for i in fitted]
+    all_m = np.concatenate([r.residuals_m for r in inside])
+    if not all_m.size:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "under the calibration no reference point's pixel reaches the ground: "
+                    "check that the DEM covers the references"))
+    unc_m = np.concatenate([r.uncalibrated_m for r in inside])
+    loo_m = np.concatenate([r.loo_m for r in inside]) if any(r.loo_m for r in inside) \
+        else np.array([])
+    rmse_px = _rms(np.concatenate([r.residuals_px for r in inside]))
+    if left_out:
+        misfit = photo_misfit(everything, p, solution.photo_sigma, prior_sigma)
+        typical_m = float(np.median([_rms(r.residuals_m) for r in inside]))
+    for i in left_out:
+        warnings.append(
+            "photo %s left out of the fit: its residuals stand far out from the other "
+            "reference photos' (RMS %.1f m against a median of %.1f m; %.0f times what its own "
+            "errors explain, the others %.1f times): its yaw, position or references are wrong "
+            "(a yaw half a turn off looks so); the calibration is fitted without it, its "
+            "residuals are shown under it" % (metas[i].photo, _rms(photos[i].residuals_m),
+                                              typical_m, misfit[i],
+                                              float(np.median(misfit[fitted]))))
+    if not free.any():
+        if chosen:
+            notes.append("the references determine the camera mounting and yaw source, no "
+                         "other parameter")
+        else:
+            warnings.append(
+                "the references determine no parameter; the metadata is used as is (RMS "
+                "%.1f m, %.0f px on the reference photos): %s" % (
+                    _rms(all_m), rmse_px, _nothing_learnt_reason(
+                        photo_misfit(everything, p, prior_sigma, prior_sigma)[fitted])))
+    return RigorousCalibration(
+        correction=correction, free=[n for n, f in zip(NAMES, free) if f], fixed=fixed,
+        values=dict(zip(NAMES, map(float, p))),
+        sigma={n: float(s) for n, s, f in zip(NAMES, sig_all, free) if f},
+        photos=results, rmse_px=rmse_px, rmse_m=_rms(all_m),
+        uncalibrated_rmse_m=_rms(unc_m),
+        loo_rmse_m=_rms(loo_m) if loo_m.size else math.nan,
+        loo_median_m=float(np.median(loo_m)) if loo_m.size else math.nan,
+        notes=warnings + notes, observations=list(observations), warnings=warnings,
+        search_rms_px=search_rms_px if chosen else None)
+
+
+def _nothing_learnt_reason(misfit) -> str:
+    """Why references may determine no parameter, from how well the
+    metadata fit them: ``misfit`` per reference photo
+    (``adjustment.photo_misfit`` at the a-priori σ of the photos' own
+    errors; 1: they explain it)."""
+    typical = float(np.median(misfit))
+    if typical > OUTLIER_MISFIT:
+        return ("they disagree with the metadata %.0f times more than the photos' own errors "
+                "are expected to, and no camera parameter explains it alike on every photo: "
+                "they may follow another camera model, or belong to other photos" % typical)
+    return ("the metadata fit them within what the photos' own errors are expected to be "
+            "(%.1f times): references on more photos, or control points, are needed to see "
+            "a camera error beneath those" % typical)
+
+
+# -- checks of the references ---------------------------------------------------
+# All the reference points in a band this narrow for its length (σ across /
+# σ along): a rotation about that line is told from a shift across it only
+# by the position priors, and the points say nothing across it.
+LINE_WIDTH_FRACTION = 0.02
+# Reference points spread less than this fraction of their distance from
+# the cameras are one place: a direction, not a view.
+ONE_PLACE_FRACTION = 0.01
+# How far the metadata can put a photo's footprint from where it is: a
+# position tens of metres off (a GPS without RTK, a barometric or geoid
+# altitude error seen in an oblique view), and an attitude far beyond a
+# gimbal's or compass's errors or a boresight (a degree or two).  A
+# reference farther out is of another place or another photo (a layer in
+# the wrong CRS, a wrong photo name).
+MAX_POSITION_ERROR_M = 50.0
+MAX_ATTITUDE_ERROR_RAD = math.radians(15.0)
+# A photo's control points that no camera pose and focal length fit to
+# better than this angle (rms residual over the focal length) are not of
+# that photo, or not where they say: a free pose fits consistent points to
+# the clicking error plus what an uncorrected lens leaves, a per cent or so
+# of the focal length at the image's edge; coordinates tens of metres off at
+# a range of 100 m are tens of degrees.
+INCONSISTENT_RAD = math.radians(2.0)
+MIN_RESECTION_POINTS = 5  # a free pose and focal (7 unknowns), 3 residuals to spare
+
+
+def _check_spread(models, observations):
+    """Refuse references whose ground points (all photos together) lie on
+    one line or at one place: they cannot determine a camera."""
+    xy = np.concatenate([o.ground[:, :2] for o in observations])
+    centred = xy - xy.mean(axis=0)
+    _, spread, axes = np.linalg.svd(centred, full_matrices=False)
+    # σ along the points' main direction and across it, and their extents.
+    along = float(spread[0]) / math.sqrt(len(xy))
+    across = float(spread[1]) / math.sqrt(len(xy)) if len(spread) > 1 else 0.0
+    extent = np.ptp(centred @ np.vstack([axes, np.zeros((2 - len(axes), 2))]).T, axis=0)
+    camera = np.array([models[o.photo_index].position for o in observations
+                       for _ in range(len(o.col))])
+    distance = float(np.median(np.linalg.norm(
+        np.concatenate([o.ground for o in observations]) - camera, axis=1)))
+    if along < ONE_PLACE_FRACTION * distance:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "all {0:d} reference points lie within {1:.1f} m of one place, {2:.0f} m "
+                    "from the cameras: they cannot determine a camera; spread them over the "
+                    "photos"), len(xy), extent[0], distance)
+    if across < LINE_WIDTH_FRACTION * along:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "all {0:d} reference points lie on one line ({1:.1f} m wide over {2:.0f} "
+                    "m): a rotation about it cannot be told from a shift across it; add "
+                    "points off the line"), len(xy), extent[1], extent[0])
+
+
+def _check_heights(metas, models, observations):
+    """Refuse, naming every photo that has one, references above the camera
+    and out of its view (``models``: the metadata's, DJI's standard
+    mounting) by more than MAX_ATTITUDE_ERROR_RAD: their heights are wrong
+    (a DEM in another vertical reference, a z in feet).  Checked before the
+    mounting search, which would rather turn the camera to the sky."""
+    problems = []
+    for i, obs in _by_photo(observations).items():
+        points = np.concatenate([o.ground for o in obs])
+        above = points[:, 2] - models[i].position[2]
+        unseen = (above > 0) & (_out_of_view_rad(models[i], points) > MAX_ATTITUDE_ERROR_RAD)
+        if unseen.any():
+            k = int(np.argmax(np.where(unseen, above, -np.inf)))
+            problems.append(CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "{0} lies {1:.0f} m above photo {2}'s camera, out of its view"),
+                _labels(obs)[k] or "the reference", above[k], metas[i].photo))
+    if problems:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "{0}: check the heights (the DEM's, or the points' z) and that they are "
+                    "in the photos' vertical reference"), joined_errors(problems))
+
+
+def _by_photo(observations) -> Dict[int, List[Observation]]:
+    by_photo: Dict[int, List[Observation]] = {}
+    for o in observations:
+        by_photo.setdefault(o.photo_index, []).append(o)
+    return by_photo
+
+
+def _check_references(metas, models, observations, mounting):
+    """Refuse, naming every photo that has one, references the metadata
+    (under the chosen mounting and yaw source) cannot be that wrong about:
+    farther from the photo's footprint than MAX_POSITION_ERROR_M plus the
+    range times tan(MAX_ATTITUDE_ERROR_RAD); then control points no camera
+    pose fits (``adjustment.free_resection``)."""
+    swap = mounting_swap(mounting)
+    by_photo = _by_photo(observations)
+    problems = []
+    for i, obs in by_photo.items():
+        model = replace(models[i], R_enu_from_cam=models[i].R_enu_from_cam @ swap)
+        points = np.concatenate([o.ground for o in obs])
+        outline, _ = projection.footprint(model, terrain.Plane(float(np.mean(points[:, 2]))))
+        outside, nearest = _outside(outline[:, :2], points[:, :2])
+        # The attitude's part at the footprint's edge nearest each point.
+        edge = np.column_stack([nearest, points[:, 2]])
+        reach = np.linalg.norm(edge - model.position, axis=1)
+        allowed = MAX_POSITION_ERROR_M + reach * math.tan(MAX_ATTITUDE_ERROR_RAD)
+        k = int(np.argmax(outside - allowed))
+        if outside[k] > allowed[k]:
+            problems.append(CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "{0} lies {1:.0f} m outside photo {2}'s footprint (its metadata can be "
+                        "off by {3:.0f} m there)"),
+                _labels(obs)[k] or "the reference", outside[k], metas[i].photo, allowed[k]))
+    if problems:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "{0}: more than the metadata can be off; check the layer's CRS and the "
+                    "photo names (or the photos' positions and yaws)"), joined_errors(problems))
+    for i, obs in by_photo.items():
+        gcps = [replace(o, photo_index=0) for o in obs if o.kind == ObservationKind.GCP]
+        if sum(len(o.col) for o in gcps) < MIN_RESECTION_POINTS:
+            continue
+        problem = Problem([models[i]], gcps, mounting)
+        px = free_resection(problem)
+        focal = float(np.mean(0.5 * (problem.fx + problem.fy)))
+        if _rms(px) > focal * math.tan(INCONSISTENT_RAD):
+            k = int(np.argmax(px))
+            problems.append(CalibrationError(QT_TRANSLATE_NOOP(
+                "core", "the control points of photo {0} fit no camera: RMS {1:.0f} px with "
+                        "its position, attitude and focal length free (the worst, {2}, "
+                        "{3:.0f} px)"),
+                metas[i].photo, _rms(px), _labels(gcps)[k] or "point %d" % (k + 1), px[k]))
+    if problems:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "{0}: check their col and row (pixels right and down from the top-left "
+                    "corner) and their coordinates"), joined_errors(problems))
+
+
+def _out_of_view_rad(model, points) -> np.ndarray:
+    """How far (rad) the direction from the camera to each point (N, 3)
+    lies outside the image's field of view, across and along it (0 inside;
+    beyond a right angle behind the camera)."""
+    cam = (points - model.position) @ model.R_enu_from_cam
+    intr = model.intrinsics
+    half = (math.atan2(0.5 * intr.width, intr.fx), math.atan2(0.5 * intr.height, intr.fy))
+    across = np.abs(np.arctan2(cam[:, 0], cam[:, 2])) - half[0]
+    along = np.abs(np.arctan2(cam[:, 1], cam[:, 2])) - half[1]
+    return np.maximum(np.maximum(across, along), 0.0)
+
+
+def joined_errors(errors: Sequence[CalibrationError]) -> CalibrationError:
+    """One CalibrationError listing ``errors`` (not empty) separated by
+    "; ", each translated with it (joined in halves: the nesting stays
+    shallow however many there are)."""
+    if len(errors) == 1:
+        return errors[0]
+    half = len(errors) // 2
+    return CalibrationError(QT_TRANSLATE_NOOP("core", "{0}; {1}"), joined_errors(errors[:half]),
+                            joined_errors(errors[half:]))
+
+
+def _labels(observations) -> List[str]:
+    """The feature label of every point of ``observations``, in order."""
+    return [o.feature for o in observations for _ in range(len(o.col))]
+
+
+def _outside(polygon, points):
+    """How far (m) each point (N, 2) lies outside a polygon (K, 2) — 0
+    inside (even–odd rule), else the distance to its nearest edge — and the
+    nearest point of its outline (N, 2)."""
+    a = np.asarray(polygon, dtype=float)
+    edge = np.roll(a, -1, axis=0) - a                                   # (K, 2)
+    rel = points[:, None, :] - a[None, :, :]                            # (N, K, 2)
+    length2 = np.maximum(np.sum(edge * edge, axis=1), 1e-12)
+    t = np.clip(np.sum(rel * edge, axis=2) / length2, 0.0, 1.0)
+    gap = np.linalg.norm(rel - t[..., None] * edge, axis=2)            # (N, K)
+    k = np.argmin(gap, axis=1)
+    rows = np.arange(len(points))
+    nearest = a[k] + t[rows, k][:, None] * edge[k]
+    y = points[:, 1:2]
+    straddles = (a[:, 1] > y) != (a[:, 1] + edge[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_cross = a[:, 0] + (y - a[:, 1]) * edge[:, 0] / edge[:, 1]
+    inside = np.sum(straddles & (points[:, 0:1] < x_cross), axis=1) % 2 == 1
+    return np.where(inside, 0.0, gap[rows, k]), nearest
+
+
+# -- leaving a reference photo out ---------------------------------------------
+# A reference photo is left out of the fit when, under the calibration, its
+# residuals are more than OUTLIER_MISFIT times what its own errors explain
+# (``adjustment.photo_misfit``: the observations' errors and the photo's own
+# attitude and position errors at the σ the fit estimated, never below the
+# a-priori σ, so a very precise flight does not make ordinary photos stand
+# out) and more than OUTLIER_RATIO times the median of the other photos'.
+# A photo the model explains has a misfit about 1 (its own errors are a σ or
+# two, rarely three), so 5 is beyond chance on any number of photos, while a
+# yaw half a turn off (about f·π px at the image's edge) or the references of
+# another photo give tens to hundreds.  The ratio keeps every photo in when
+# the model misses them all alike (references of another camera model): no
+# photo stands out there, and the warning on what the references determine
+# says so.  Fewer than half the photos are ever left out — the majority
+# decides — so two photos that disagree are refused, not split.  With two or
+# three photos the other photos' median is one or two values and the
+# absolute bound (what the photos' error model allows) carries the rule.
+OUTLIER_MISFIT = 5.0
+OUTLIER_RATIO = 3.0
+
+
+def _outlier(metas, problem, solution, prior_sigma, n_photos, n_left_out) -> Optional[int]:
+    """The photo to leave out of the fit ``solution`` of ``problem`` (its
+    photos' observations), or None; a CalibrationError names it when too
+    few photos would be left to outvote it."""
+    misfit = photo_misfit(problem, solution.p, solution.photo_sigma, prior_sigma)
+    photos = np.nonzero(problem.observed)[0]
+    worst = int(photos[np.argmax(misfit[photos])])
+    typical = float(np.median(misfit[photos[photos != worst]]))
+    if not (misfit[worst] > OUTLIER_MISFIT and misfit[worst] > OUTLIER_RATIO * typical):
+        return None
+    if n_left_out + 1 > (n_photos - 1) // 2:
+        raise CalibrationError(QT_TRANSLATE_NOOP(
+            "core", "the references of photo {0} disagree with the other photos' far more than "
+                    "the photos' own errors allow ({1:.0f} times what they explain, the others "
+                    "{2:.1f} times), and too few reference photos are left to tell which are "
+                    "wrong: check its yaw, position and references, or add reference photos"),
+            metas[worst].photo, misfit[worst], typical)
+    return worst
+
+
+def _search(base, observations, mountings):
+    """The camera mounting and yaw source that fit the references best (with
+    each polygon's corner order): ``(mounting, yaw source, observations with
+    the orders chosen, (RMS px of the chosen, RMS px of DJI's standard or
+    None))``, each RMS with a boresight fitted."""
     candidates = []
     for yaw_source, models in base.items():
-        standard = Problem(models, _first_orders(observations))
+        first = Problem(models, _first_orders(observations))
         corners = _CornerChoice(models, observations)
         for mounting in mountings:
             obs, points = corners.choose(mounting)
-            problem = standard.variant(mounting, points)
+            problem = first.variant(mounting, points)
             cost = soft_l1_cost(problem.residuals(np.zeros(len(NAMES))))
             candidates.append((cost, mounting, yaw_source, obs, problem))
     candidates.sort(key=lambda c: c[0])
-    # Refine the boresight of the few best before comparing: a small boresight
-    # error can make the right mounting look worse than a wrong one.
+    # Refine the boresight of the few best, and DJI's standard, before
+    # comparing: a small boresight error can make the right mounting look
+    # worse than a wrong one.
     boresight = np.zeros(len(NAMES), dtype=bool)
     boresight[:3] = True
+    tried = candidates[:6] + [c for c in candidates[6:] if c[1] == 0 and c[2] == "gimbal"]
     refined = []
-    for _, mounting, yaw_source, obs, problem in candidates[:6]:
-        cost = solve(problem, np.zeros(len(NAMES)), boresight, max_iter=15).cost
-        refined.append((cost, mounting, yaw_source, obs, problem))
+    for _, mounting, yaw_source, obs, problem in tried:
+        solution = solve(problem, np.zeros(len(NAMES)), boresight, max_iter=15)
+        col, row = problem.project(solution.p)
+        rms_px = float(np.sqrt(np.mean((col - problem.col) ** 2 + (row - problem.row) ** 2)))
+        refined.append((solution.cost, mounting, yaw_source, obs, rms_px))
     best = min(refined, key=lambda c: c[0])
     standard = [c for c in refined if c[1] == 0 and c[2] == "gimbal"]
     if standard and best[0] > MOUNTING_PREFERENCE * standard[0][0]:
         best = standard[0]
-    _, mounting, yaw_source, observations, problem = best
-    models = base[yaw_source]
-    if mounting != 0 or yaw_source != "gimbal":
-        notes.append("camera mounting %d with %s yaw fits clearly better than DJI's standard"
-                     % (mounting, yaw_source))
-    _progress(feedback, 0.3, "mounting and yaw source chosen")
+    _, mounting, yaw_source, obs, rms_px = best
+    return mounting, yaw_source, obs, (rms_px, standard[0][4] if standard else None)
 
-    # 2. Which parameters to fit: what the observations could hold, then what
-    # the data determine (``_select_parameters``).
+
+def _fit(metas, models, observations, mounting, motion, feedback):
+    """The parameters the ``observations`` could hold, then those they
+    determine (``_select_parameters``): ``(Solution, free mask, notes)``."""
+    notes: List[str] = []
+    used = sorted({o.photo_index for o in observations})
+    n_obs = sum(len(o.col) for o in observations)
     allowed = np.ones(len(NAMES), dtype=bool)
-    convergence = [m.convergence_deg for m in models]
-    lean = projection.body_tilts(metas, convergence)
-    velocity = projection.velocities(metas, convergence)
+    lean, velocity = motion
     # The gimbal follow and the time offset are told apart from a level tilt
     # and a position offset only by how the lean and the velocity change
     # from photo to photo; without flight attitudes or speeds, or when they
@@ -369,64 +792,9 @@ def calibrate(metas: Sequence, observations: Sequence[Observation], epsg: int,
         drop = np.nonzero(allowed)[0][-1]
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
-    solution, free = _select_parameters(models, observations, mounting, allowed, metas,
-                                        (lean, velocity), notes, feedback)
-    p, cov = solution.p, solution.cov
-    fixed = [n for n, f in zip(NAMES, free) if not f]
-    if not free.any():
-        notes.append("the references determine no parameter; the metadata is used as is")
-    _progress(feedback, 0.6, "parameters fitted")
-
-    sig_all = np.full(len(NAMES), np.nan)
-    sig_all[free] = np.sqrt(np.clip(np.diag(cov), 0, None)) * SCALE[free]
-    correction = correction_from_vector(p, mounting, yaw_source, problem.ref_size)
-    uncalibrated = Correction()
-
-    # 3. Residuals per photo, in pixels and on the ground; uncalibrated too.
-    col, row = problem.project(p)
-    px = np.hypot(col - problem.col, row - problem.row)
-    photos: Dict[int, PhotoResult] = {}
-    start = 0
-    for o in observations:
-        n = len(o.col)
-        meta = metas[o.photo_index]
-        res = photos.setdefault(o.photo_index, PhotoResult(
-            photo=meta.photo, kind=o.kind, residuals_px=[], residuals_m=[], uncalibrated_m=[],
-            corner_order=o.corner_order))
-        res.residuals_px += [float(v) for v in px[start:start + n]]
-        res.residuals_m += _ground_errors(meta, o, correction, epsg, ground, takeoff_z)
-        res.uncalibrated_m += _ground_errors(meta, o, uncalibrated, epsg, ground, takeoff_z)
-        start += n
-
-    # 4. Leave one photo out: the fit without it, measured on it.
-    if leave_one_out and len(used) > 1:
-        loo_p = leave_one_photo_out(problem, solution, free)
-        for k, photo_index in enumerate(used):
-            if _canceled(feedback):
-                raise CalibrationError(QT_TRANSLATE_NOOP("core", "cancelled"))
-            loo = correction_from_vector(loo_p[photo_index], mounting, yaw_source,
-                                         problem.ref_size)
-            photos[photo_index].loo_m = [
-                e for o in observations if o.photo_index == photo_index
-                for e in _ground_errors(metas[photo_index], o, loo, epsg, ground, takeoff_z)]
-            _progress(feedback, 0.6 + 0.4 * (k + 1) / len(used), "leave-one-out")
-    elif leave_one_out:
-        notes.append("the leave-one-photo-out error needs at least two reference photos")
-
-    results = [photos[i] for i in used]
-    all_m = np.concatenate([r.residuals_m for r in results])
-    unc_m = np.concatenate([r.uncalibrated_m for r in results])
-    loo_m = np.concatenate([r.loo_m for r in results]) if any(r.loo_m for r in results) \
-        else np.array([])
-    return RigorousCalibration(
-        correction=correction, free=[n for n, f in zip(NAMES, free) if f], fixed=fixed,
-        values=dict(zip(NAMES, map(float, p))),
-        sigma={n: float(s) for n, s, f in zip(NAMES, sig_all, free) if f},
-        photos=results, rmse_px=_rms(px), rmse_m=_rms(all_m),
-        uncalibrated_rmse_m=_rms(unc_m),
-        loo_rmse_m=_rms(loo_m) if loo_m.size else math.nan,
-        loo_median_m=float(np.median(loo_m)) if loo_m.size else math.nan, notes=notes,
-        observations=list(observations))
+    solution, free = _select_parameters(models, observations, mounting, allowed, metas, motion,
+                                        notes, feedback)
+    return solution, free, notes
 
 
 def _model_error(meta, epsg, takeoff_z) -> bool:

@@ -42,6 +42,7 @@ bench: setup .venv-bench/.done
 
 fuzz: setup
 	@$(ENV); DIRECTGEO_FUZZ_EXAMPLES=$${DIRECTGEO_FUZZ_EXAMPLES:-20000} $(PY) -m pytest tests/test_fuzz.py tests/test_calibration_file_fuzz.py -q -s
+	@$(ENV); DIRECTGEO_HOSTILE_QGIS_PROCESS=1 $(PY) -m pytest tests/test_hostile_runs.py -q -k qgis_process
 
 clean:
 	rm -rf .build dist $(DEMO_OUT) .hypothesis

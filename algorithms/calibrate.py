@@ -16,10 +16,11 @@ from qgis.core import (
 )
 
 from ..adapter import qgis_io, references
-from ..core import calibration_run, paper, report
+from ..core import calibration_run, paper
 from ..core.codes import Method, ObservationKind
 from ..core.errors import QT_TRANSLATE_NOOP, CalibrationError, PaperError
-from ..core.io.calibration_file import write_calibration
+from ..core.io.calibration_file import calibration_text
+from ..core.io.files import write_texts
 from ..core.io.photos import index_by_key
 from .base import CoreFeedback, DirectGeoAlgorithm
 
@@ -189,12 +190,11 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                 push(line)
         run.doc = calibration_run.finish_doc(run.doc, metas[0], "DirectGeo %s"
                                              % qgis_io.plugin_version())
-        write_calibration(out_path, run.doc)
+        write_texts([(out_path, calibration_text(out_path, run.doc))] + (
+            [(report_path, calibration_run.report_page(run, len(metas)))] if report_path else []))
         feedback.pushInfo(self.tr("Calibration written to {0}: RMS residual {1:.3f} m on {2} "
                                   "reference photos").format(out_path, run.doc["rmse_m"],
                                                              len(metas)))
-        if report_path:
-            report.write_page(report_path, calibration_run.report_page(run, len(metas)))
         return {self.OUTPUT: out_path, self.REPORT: report_path or None,
                 self.RMSE_M: run.doc["rmse_m"], self.PHOTOS_USED: len(metas)}
 

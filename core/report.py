@@ -10,13 +10,10 @@ the HTML report and, rendered to PNG, into the README.
 
 import html
 import math
-import os
 from dataclasses import dataclass, field
 from typing import List, Optional, Sequence
 
 import numpy as np
-
-from .errors import QT_TRANSLATE_NOOP, OutputError
 
 
 @dataclass
@@ -163,20 +160,3 @@ def html_report(title: str, summary: Sequence[Sequence[str]], parameters: Sequen
               "from each reference point to where the calibrated model puts its pixel, "
               "exaggerated as the scale bar says.</p>", svg, "</body></html>"]
     return "\n".join(parts)
-
-
-
-def write_page(path: str, page: str) -> None:
-    """Write an HTML page to ``path`` through a temporary file beside it, so
-    a failed write leaves no half page."""
-    tmp = path + ".tmp"
-    try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(page)
-        os.replace(tmp, path)
-    except OSError as err:
-        raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot write the report {0}: {1}"), path,
-                          err) from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)

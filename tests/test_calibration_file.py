@@ -308,3 +308,20 @@ def test_not_utf8_is_refused(tmp_path):
     path.write_bytes(json.dumps(dict(GOOD, format=cf.FORMAT, notes=["Zürich"]),
                                 ensure_ascii=False).encode("latin-1"))
     refused(path, "not UTF-8")
+
+
+def test_a_run_s_files_land_together_or_not_at_all(tmp_path):
+    """The calibration and its report: when one cannot be written, neither
+    replaces what was there, and no temporary file is left."""
+    from directgeo.core.errors import OutputError
+    from directgeo.core.io.files import write_texts
+    good, report = tmp_path / "cal.json", tmp_path / "report.html"
+    good.write_text("old calibration")
+    blocked = tmp_path / "no_such_folder" / "report.html"
+    with pytest.raises(OutputError, match="no_such_folder"):
+        write_texts([(str(good), "new calibration"), (str(blocked), "<html>")])
+    assert good.read_text() == "old calibration"
+    assert sorted(os.listdir(tmp_path)) == ["cal.json"]
+    write_texts([(str(good), "new calibration"), (str(report), "<html>")])
+    assert good.read_text() == "new calibration" and report.read_text() == "<html>"
+    assert sorted(os.listdir(tmp_path)) == ["cal.json", "report.html"]

@@ -31,14 +31,14 @@ import os
 import re
 import stat
 import sys
-import tempfile
 from typing import Optional
 
 import numpy as np
 
 # CalibrationFileError (core.errors) is also imported from here by the readers.
 from ..codes import Method
-from ..errors import QT_TRANSLATE_NOOP, CalibrationFileError, OutputError
+from ..errors import QT_TRANSLATE_NOOP, CalibrationFileError
+from .files import write_texts
 from .metadata import MAX_IMAGE_SIDE_PX
 
 FORMAT = "directgeo-calibration"
@@ -101,32 +101,23 @@ _PAPER_ANGLE_RAD = 10 * math.pi
 _PAPER_FIELD_OF_VIEW_RAD = (1e-3, 1.57)
 
 
-def write_calibration(path: str, doc: dict) -> None:
-    """Validate ``doc`` and write it to ``path`` atomically."""
+def calibration_text(path: str, doc: dict) -> str:
+    """The file's text of ``doc``, validated as the reader would (the
+    message names ``path``)."""
     doc = dict(doc)
     doc.setdefault("format", FORMAT)
     doc.setdefault("version", 1)  # the lowest; a document that needs more says so
     validate(doc, path)
     try:
-        text = json.dumps(doc, indent=1, allow_nan=False)
+        return json.dumps(doc, indent=1, allow_nan=False) + "\n"
     except ValueError as err:
         raise CalibrationFileError(QT_TRANSLATE_NOOP(
             "core", "{0}: refusing to write a non-finite number"), path) from err
-    folder = os.path.dirname(os.path.abspath(path))
-    tmp = None
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".directgeo-", suffix=".json.tmp", dir=folder)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except OSError as err:
-        raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot write the calibration: {0}"),
-                          err) from None
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
+
+
+def write_calibration(path: str, doc: dict) -> None:
+    """Validate ``doc`` and write it to ``path`` atomically."""
+    write_texts([(path, calibration_text(path, doc))])
 
 
 def read_calibration(path: str) -> dict:

@@ -145,7 +145,7 @@ def qgis_process(*args, timeout=300):
     enable = subprocess.run([exe, "plugins", "enable", "directgeo"], env=env,
                             capture_output=True, text=True, timeout=timeout)
     assert enable.returncode == 0, enable.stdout + enable.stderr
-    return subprocess.run([exe, *args], env=env, capture_output=True, text=True,
+    return subprocess.run([exe, *args], env=env, capture_output=True, text=True, errors="replace",
                           timeout=timeout)
 
 
@@ -155,3 +155,15 @@ def qgis_process_json(*args, timeout=300):
     assert proc.returncode == 0, "qgis_process failed:\n%s\n%s" % (proc.stdout, proc.stderr)
     start = proc.stdout.find("{")
     return json.loads(proc.stdout[start:])
+
+
+def pytest_addoption(parser):
+    parser.addoption("--repeat", type=int, default=1, metavar="N",
+                     help="run each selected test N times (to catch a rare crash)")
+
+
+def pytest_generate_tests(metafunc):
+    repeat = metafunc.config.getoption("--repeat")
+    if repeat > 1:  # each run a test of its own, [run0] … [runN-1]
+        metafunc.fixturenames.append("repeat_run")
+        metafunc.parametrize("repeat_run", range(repeat), ids=lambda i: "run%d" % i)

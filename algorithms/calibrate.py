@@ -3,7 +3,6 @@
 from qgis.core import (
     QgsProcessing,
     QgsProcessingException,
-    QgsProcessingOutputFile,
     QgsProcessingOutputNumber,
     QgsProcessingParameterBoolean,
     QgsProcessingParameterEnum,
@@ -119,7 +118,6 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(self.RMSE_M, self.tr("RMS residual (m)")))
         self.addOutput(QgsProcessingOutputNumber(self.PHOTOS_USED,
                                                  self.tr("Reference photos used")))
-        self.addOutput(QgsProcessingOutputFile(self.REPORT, self.tr("Report")))
 
     def process(self, parameters, context, feedback):
         method = self.parameterAsEnum(parameters, self.METHOD, context)

@@ -5,8 +5,8 @@ import os
 from qgis.core import QgsApplication
 from qgis.PyQt.QtCore import QCoreApplication, Qt
 from qgis.PyQt.QtGui import QIcon
-from qgis.PyQt.QtWidgets import QAction
 
+from .adapter.compat import QAction
 from .algorithms.provider import DirectGeoProvider
 
 ICON_DIR = os.path.join(os.path.dirname(__file__), "icons")

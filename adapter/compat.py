@@ -5,6 +5,12 @@ exists, else the old one."""
 from qgis.core import Qgis, QgsWkbTypes
 from qgis.PyQt.QtCore import QVariant
 
+# QAction moved from QtWidgets (Qt 5) to QtGui (Qt 6); the plugin takes it from here.
+try:
+    from qgis.PyQt.QtGui import QAction  # noqa: F401 (re-exported)
+except ImportError:
+    from qgis.PyQt.QtWidgets import QAction  # noqa: F401 (re-exported)
+
 # Geometry and WKB types: Qgis.WkbType / Qgis.GeometryType from QGIS 3.30
 # (QgsWkbTypes.Type / GeometryType are deprecated from then on).
 if hasattr(Qgis, "WkbType"):
@@ -37,4 +43,4 @@ def field_type(name: str):
         # QMetaType spells Qt's own classes with their Q.
         return getattr(QMetaType.Type, {"String": "QString", "DateTime": "QDateTime"}.get(
             name, name))
-    return getattr(QVariant.Type, name)
+    return getattr(QVariant.Type, name)  # Qt 5 only

@@ -34,7 +34,6 @@ from qgis.gui import QgsCollapsibleGroupBox, QgsMapLayerComboBox
 from qgis.PyQt.QtCore import Qt, pyqtSignal
 from qgis.PyQt.QtGui import QCursor, QGuiApplication
 from qgis.PyQt.QtWidgets import (
-    QAction,
     QApplication,
     QComboBox,
     QDockWidget,
@@ -56,6 +55,7 @@ from qgis.PyQt.QtWidgets import (
 )
 
 from ..adapter import qgis_io
+from ..adapter.compat import QAction
 from ..adapter.messages import user_message
 from ..core import mapping
 from ..core.codes import Ground, PixelStatus

@@ -106,7 +106,8 @@ fi
 # -- a fresh copy of the working tree, tested there --------------------------------
 rm -rf --one-file-system "$root/build"
 mkdir -p "$root/build/src"
-tar -C "$here" --exclude=./.git --exclude=./.venv --exclude=./.venv-bench --exclude=./.build \
+tar -C "$here" --exclude=./.git --exclude=./.venv --exclude=./.venv-bench --exclude=./.venv-qt6 \
+    --exclude=./.build \
     --exclude=./dist --exclude=./.hypothesis --exclude=./demo_output -cf - . \
   | tar -C "$root/build/src" -xf -
 mount_all
@@ -119,7 +120,7 @@ fi
 version=$(in_root dpkg-query -W -f='${Version}' qgis)
 say "QGIS $version: make ${targets[*]}"
 set +e
-in_root bash -c "cd /build/src && make $(printf '%q ' "${targets[@]}")"
+in_root bash -c "cd /build/src && DIRECTGEO_NO_QT6_VENV=1 make $(printf '%q ' "${targets[@]}")"
 status=$?
 set -e
 say "make ${targets[*]} exited $status on QGIS $version"

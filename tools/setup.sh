@@ -27,6 +27,18 @@ if [ ! -x .venv/bin/python ] || ! cmp -s requirements-test.txt "$stamp"; then
   cp requirements-test.txt "$stamp"
 fi
 
+# PyQt6 in a venv of its own, for the Qt 6 name check (tests/test_qt6.py);
+# left out where DIRECTGEO_NO_QT6_VENV is set (the newer-QGIS roots: the host
+# checks it once).
+stamp6=.venv-qt6/.requirements-qt6.txt
+if [ -z "${DIRECTGEO_NO_QT6_VENV:-}" ] && { [ ! -x .venv-qt6/bin/python ] \
+    || ! cmp -s requirements-qt6.txt "$stamp6"; }; then
+  echo "setup: creating .venv-qt6 with PyQt6"
+  /usr/bin/python3 -m venv .venv-qt6
+  .venv-qt6/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-qt6.txt
+  cp requirements-qt6.txt "$stamp6"
+fi
+
 # qgis_process and the tests find the plugin as "directgeo" in this folder.
 mkdir -p .build/plugins
 ln -sfn ../.. .build/plugins/directgeo

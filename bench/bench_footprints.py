@@ -28,7 +28,7 @@ def make_survey(folder, count):
     side = int(count ** 0.5) + 1
     for i in range(count):
         r, c = divmod(i, side)
-        spec = PhotoSpec(width=64, height=48, exif_width=5472, exif_height=3648,
+        spec = PhotoSpec(width=72, height=48, exif_width=5472, exif_height=3648,
                          lat=24.68 + r * 4e-4, lon=120.95 + c * 4e-4,
                          yaw=(0.0 if r % 2 else 180.0) + 0.3, pitch=-90.0, roll=0.0,
                          dewarp=DEWARP, calibrated_focal_px=3666.67,

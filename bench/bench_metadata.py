@@ -43,7 +43,7 @@ MEMORY_SUBSET = 500
 MAX_BYTES_PER_PHOTO = 512  # a path string and its list slot take about 150
 DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
           -0.0331614)
-FRAME = (320, 240)  # pixels in the file; the metadata describes 5472 × 3648
+FRAME = (342, 228)  # pixels in the file (a resized copy of the 5472 × 3648 the metadata describe)
 
 
 def survey_spec(i: int, side: int) -> PhotoSpec:

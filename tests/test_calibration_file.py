@@ -325,3 +325,14 @@ def test_a_run_s_files_land_together_or_not_at_all(tmp_path):
     write_texts([(str(good), "new calibration"), (str(report), "<html>")])
     assert good.read_text() == "new calibration" and report.read_text() == "<html>"
     assert sorted(os.listdir(tmp_path)) == ["cal.json", "report.html"]
+
+
+def test_a_written_calibration_is_readable_as_a_new_file_would_be(tmp_path):
+    from directgeo.core.io.files import write_texts
+    target = tmp_path / "cal.json"
+    mask = os.umask(0o022)
+    try:
+        write_texts([(str(target), "{}")])
+    finally:
+        os.umask(mask)
+    assert oct(target.stat().st_mode & 0o777) == oct(0o666 & ~0o022)

@@ -24,6 +24,7 @@ def write_texts(files: Sequence[Tuple[str, str]]) -> None:
             try:
                 fd, tmp = tempfile.mkstemp(prefix=".directgeo-", suffix=".tmp", dir=folder)
                 written.append((tmp, path))
+                os.chmod(tmp, _new_file_mode())  # mkstemp's 0600 would hide it from others
                 with os.fdopen(fd, "w", encoding="utf-8") as fh:
                     fh.write(text)
                     fh.flush()
@@ -41,3 +42,19 @@ def write_texts(files: Sequence[Tuple[str, str]]) -> None:
         for tmp, _ in written:
             if os.path.exists(tmp):
                 os.unlink(tmp)
+
+
+def _new_file_mode() -> int:
+    """The mode a new file gets from open(): 0666 less the process's umask
+    (read from /proc where it can be, as setting it to read it would race
+    with other threads)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return 0o666 & ~int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask

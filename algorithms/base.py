@@ -3,6 +3,7 @@ boundary between core's errors and the user, reading a folder of photos and
 mapping them one by one with progress, cancel and one line per bad photo,
 and output sinks that a cancelled run removes again."""
 
+import fnmatch
 import os
 from dataclasses import dataclass, replace
 from typing import Optional
@@ -22,6 +23,7 @@ from qgis.core import (
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
+    QgsProcessingParameterString,
     QgsProcessingParameterVectorLayer,
     QgsVectorFileWriter,
 )
@@ -48,6 +50,17 @@ def icon(name: str) -> QIcon:
     return QIcon(icon_path(name))
 
 
+def matches_pattern(path: str, pattern: str) -> bool:
+    """Whether a photo's file name matches PHOTO_PATTERN: a glob (``*``,
+    ``?``, ``[…]``), case-insensitive, or a plain name, which also matches
+    with or without the JPEG extension (``photo_key``)."""
+    name = os.path.basename(path)
+    if fnmatch.fnmatchcase(name.lower(), pattern.lower()):
+        return True
+    return not any(c in pattern for c in "*?[") and photos.photo_key(name) == \
+        photos.photo_key(pattern)
+
+
 class CoreFeedback:
     """The progress/cancel interface core's long computations take
     (``progress(fraction, text)``, ``canceled()``) over a QGIS feedback,
@@ -68,6 +81,7 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
     GROUP_ID, ICON and HELP, and add parameters with ``add``."""
 
     RECURSIVE_PARAMETER = "RECURSIVE"  # whether a photo folder's sub-folders are read too
+    PHOTO_PATTERN = "PHOTO_PATTERN"  # which photos of the folder are used (a name or glob)
 
     NAME = ""
     DISPLAY_NAME = ""
@@ -105,6 +119,12 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
             self._discard_open_sinks()
             raise QgsProcessingException("{0}: {1}".format(
                 self.displayName(), internal_error(self.displayName()))) from None
+
+    def hasHtmlOutputs(self):
+        """False: QGIS's dialog would say "HTML output has been generated… Open the results
+        dialog" after every run, also a failed one or one that wrote no report (calibrate's
+        REPORT is optional); a written report is named in the log and listed in Results."""
+        return False
 
     def process(self, parameters, context, feedback) -> dict:
         """The algorithm's work (subclasses): raises DirectGeoError for what
@@ -191,8 +211,28 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         return parameter
 
     # -- photos --------------------------------------------------------------
-    def list_photos(self, path: str, recursive: bool = False, feedback=None):
-        """The photo paths of a folder (or one photo), refused clearly when
+    def add_photo_pattern(self):
+        """The advanced PHOTO_PATTERN parameter: one photo or a subset of the
+        photo folder (``list_photos`` applies it)."""
+        self.add(QgsProcessingParameterString(
+            self.PHOTO_PATTERN, self.tr("Photo name or pattern"), optional=True),
+            "Use only the photos whose file name matches: one name (with or without "
+            "extension, e.g. DJI_0012) or a pattern with * and ? (e.g. *_0012* or "
+            "DJI_00[1-3]*.JPG), case-insensitive. Empty: every photo of the folder.",
+            advanced=True)
+
+    def photo_paths(self, parameters, name, context, feedback):
+        """The photos of the folder parameter ``name``, with RECURSIVE and
+        PHOTO_PATTERN (``list_photos``)."""
+        recursive = self.parameterAsBoolean(parameters, self.RECURSIVE_PARAMETER, context)
+        pattern = self.parameterAsString(parameters, self.PHOTO_PATTERN, context).strip() \
+            if parameters.get(self.PHOTO_PATTERN) not in (None, "") else ""
+        return self.list_photos(self.parameterAsFile(parameters, name, context), recursive,
+                                feedback, pattern)
+
+    def list_photos(self, path: str, recursive: bool = False, feedback=None, pattern: str = ""):
+        """The photo paths of a folder (or one photo) whose file names match
+        ``pattern`` (``matches_pattern``; empty: all), refused clearly when
         there are none; a sub-folder the walk leaves out gets one line."""
         if not path:
             raise QgsProcessingException(self.tr("No photo folder given."))
@@ -206,6 +246,14 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
             raise QgsProcessingException(
                 self.tr("No JPEG photos (.jpg, .jpeg) in {0}{1}.").format(
                     path, "" if recursive else self.tr(" (sub-folders not searched)")))
+        if pattern:
+            paths = [p for p in paths if matches_pattern(p, pattern)]
+            if not paths:
+                raise QgsProcessingException(
+                    self.tr("No photo named like '{0}' (PHOTO_PATTERN) in {1}{2}.").format(
+                        pattern, path, "" if recursive else self.tr(" (sub-folders not searched)")))
+            if feedback is not None:
+                feedback.pushInfo(self.tr("{0} photos match '{1}'").format(len(paths), pattern))
         return paths
 
     def read_photos(self, paths, feedback, progress_start=0.0, progress_span=100.0):
@@ -327,16 +375,15 @@ class MappingAlgorithm(DirectGeoAlgorithm):
     FLYING_HEIGHT = "FLYING_HEIGHT"
     YAW_SOURCE = "YAW_SOURCE"
 
-    ALTITUDE_OPTIONS = ("Absolute altitude (AbsoluteAltitude / GPS altitude)",
-                        "Take-off ground height + relative altitude")
-    YAW_OPTIONS = ("The calibration's (gimbal yaw without calibration)", "Gimbal yaw",
-                   "Flight (aircraft) yaw")
+    ALTITUDE_OPTIONS = ("Absolute altitude (as recorded)", "Take-off height + relative altitude")
+    YAW_OPTIONS = ("The calibration's (else gimbal yaw)", "Gimbal yaw", "Flight (aircraft) yaw")
 
     def add_photo_parameters(self, calibration=True, dem=True, target_crs=True):
         self.add(QgsProcessingParameterFile(
             self.PHOTOS, self.tr("Photos folder"),
             behavior=QgsProcessingParameterFile.Behavior.Folder),
-            "The folder of JPEG photos (or one photo).")
+            "The folder of JPEG photos (a script may also give one photo's path). "
+            "PHOTO_PATTERN picks one photo or a subset.")
         if calibration:
             self.add(QgsProcessingParameterFile(
                 self.CALIBRATION, self.tr("Calibration file"), extension="json",
@@ -357,11 +404,13 @@ class MappingAlgorithm(DirectGeoAlgorithm):
         self.add(QgsProcessingParameterBoolean(
             self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
             "Also use the photos of every sub-folder.", advanced=True)
+        self.add_photo_pattern()
         self.add(QgsProcessingParameterEnum(
             self.ALTITUDE, self.tr("Camera height"), options=[self.tr(o) for o in
                                                                self.ALTITUDE_OPTIONS],
             defaultValue=0),
-            "Absolute altitude as the drone wrote it, or the take-off ground height "
+            "Absolute altitude as the drone wrote it (AbsoluteAltitude, else the GPS "
+            "altitude), or the take-off ground height "
             "(TAKEOFF_Z; else the DEM under the photo with the lowest relative altitude) "
             "plus the relative altitude, for a DEM in another vertical reference.",
             advanced=True)
@@ -371,7 +420,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             "Ground height at the take-off point, for the take-off + relative mode.",
             advanced=True)
         self.add(QgsProcessingParameterNumber(
-            self.FLYING_HEIGHT, self.tr("Flying height for photos without one (m)"),
+            self.FLYING_HEIGHT, self.tr("Default flying height (m)"),
             type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, optional=True),
             "The camera's height above the take-off ground, for photos whose metadata has "
             "no relative altitude (older DJI cameras): used as their relative altitude, with "
@@ -380,7 +429,8 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             self.YAW_SOURCE, self.tr("Yaw angle"), options=[self.tr(o) for o in
                                                              self.YAW_OPTIONS],
             defaultValue=0),
-            "Which yaw the rigorous model uses: the calibration's choice, the gimbal's "
+            "Which yaw the rigorous model uses: the calibration's choice (the gimbal's "
+            "without a calibration), the gimbal's "
             "(GimbalYawDegree) or the aircraft's (FlightYawDegree).", advanced=True)
 
     def add_max_range(self, default_m: float, help_text: str):
@@ -393,9 +443,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
     def mapping_setup(self, parameters, context, feedback, known=None, value=None,
                       dem_required=False) -> MappingSetup:
         """Read the photos, the calibration and the DEM of a run."""
-        folder = self.parameterAsFile(parameters, self.PHOTOS, context)
-        recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
-        paths = self.list_photos(folder, recursive, feedback)
+        paths = self.photo_paths(parameters, self.PHOTOS, context, feedback)
         metas = list(self.read_photos(paths, feedback, 0.0, 10.0))
         if feedback.isCanceled():
             raise QgsProcessingException(self.tr("Cancelled."))

@@ -41,9 +41,8 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
 
     METHODS = ("Rigorous (pinhole + lens, least squares)", "Paper (Richter & Chuklin 2024)")
     METHOD_CODES = (Method.RIGOROUS, Method.PAPER)  # METHOD's values, in METHODS' order
-    CORNER_ORDERS = ("Automatic (the order that fits, any start vertex, either winding)",
-                     "Top-left, bottom-left, bottom-right, top-right (the paper's)",
-                     "Top-left, top-right, bottom-right, bottom-left")
+    CORNER_ORDERS = ("Automatic (any start vertex, winding)", "TL, BL, BR, TR (the paper's)",
+                     "TL, TR, BR, BL")
 
     NAME = "calibrate"
     DISPLAY_NAME = "Calibrate camera from reference photos"
@@ -72,7 +71,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             behavior=QgsProcessingParameterFile.Behavior.Folder),
             "The folder holding the reference photos (more photos may be there).")
         self.add(QgsProcessingParameterFeatureSource(
-            self.REFERENCE, self.tr("Reference footprints or ground control points"),
+            self.REFERENCE, self.tr("Reference footprints or control points"),
             [QgsProcessing.SourceType.TypeVectorPolygon,
              QgsProcessing.SourceType.TypeVectorPoint]),
             "Polygons: one per reference photo, its 4 vertices the ground positions of the "
@@ -92,7 +91,8 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             self.CORNER_ORDER, self.tr("Corner order of the polygons"),
             options=[self.tr(o) for o in self.CORNER_ORDERS], defaultValue=0),
             "How a polygon's vertices map to the image corners: found automatically per "
-            "polygon (any start vertex, either winding), or given.")
+            "polygon (the order that fits, any start vertex, either winding), or given as "
+            "image corners: top-left TL, bottom-left BL, bottom-right BR, top-right TR.")
         self.add(QgsProcessingParameterEnum(
             self.METHOD, self.tr("Method"), options=[self.tr(o) for o in self.METHODS],
             defaultValue=0),
@@ -115,6 +115,7 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         self.add(QgsProcessingParameterBoolean(
             self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
             "Also look for the reference photos in sub-folders.", advanced=True)
+        self.add_photo_pattern()
         self.addOutput(QgsProcessingOutputNumber(self.RMSE_M, self.tr("RMS residual (m)")))
         self.addOutput(QgsProcessingOutputNumber(self.PHOTOS_USED,
                                                  self.tr("Reference photos used")))
@@ -126,7 +127,6 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         report_path = self.parameterAsFileOutput(parameters, self.REPORT, context) \
             if parameters.get(self.REPORT) else ""
         folder = self.parameterAsFile(parameters, self.PHOTOS, context)
-        recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
         source = self.parameterAsSource(parameters, self.REFERENCE, context)
         if source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.REFERENCE))
@@ -139,7 +139,8 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             raise QgsProcessingException(self.tr(
                 "The paper method calibrates from footprint polygons, not control points."))
 
-        index, duplicates = index_by_key(self.list_photos(folder, recursive, feedback))
+        index, duplicates = index_by_key(self.photo_paths(parameters, self.PHOTOS, context,
+                                                          feedback))
         for dropped, kept in duplicates:
             feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
                                  .format(dropped, kept))
@@ -191,8 +192,9 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         write_texts([(out_path, calibration_text(out_path, run.doc))] + (
             [(report_path, calibration_run.report_page(run, len(metas)))] if report_path else []))
         feedback.pushInfo(self.tr("Calibration written to {0}: RMS residual {1:.3f} m on {2} "
-                                  "reference photos").format(out_path, run.doc["rmse_m"],
-                                                             len(metas)))
+                                  "reference photos{3}").format(
+            out_path, run.doc["rmse_m"], len(metas),
+            self.tr("; report: {0}").format(report_path) if report_path else ""))
         return {self.OUTPUT: out_path, self.REPORT: report_path or None,
                 self.RMSE_M: run.doc["rmse_m"], self.PHOTOS_USED: len(metas)}
 

@@ -13,7 +13,7 @@ from qgis.core import (
     QgsProcessingParameterFeatureSource,
 )
 
-from ..adapter import compat, qgis_io
+from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import make_fields
 from ..core import mapping
 from .base import MappingAlgorithm
@@ -116,4 +116,5 @@ class CoverageAlgorithm(MappingAlgorithm):
             attrs[names_at] = ",".join(sorted(names)) or None
             out.setAttributes(attrs)
             sink.addFeature(out, QgsFeatureSink.Flag.FastInsert)
+        styles.style_on_load(self, context, dest_id, "coverage")
         return {self.OUTPUT: dest_id}

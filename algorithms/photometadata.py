@@ -13,7 +13,7 @@ from qgis.core import (
     QgsProcessingParameterFile,
 )
 
-from ..adapter import compat
+from ..adapter import compat, styles
 from ..adapter.fields import PHOTO_FIELDS, finite_or_none, make_fields, qdatetime
 from ..core.geometry.camera import intrinsics_from_metadata
 from .base import DirectGeoAlgorithm
@@ -61,12 +61,14 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFile(
-            self.INPUT, self.tr("Photos (folder or one photo)"),
+            self.INPUT, self.tr("Photos folder"),
             behavior=QgsProcessingParameterFile.Behavior.Folder),
-            "A folder of JPEG photos, or the path of one photo.")
+            "A folder of JPEG photos (a script may also give one photo's path). "
+            "PHOTO_PATTERN picks one photo or a subset.")
         self.add(QgsProcessingParameterBoolean(
             self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
             "Also read the photos of every sub-folder.")
+        self.add_photo_pattern()
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Photo metadata"), QgsProcessing.SourceType.TypeVectorPoint),
             "Point layer, one feature per readable photo (photos without a GPS "
@@ -75,9 +77,7 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 
     def process(self, parameters, context, feedback):
-        folder = self.parameterAsFile(parameters, self.INPUT, context)
-        recursive = self.parameterAsBoolean(parameters, self.RECURSIVE, context)
-        paths = self.list_photos(folder, recursive, feedback)
+        paths = self.photo_paths(parameters, self.INPUT, context, feedback)
         fields = make_fields(PHOTO_FIELDS)
         sink, dest_id = self.output_sink(
             parameters, self.OUTPUT, context, fields, compat.WkbType.Point,
@@ -95,4 +95,5 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
             if meta.warnings:
                 feedback.pushWarning("{0}: {1}".format(meta.photo, "; ".join(meta.warnings)))
         feedback.pushInfo(self.tr("{0} photos read, {1} skipped").format(count, self.skipped))
+        styles.style_on_load(self, context, dest_id, "camera", styles.CAMERA)
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: self.skipped}

@@ -41,7 +41,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
     COUNT = "COUNT"
     SKIPPED = "SKIPPED"
 
-    KNOWN_OPTIONS = ("Ground plane from metadata (Z = absolute − relative altitude)", "DEM",
+    KNOWN_OPTIONS = ("Metadata ground plane", "DEM",
                      "Fixed Z (formula 9)", "Fixed X (formula 7)", "Fixed Y (formula 8)")
 
     NAME = "pixelstoground"
@@ -69,7 +69,8 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             self.KNOWN, self.tr("Known ground"), options=[self.tr(o) for o in
                                                           self.KNOWN_OPTIONS],
             defaultValue=0),
-            "What is known of the ground point: the metadata ground plane, a DEM, or one "
+            "What is known of the ground point: the metadata ground plane (Z = absolute − "
+            "relative altitude, the take-off height), a DEM, or one "
             "coordinate (Z, X or Y) given in VALUE.")
         self.add(QgsProcessingParameterNumber(
             self.VALUE, self.tr("Known coordinate value (m)"),

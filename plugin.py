@@ -5,10 +5,12 @@ import os
 from qgis.core import QgsApplication
 from qgis.PyQt.QtCore import QCoreApplication, Qt
 from qgis.PyQt.QtGui import QIcon
+from qgis.PyQt.QtWidgets import QDockWidget, QMainWindow
 
 from .adapter.compat import QAction
 from .algorithms.provider import DirectGeoProvider
 
+PROCESSING_TOOLBOX = "ProcessingToolbox"  # the object name of QGIS's Processing Toolbox dock
 ICON_DIR = os.path.join(os.path.dirname(__file__), "icons")
 
 
@@ -80,7 +82,7 @@ class DirectGeoPlugin:
         from .gui.photo_dock import PhotoDock
 
         self.dock = PhotoDock(self.iface, self.iface.mainWindow())
-        self.iface.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
+        self._place_dock(self.dock)
         self.dock.closed.connect(self._dock_closed)
         canvas = self.iface.mapCanvas()
         pick = ClickTool(canvas, Qt.CursorShape.PointingHandCursor)
@@ -91,6 +93,19 @@ class DirectGeoPlugin:
         to_photo.setAction(self.map_action)
         self.tools = {self.pick_action: pick, self.map_action: to_photo}
         return self.dock
+
+    def _place_dock(self, dock):
+        """On the right: as a tab beside the Processing Toolbox when that is
+        docked there (QGIS ≥ 3.14 has ``addTabifiedDockWidget``), else alone."""
+        right = Qt.DockWidgetArea.RightDockWidgetArea
+        main = self.iface.mainWindow()
+        toolbox = main.findChild(QDockWidget, PROCESSING_TOOLBOX) if main is not None else None
+        if (toolbox is not None and hasattr(self.iface, "addTabifiedDockWidget")
+                and isinstance(main, QMainWindow) and not toolbox.isFloating()
+                and main.dockWidgetArea(toolbox) == right):
+            self.iface.addTabifiedDockWidget(right, dock, [PROCESSING_TOOLBOX], True)
+        else:
+            self.iface.addDockWidget(right, dock)
 
     def _toggle_dock(self, checked: bool):
         if checked:

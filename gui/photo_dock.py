@@ -19,58 +19,52 @@ in the folder's UTM grid (``gui.session``); lengths and areas are those of
 import math
 import os
 from contextlib import contextmanager
+from dataclasses import replace
 
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
     QgsCsException,
-    QgsMapLayerProxyModel,
     QgsPointXY,
     QgsProject,
     QgsRectangle,
     QgsSettings,
 )
-from qgis.gui import QgsCollapsibleGroupBox, QgsMapLayerComboBox
+from qgis.gui import QgsCollapsibleGroupBox
 from qgis.PyQt.QtCore import Qt, pyqtSignal
-from qgis.PyQt.QtGui import QCursor, QGuiApplication
+from qgis.PyQt.QtGui import QCursor
 from qgis.PyQt.QtWidgets import (
     QApplication,
     QComboBox,
     QDockWidget,
-    QDoubleSpinBox,
     QFileDialog,
     QFormLayout,
     QHBoxLayout,
-    QLabel,
     QLineEdit,
-    QListWidget,
-    QListWidgetItem,
-    QMenu,
     QPushButton,
     QSplitter,
-    QTextBrowser,
     QToolButton,
     QVBoxLayout,
     QWidget,
 )
 
-from ..adapter import qgis_io
-from ..adapter.compat import QAction
 from ..adapter.messages import user_message
 from ..core import mapping
 from ..core.codes import Ground, PixelStatus
 from ..core.errors import DirectGeoError
-from ..core.geometry import geodesy, measure
+from ..core.geometry import measure
 from ..core.io.calibration_file import camera_mismatch
+from ..core.measurement import MeasurementModel
 from .canvas_items import CanvasOverlay
+from .ground_chooser import DemReader, GroundChooser, ground_spec, layer_of
+from .info_text import fixed_z_note, footprint_note, info_html
+from .map_point import canvas_to_grid, regrid
 from .photo_view import PhotoView
-from .points_layer import GroundPoint, PointsWriter
+from .points_layer import PointsWriter
+from .project_entries import ProjectEntries
+from .results_panel import ResultsPanel
 from .session import PhotoSession
+from .status_line import StatusLine
 
-PROJECT_SCOPE = "DirectGeo"
 SETTINGS_PREFIX = "DirectGeo/"
-# The ground combo's entries, in order: its index is the Ground value.
-GROUND_CHOICES = (Ground.PLANE, Ground.DEM, Ground.Z)
 CLOSE_TOLERANCE_PX = 8.0   # a click this near the first point closes the polygon
 PICK_TOLERANCE_PX = 10.0   # a map click this near a camera picks its photo
 
@@ -100,21 +94,27 @@ class PhotoDock(QDockWidget):
         self.overlay = CanvasOverlay(self.canvas)
         self.writer = PointsWriter(self.tr("DirectGeo points"))
         self.current = None          # path of the open photo
-        self.points = []             # GroundPoint, in click order
+        self.measuring = MeasurementModel()  # of GroundPoint, in click order
         self._saved = {}             # destination (GeoPackage path or None) → points saved
-        self.closed_polygon = False
         self.target = None           # (x, y) in the grid: the last map → photo click
         self.gpkg_path = None        # GeoPackage the points go to (None: a memory layer)
-        self.message = ""
-        self._dem = None             # ((layer id, epsg), Dem): the DEM last read
-        self._fixed_z_set = False
-        self._loading_ground = False  # the project's ground is being applied
+        self.entries = ProjectEntries()
+        self.dem_reader = DemReader()
         self._build_ui()
         self.toggleViewAction().triggered.connect(self._on_view_action)
         project = QgsProject.instance()
         project.readProject.connect(self._load_project_settings)
         project.cleared.connect(self._load_project_settings)
         self._load_project_settings()
+
+    @property
+    def points(self):
+        """The measurement's ``GroundPoint``s, in click order."""
+        return self.measuring.points
+
+    @property
+    def closed_polygon(self) -> bool:
+        return self.measuring.closed
 
     # -- layout ---------------------------------------------------------------
     def _build_ui(self):
@@ -165,36 +165,16 @@ class PhotoDock(QDockWidget):
         cal_row.addWidget(cal_choose)
         cal_row.addWidget(cal_clear)
         form.addRow(self.tr("Calibration"), cal_row)
-        ground_row = QHBoxLayout()
-        self.ground_combo = QComboBox()
-        self.ground_combo.addItems([self.tr("Metadata plane"), self.tr("DEM"),
-                                    self.tr("Fixed Z")])
-        self.ground_combo.setToolTip(self.tr(
-            "Metadata plane: Z = absolute − relative altitude of each photo; DEM: a raster "
-            "layer of the project (heights in the photos' vertical reference); Fixed Z: a "
-            "known height in metres"))
-        self.ground_combo.currentIndexChanged.connect(self._on_ground_mode)
-        self.dem_combo = QgsMapLayerComboBox()
-        self.dem_combo.setFilters(QgsMapLayerProxyModel.Filter.RasterLayer)
-        self.dem_combo.layerChanged.connect(lambda _: self._ground_widget_changed(Ground.DEM))
-        self.z_spin = QDoubleSpinBox()
-        self.z_spin.setRange(-1000.0, 10000.0)
-        self.z_spin.setDecimals(2)
-        self.z_spin.setSuffix(" m")
-        self.z_spin.setKeyboardTracking(False)
-        self.z_spin.valueChanged.connect(lambda _: self._ground_widget_changed(Ground.Z))
-        ground_row.addWidget(self.ground_combo)
-        ground_row.addWidget(self.dem_combo, 1)
-        ground_row.addWidget(self.z_spin)
-        form.addRow(self.tr("Ground"), ground_row)
+        self.ground_chooser = GroundChooser(self._photo_ground_z)
+        self.ground_chooser.changed.connect(lambda: self._apply_ground(remember=True))
+        self.ground_combo = self.ground_chooser.mode_combo
+        self.dem_combo = self.ground_chooser.dem_combo
+        self.z_spin = self.ground_chooser.z_spin
+        form.addRow(self.tr("Ground"), self.ground_chooser)
         layout.addWidget(setup)
-        self._enable_ground_widgets()
 
-        self.message_label = QLabel()
-        self.message_label.setWordWrap(True)
-        self.message_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.message_label.hide()
-        layout.addWidget(self.message_label)
+        self.status = StatusLine()
+        layout.addWidget(self.status)
 
         splitter = QSplitter(Qt.Orientation.Vertical)
         self.view = PhotoView()
@@ -204,98 +184,46 @@ class PhotoDock(QDockWidget):
         self.view.pixelClicked.connect(self.add_pixel)
         splitter.addWidget(self.view)
 
-        panel = QWidget()
-        panel_layout = QVBoxLayout(panel)
-        panel_layout.setContentsMargins(0, 0, 0, 0)
-        panel_layout.setSpacing(4)
-        self.info = QTextBrowser()
-        self.info.setOpenLinks(False)
-        self.info.setMinimumHeight(110)
-        panel_layout.addWidget(self.info, 1)
-        buttons = QHBoxLayout()
-        self.copy_button = QPushButton(self.tr("Copy"))
-        self.copy_button.setToolTip(self.tr("Copy the coordinates and the measurement"))
-        self.copy_button.clicked.connect(self.copy_info)
-        self.close_button = QPushButton(self.tr("Close"))
-        self.close_button.setToolTip(self.tr(
-            "Close the polygon and measure its area (or click the first point again)"))
-        self.close_button.clicked.connect(self.close_polygon)
-        self.undo_button = QPushButton(self.tr("Undo"))
-        self.undo_button.setToolTip(self.tr("Remove the last point"))
-        self.undo_button.clicked.connect(self.undo)
-        self.clear_button = QPushButton(self.tr("Clear"))
-        self.clear_button.setToolTip(self.tr("Forget the points and the map point"))
-        self.clear_button.clicked.connect(self.clear_points)
-        self.save_button = QToolButton()
-        self.save_button.setPopupMode(QToolButton.ToolButtonPopupMode.MenuButtonPopup)
-        self.save_button.setToolTip(self.tr(
-            "Append the points to a layer with the fields of 'Pixels to ground'"))
-        save_menu = QMenu(self.save_button)
-        self.save_memory_action = QAction(self.tr("Save points to a memory layer"), save_menu)
-        self.save_memory_action.triggered.connect(lambda: self.save_points(None))
-        self.save_gpkg_action = QAction(self.tr("Save points to a GeoPackage…"), save_menu)
-        self.save_gpkg_action.triggered.connect(self.choose_gpkg_and_save)
-        save_menu.addAction(self.save_memory_action)
-        save_menu.addAction(self.save_gpkg_action)
-        self.save_button.setMenu(save_menu)
-        self.save_button.setText(self.tr("Save points"))
-        self.save_button.clicked.connect(lambda: self.save_points(self.gpkg_path))
-        for button in (self.copy_button, self.close_button, self.undo_button,
-                       self.clear_button, self.save_button):
-            buttons.addWidget(button)
-        panel_layout.addLayout(buttons)
-        self.here_label = QLabel()
-        self.here_label.setWordWrap(True)
-        self.here_list = QListWidget()
-        self.here_list.setMaximumHeight(110)
-        self.here_list.itemActivated.connect(self._on_here_item)
-        self.here_list.itemClicked.connect(self._on_here_item)
-        panel_layout.addWidget(self.here_label)
-        panel_layout.addWidget(self.here_list)
-        splitter.addWidget(panel)
+        self.results = ResultsPanel()
+        self.results.close_clicked.connect(self.close_polygon)
+        self.results.undo_clicked.connect(self.undo)
+        self.results.clear_clicked.connect(self.clear_points)
+        self.results.save_clicked.connect(lambda: self.save_points(self.gpkg_path))
+        self.results.save_memory.connect(lambda: self.save_points(None))
+        self.results.save_geopackage.connect(self.choose_gpkg_and_save)
+        self.results.photo_chosen.connect(self._on_here_photo)
+        for name in ("info", "copy_button", "close_button", "undo_button", "clear_button",
+                     "save_button", "here_label", "here_list"):
+            setattr(self, name, getattr(self.results, name))
+        splitter.addWidget(self.results)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([420, 280])
         layout.addWidget(splitter, 1)
         self.setWidget(root)
-        self._show_here([])
         self._update_info()
 
     # -- messages ---------------------------------------------------------------
+    @property
+    def message(self) -> str:
+        """The message of the status line ("" when none)."""
+        return self.status.message
+
     def _say(self, text: str, level: str = "info"):
-        """Show a message above the photo (info, warning or error); "" hides it."""
-        self.message = text
-        color = {"info": "#2e6b2a", "warning": "#a05a00", "error": "#b02020"}[level]
-        self.message_label.setStyleSheet("color: %s;" % color)
-        self.message_label.setText(text)
-        self.message_label.setVisible(bool(text))
+        """Show a message in the status line (info, warning or error); "" empties it."""
+        self.status.say(text, level)
 
     def _say_all(self, notes):
         """Show several ``(text, level)`` notes at the level of the worst."""
-        order = ("info", "warning", "error")
-        level = max((lv for _, lv in notes), key=order.index, default="info")
-        self._say(" ".join(text for text, _ in notes), level)
+        self.status.say_all(notes)
 
     # -- project and settings -------------------------------------------------
     def _load_project_settings(self, *_):
         """The calibration file, GeoPackage and ground the project remembers."""
-        project = QgsProject.instance()
-        mode, _ = project.readNumEntry(PROJECT_SCOPE, "ground_mode", Ground.PLANE)
-        dem_id, _ = project.readEntry(PROJECT_SCOPE, "ground_dem", "")
-        z, has_z = project.readDoubleEntry(PROJECT_SCOPE, "ground_z", 0.0)
-        layer = project.mapLayer(dem_id) if dem_id else None
-        if mode not in GROUND_CHOICES or (mode == Ground.DEM and layer is None):
-            mode = Ground.PLANE  # a DEM layer since removed: the metadata plane
-        self._loading_ground = True
-        try:
-            self.set_ground(mode, layer=layer, z=z if has_z and mode == Ground.Z else None)
-        finally:
-            self._loading_ground = False
-        calibration, _ = project.readEntry(PROJECT_SCOPE, "calibration", "")
-        gpkg, _ = project.readEntry(PROJECT_SCOPE, "points_gpkg", "")
-        self.gpkg_path = project.readPath(gpkg) if gpkg else None
-        path = project.readPath(calibration) if calibration else None
-        if not self.set_calibration_file(path, remember=False):
+        self._show_ground_choice(self.entries.ground(self.session.folder))
+        self._apply_ground(remember=False)
+        self.gpkg_path = self.entries.points_gpkg()
+        if not self.set_calibration_file(self.entries.calibration(), remember=False):
             refusal = self.message  # not the previous project's calibration instead
             self.set_calibration_file(None, remember=False)
             self._say(self.tr("{0} The project's calibration is not used.").format(refusal),
@@ -325,21 +253,31 @@ class PhotoDock(QDockWidget):
 
     def open_folder(self, folder: str, open_first: bool = True) -> bool:
         """List the folder's photos in the combo (and open the first one)."""
+        old_epsg = self.session.epsg
         try:
             paths = self.session.open_folder(folder)
         except DirectGeoError as err:  # missing, unreadable
             self._say(user_message(err), "error")
             return False
         self._set_setting("last_folder", self.session.folder)
+        # The map point stays where it is on the ground, in the new grid.
+        target = regrid(self.target, old_epsg, self.session.epsg)
         if self.points and self.points[0].epsg != self.session.epsg:
             self.clear_points()  # they are in another grid
+        self.target = target
         self.overlay.set_epsg(self.session.epsg)
+        self.overlay.set_target(target)
+        if target is not None:
+            self._list_photos_at_target()  # the photos of this folder
+        else:
+            self._show_here([])
         self.current = None
         self.view.clear()
         self.photo_combo.clear()
         for path in paths:
             self.photo_combo.addItem(os.path.basename(path), path)
-        self._apply_ground()
+        self._show_ground_choice(self.entries.ground(self.session.folder))
+        self._apply_ground(remember=False)
         if not paths:
             self._say(self.tr("No JPEG photos (.jpg, .jpeg) in {0}.").format(folder), "warning")
         elif self.session.epsg is None:
@@ -387,9 +325,7 @@ class PhotoDock(QDockWidget):
             mismatch = camera_mismatch(self.session.doc, meta)
             if mismatch:
                 notes.append((mismatch, "warning"))
-        drawn = self._draw_photo(centre=True)
-        if drawn is not None:
-            notes.insert(0, drawn)
+        notes[:0] = [n for n in (self._draw_photo(centre=True), self._fixed_z_note()) if n]
         self._say_all(notes)
         self._refresh_marks()
         self._update_crosshair()
@@ -408,17 +344,26 @@ class PhotoDock(QDockWidget):
         except DirectGeoError as err:
             self.overlay.clear_photo()
             return self.tr("{0} cannot be mapped: {1}").format(name, user_message(err)), "error"
+        note = None
+        if ring is None or clipped:
+            try:
+                misses = self.session.footprint_misses(self.current)
+            except DirectGeoError as err:
+                misses = None
+                note = (self.tr("{0} cannot be mapped: {1}").format(name, user_message(err)),
+                        "error")
+            if misses is not None:
+                if ring is None:
+                    misses = replace(misses, hit=0)
+                elif misses.hit == 0:
+                    ring = None  # not one border ray on the ground: nothing to draw
+                note = footprint_note(name, misses, clipped, mapping.DEFAULT_FOOTPRINT_RANGE_M)
         heading = measure.heading_arrow(mapper)
         self.overlay.set_photo(None if ring is None else ring[:, :2], mapper.position[:2],
                                heading)
         if centre:
             self._centre_map_on(ring[:, :2] if ring is not None else [mapper.position[:2]])
-        if ring is None:
-            return self.tr("{0}: the footprint misses the ground.").format(name), "warning"
-        if clipped:
-            return (self.tr("{0}: the footprint sees the horizon; it is cut at {1:.0f} m.")
-                    .format(name, mapping.DEFAULT_FOOTPRINT_RANGE_M), "info")
-        return None
+        return note
 
     # -- calibration and ground -----------------------------------------------
     def choose_calibration(self):
@@ -445,9 +390,7 @@ class PhotoDock(QDockWidget):
         self.calibration_edit.setText(os.path.basename(path) if doc is not None else "")
         self.calibration_edit.setToolTip(path if doc is not None else "")
         if remember:
-            project = QgsProject.instance()
-            project.writeEntry(PROJECT_SCOPE, "calibration",
-                               project.writePath(path) if doc is not None else "")
+            self.entries.set_calibration(path if doc is not None else None)
         self._mapping_changed([] if doc is None else [(self.tr(
             "Calibration {0} ({1} method).").format(os.path.basename(path), doc["method"]),
             "info")])
@@ -455,85 +398,51 @@ class PhotoDock(QDockWidget):
 
     def set_ground(self, mode: Ground, layer=None, z=None):
         """Choose the ground: Ground.PLANE, Ground.DEM (``layer``, a raster
-        layer) or Ground.Z (``z`` metres)."""
-        if layer is not None:
-            self.dem_combo.setLayer(layer)
-        if z is not None:
-            self._fixed_z_set = True
-            self.z_spin.blockSignals(True)
-            self.z_spin.setValue(z)
-            self.z_spin.blockSignals(False)
-        if self.ground_combo.currentIndex() == mode:
-            self._apply_ground()
-        else:
-            self.ground_combo.setCurrentIndex(mode)  # applies it
+        layer) or Ground.Z (``z`` metres); the project remembers it."""
+        self.ground_chooser.set_choice(mode, layer=layer, z=z)
+        self._apply_ground(remember=True)
 
-    def _enable_ground_widgets(self):
-        mode = self.ground_combo.currentIndex()
-        self.dem_combo.setEnabled(mode == Ground.DEM)
-        self.z_spin.setEnabled(mode == Ground.Z)
+    def _photo_ground_z(self):
+        """The open photo's metadata ground height (None: no photo or none)."""
+        return self.session.meta(self.current).ground_z if self.current is not None else None
 
-    def _on_ground_mode(self, mode: int):
-        self._enable_ground_widgets()
-        if mode == Ground.Z and not self._fixed_z_set and self.current is not None:
-            # Start from the photo's own ground height rather than 0.
-            ground_z = self.session.meta(self.current).ground_z
-            if ground_z is not None:
-                self.z_spin.blockSignals(True)
-                self.z_spin.setValue(ground_z)
-                self.z_spin.blockSignals(False)
-        self._fixed_z_set = self._fixed_z_set or mode == Ground.Z
-        self._apply_ground()
+    def _show_ground_choice(self, choice):
+        """Show a remembered choice (a DEM layer since removed: the plane)."""
+        layer = layer_of(choice)
+        mode = Ground.PLANE if choice.mode == Ground.DEM and layer is None else choice.mode
+        self.ground_chooser.set_choice(mode, layer=layer, z=choice.z)
 
-    def _ground_widget_changed(self, mode: int):
-        if self.ground_combo.currentIndex() == mode:
-            self._apply_ground()
-
-    def _apply_ground(self):
-        spec = self._ground_spec()
+    def _apply_ground(self, remember: bool):
+        """Map with the ground the chooser shows (and, when ``remember``,
+        store it in the project for the open folder)."""
+        spec, note = self._resolve_ground()
         if spec != self.session.ground:
             self.session.set_ground(spec)
-            self._mapping_changed()
-        if not self._loading_ground:
-            self._remember_ground()
+            self._mapping_changed([note] if note else [])
+        elif note:
+            self._say(*note)
+        if remember:
+            self.entries.set_ground(self.ground_chooser.choice(), self.session.folder)
 
-    def _remember_ground(self):
-        """The ground choice goes into the project, like the calibration."""
-        project = QgsProject.instance()
-        mode = self.ground_combo.currentIndex()
-        layer = self.dem_combo.currentLayer()
-        project.writeEntry(PROJECT_SCOPE, "ground_mode", mode)
-        project.writeEntry(PROJECT_SCOPE, "ground_dem",
-                           layer.id() if mode == Ground.DEM and layer is not None else "")
-        if mode == Ground.Z:
-            project.writeEntryDouble(PROJECT_SCOPE, "ground_z", float(self.z_spin.value()))
-        else:
-            project.removeEntry(PROJECT_SCOPE, "ground_z")
-
-    def _ground_spec(self) -> mapping.GroundSpec:
-        """The ground the widgets choose; the metadata plane (with the reason
-        said) when the chosen DEM cannot be used."""
-        mode = self.ground_combo.currentIndex()
-        if mode == Ground.Z:
-            return mapping.GroundSpec(known=Ground.Z, value=float(self.z_spin.value()))
-        if mode != Ground.DEM or self.session.epsg is None:
-            return mapping.GroundSpec()
-        layer = self.dem_combo.currentLayer()
+    def _resolve_ground(self):
+        """(GroundSpec, note): the ground the chooser shows; the metadata
+        plane, with the reason in the note ``(text, level)``, when the
+        chosen DEM cannot be used (else the note is None)."""
+        choice = self.ground_chooser.choice()
+        if choice.mode != Ground.DEM or self.session.epsg is None:
+            return ground_spec(choice, None), None
+        layer = self.ground_chooser.layer()
         if layer is None:
-            self._dem = None
-            self._say(self.tr("No DEM layer in the project: the ground is the metadata plane."),
-                      "warning")
-            return mapping.GroundSpec()
-        key = (layer.id(), self.session.epsg)
-        if self._dem is None or self._dem[0] != key:
-            try:
-                with wait_cursor():
-                    self._dem = (key, qgis_io.read_dem(layer, self.session.epsg))
-            except DirectGeoError as err:
-                self._say(self.tr("{0} The ground is the metadata plane.").format(
-                    user_message(err)), "error")
-                return mapping.GroundSpec()
-        return mapping.GroundSpec(known=Ground.DEM, dem=self._dem[1])
+            self.dem_reader.forget()
+            return mapping.GroundSpec(), (self.tr(
+                "No DEM layer in the project: the ground is the metadata plane."), "warning")
+        try:
+            with wait_cursor():
+                dem = self.dem_reader.dem(layer, self.session.epsg)
+        except DirectGeoError as err:
+            return mapping.GroundSpec(), (self.tr("{0} The ground is the metadata plane.").format(
+                user_message(err)), "error")
+        return ground_spec(choice, dem), None
 
     def _ground_text(self) -> str:
         ground = self.session.ground
@@ -558,32 +467,32 @@ class PhotoDock(QDockWidget):
             if q is not None:
                 kept.append(q)
         dropped = len(self.points) - len(kept)
-        self.points = kept
-        self.closed_polygon = self.closed_polygon and len(kept) >= 3
+        self.measuring.replace(kept)
         self._points_changed(centre=False)
         if self.target is not None:
             self._update_crosshair()
             self._list_photos_at_target()
-        if note:
-            notes.append(note)
+        notes += [n for n in (note, self._fixed_z_note()) if n]
         if dropped:
             notes.append((self.tr("{0} point(s) dropped: their rays miss the new ground.")
                           .format(dropped), "warning"))
         if notes:
             self._say_all(notes)
+        elif self.target is None:
+            self._say("")  # nothing of the former ground's messages holds
+
+    def _fixed_z_note(self):
+        """A fixed Z far from the open photo's metadata ground: said."""
+        ground = self.session.ground
+        if ground.known != Ground.Z or self.current is None:
+            return None
+        return fixed_z_note(os.path.basename(self.current), ground.value,
+                            self.session.meta(self.current).ground_z)
 
     # -- pixel → ground ---------------------------------------------------------
     def _ground_point(self, path, col, row):
         """The ground point of a pixel, or None when its ray misses."""
-        mapper = self.session.mapper(path)
-        xyz, ok, rng = mapper.pixel_to_ground([col], [row])
-        if not ok[0]:
-            return None
-        x, y, z = (float(v) for v in xyz[0])
-        lon, lat = geodesy.utm_to_lonlat(x, y, mapper.epsg)
-        return GroundPoint(path=path, col=float(col), row=float(row), x=x, y=y, z=z,
-                           lat=float(lat), lon=float(lon), range_m=float(rng[0]),
-                           method=mapper.method, epsg=mapper.epsg)
+        return self.session.pixel_point(path, col, row)
 
     def add_pixel(self, col: float, row: float):
         """A click on the photo at (col, row): the ground point joins the
@@ -605,9 +514,7 @@ class PhotoDock(QDockWidget):
                               "horizon, beyond the range or off the DEM.").format(col, row),
                       "warning")
             return
-        if self.closed_polygon:
-            self.points, self.closed_polygon = [], False
-        self.points.append(point)
+        self.measuring.add(point)
         self._say("")
         self._points_changed(centre=True)
 
@@ -619,21 +526,19 @@ class PhotoDock(QDockWidget):
         return math.hypot(first.x() - here.x(), first.y() - here.y()) <= CLOSE_TOLERANCE_PX
 
     def close_polygon(self):
-        if len(self.points) < 3:
+        if not self.measuring.close():
             self._say(self.tr("A polygon needs three points."), "warning")
             return
-        self.closed_polygon = True
         self._points_changed(centre=False)
 
     def undo(self):
-        if self.closed_polygon:
-            self.closed_polygon = False
-        elif self.points:
-            self.points.pop()
+        self.measuring.undo()
         self._points_changed(centre=False)
 
     def clear_points(self):
-        self.points, self.closed_polygon, self.target = [], False, None
+        self.measuring.clear()
+        self.target = None
+        self._say("")
         self.overlay.set_target(None)
         self.view.set_crosshair(None)
         self._show_here([])
@@ -641,10 +546,7 @@ class PhotoDock(QDockWidget):
 
     def measurement(self):
         """The ``core.measure.Measurement`` of the points (None under two)."""
-        if len(self.points) < 2:
-            return None
-        return measure.measure([(p.x, p.y) for p in self.points], self.points[0].epsg,
-                               self.closed_polygon)
+        return self.measuring.measure()
 
     def _points_changed(self, centre: bool):
         self.overlay.set_points([(p.x, p.y) for p in self.points], self.closed_polygon)
@@ -664,19 +566,11 @@ class PhotoDock(QDockWidget):
     # -- map → pixel ----------------------------------------------------------
     def _to_grid(self, map_point):
         """A canvas point in the session's grid, or None (with the reason said)."""
-        if self.session.epsg is None:
-            self._say(self.tr("Open a folder of photos with GPS positions first."), "warning")
-            return None
-        ct = QgsCoordinateTransform(self.canvas.mapSettings().destinationCrs(),
-                                    QgsCoordinateReferenceSystem("EPSG:%d" % self.session.epsg),
-                                    QgsProject.instance().transformContext())
-        try:
-            p = ct.transform(QgsPointXY(map_point))
-        except QgsCsException:
-            self._say(self.tr("This map point has no coordinates in the photos' UTM zone."),
-                      "error")
-            return None
-        return p.x(), p.y()
+        xy, reason = canvas_to_grid(map_point, self.canvas.mapSettings().destinationCrs(),
+                                    self.session.epsg)
+        if xy is None:
+            self._say(reason, "error" if self.session.epsg is not None else "warning")
+        return xy
 
     def show_map_point(self, map_point):
         """The map → photo tool clicked ``map_point`` (canvas CRS): a
@@ -697,24 +591,9 @@ class PhotoDock(QDockWidget):
         self._show_here(found)
 
     def _show_here(self, found):
-        self.here_list.clear()
-        for path, col, row, distance in found:
-            item = QListWidgetItem(self.tr("{0} · {1:.0f} m · col {2:.0f}, row {3:.0f}").format(
-                os.path.basename(path), distance, col, row))
-            item.setToolTip(self.tr("Camera {0:.1f} m from the map point; the point is at col "
-                                    "{1:.1f}, row {2:.1f}").format(distance, col, row))
-            item.setData(Qt.ItemDataRole.UserRole, path)
-            self.here_list.addItem(item)
-        self.here_list.setVisible(bool(found))
-        self.here_label.setVisible(self.target is not None)
-        if self.target is not None and not found:
-            self.here_label.setText(self.tr("No photo of the folder sees the map point."))
-        else:
-            self.here_label.setText(self.tr(
-                "Photos that see the map point (nearest camera first; click to open):"))
+        self.results.show_here(found, self.target is not None)
 
-    def _on_here_item(self, item):
-        path = item.data(Qt.ItemDataRole.UserRole)
+    def _on_here_photo(self, path: str):
         if path != self.current:
             self.open_photo(path)
 
@@ -793,59 +672,18 @@ class PhotoDock(QDockWidget):
 
     # -- information ----------------------------------------------------------
     def _update_info(self):
-        self.info.setHtml(self._info_html())
-        n = len(self.points)
-        self.copy_button.setEnabled(n > 0 or self.target is not None)
-        self.close_button.setEnabled(n >= 3 and not self.closed_polygon)
-        self.undo_button.setEnabled(n > 0)
-        self.clear_button.setEnabled(n > 0 or self.target is not None)
-        self.save_button.setEnabled(n > 0)
+        self.results.show_info(self._info_html(), len(self.points), self.measuring.can_close,
+                               self.target is not None)
 
     def _info_html(self) -> str:
-        parts = []
-        if self.points:
-            p = self.points[-1]
-            parts.append("<br>".join([
-                self.tr("<b>Point {0}</b> · {1} · col {2:.2f}, row {3:.2f}").format(
-                    len(self.points), p.photo, p.col, p.row),
-                self.tr("X {0:.3f}, Y {1:.3f}, Z {2:.3f} m · EPSG:{3}").format(
-                    p.x, p.y, p.z, p.epsg),
-                self.tr("lat {0:.7f}°, lon {1:.7f}°").format(p.lat, p.lon),
-                self.tr("range {0:.1f} m · {1} · {2}").format(p.range_m, p.method,
-                                                              self._ground_text())]))
-        m = self.measurement()
-        if m is not None:
-            n = len(self.points)
-            total = self.tr("Perimeter") if m.closed else self.tr("Total")
-            lines = [self.tr("<b>{0}: {1:.2f} m</b> (grid {2:.2f} m)").format(
-                total, m.total_m, m.total_grid_m)]
-            if m.area_m2 is not None:
-                lines.append(self.tr("<b>Area: {0:.2f} m²</b> (grid {1:.2f} m²)").format(
-                    m.area_m2, m.area_grid_m2))
-            lines += [self.tr("{0}→{1}: {2:.2f} m (grid {3:.2f} m)").format(
-                i + 1, (i + 1) % n + 1, d, g)
-                for i, (d, g) in enumerate(zip(m.segments_m, m.segments_grid_m))]
-            lines.append(self.tr("<i>Horizontal, on the WGS 84 ellipsoid; grid: in the UTM "
-                                 "plane.</i>"))
-            parts.append("<br>".join(lines))
-        if self.target is not None:
-            text = self.tr("<b>Map point</b> X {0:.3f}, Y {1:.3f}").format(*self.target)
-            if self.current is not None:
-                col, row, status = self._target_pixel()
-                if status == PixelStatus.INSIDE:
-                    text += self.tr(" → col {0:.2f}, row {1:.2f} of {2}").format(
-                        col, row, os.path.basename(self.current))
-                else:
-                    text += " → " + self.tr("not on {0}").format(os.path.basename(self.current))
-            parts.append(text)
-        if not parts:
-            return self.tr("Click the photo: the ground point appears on the map. Click again "
-                           "to measure; click the first point again (or Close) for an area. "
-                           "The map → photo tool shows a map point in the photos.")
-        return "<br><br>".join(parts)
+        target_pixel = None
+        if self.target is not None and self.current is not None:
+            target_pixel = self._target_pixel()
+        return info_html(self.measuring, self._ground_text(), self.target, self.current,
+                         target_pixel)
 
     def copy_info(self):
-        QGuiApplication.clipboard().setText(self.info.toPlainText())
+        self.results.copy()
 
     # -- saving ---------------------------------------------------------------
     def choose_gpkg_and_save(self):
@@ -877,9 +715,7 @@ class PhotoDock(QDockWidget):
             return
         if gpkg_path != self.gpkg_path:
             self.gpkg_path = gpkg_path
-            project = QgsProject.instance()
-            project.writeEntry(PROJECT_SCOPE, "points_gpkg",
-                               project.writePath(gpkg_path) if gpkg_path else "")
+            self.entries.set_points_gpkg(gpkg_path)
         saved.update(new)
         self._say(self.tr("{0} point(s) appended to {1}.").format(len(new), layer.name()))
         return layer

@@ -8,17 +8,43 @@ first photo with a position, as the Processing algorithms choose it.
 
 import math
 import os
+from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
 
 from ..adapter.messages import user_message
 from ..core import mapping
-from ..core.codes import Method, PixelStatus
+from ..core.codes import Ground, Method, PixelStatus
 from ..core.errors import QT_TRANSLATE_NOOP, DirectGeoError, ModelError
-from ..core.geometry import measure
+from ..core.geometry import geodesy, measure
 from ..core.io import photos
 from ..core.io.metadata import read_photo
+from .points_layer import GroundPoint
+
+FOOTPRINT_PER_EDGE = 8  # border rays per image edge, as the footprint casts them
+
+
+@dataclass(frozen=True)
+class FootprintMisses:
+    """Border rays of a photo: on the ground (``hit``), off the DEM
+    (``off_dem``: they meet the level plane below the camera) and seeing
+    the horizon (``horizon``: they meet neither within the range)."""
+
+    hit: int
+    off_dem: int
+    horizon: int
+
+
+def _border_pixels(width: int, height: int, per_edge: int):
+    """(col, row) arrays around the image border, ``per_edge`` per edge,
+    corners included (pixel-corner coordinates: 0 … width, 0 … height)."""
+    t = np.arange(per_edge) / per_edge
+    col = np.concatenate([t * width, np.full(per_edge, float(width)),
+                          (1 - t) * width, np.zeros(per_edge)])
+    row = np.concatenate([np.zeros(per_edge), t * height, np.full(per_edge, float(height)),
+                          (1 - t) * height])
+    return col, row
 
 
 class PhotoSession:
@@ -105,6 +131,19 @@ class PhotoSession:
             self._mappers[path] = mapping.mapper_for(meta, self.doc, self.ground, epsg)
         return self._mappers[path]
 
+    def pixel_point(self, path: str, col: float, row: float) -> Optional[GroundPoint]:
+        """The ``GroundPoint`` of the photo's pixel (col, row), or None when
+        its ray misses the ground."""
+        mapper = self.mapper(path)
+        xyz, ok, rng = mapper.pixel_to_ground([col], [row])
+        if not ok[0]:
+            return None
+        x, y, z = (float(v) for v in xyz[0])
+        lon, lat = geodesy.utm_to_lonlat(x, y, mapper.epsg)
+        return GroundPoint(path=os.path.abspath(path), col=float(col), row=float(row), x=x, y=y,
+                           z=z, lat=float(lat), lon=float(lon), range_m=float(rng[0]),
+                           method=mapper.method, epsg=mapper.epsg)
+
     def footprint(self, path: str):
         """``(vertices (K, 3), clipped)`` as the ``footprints`` algorithm
         computes them (same range, same vertices); vertices None when the
@@ -116,6 +155,43 @@ class PhotoSession:
                 vertices = None
             self._footprints[path] = (vertices, clipped)
         return self._footprints[path]
+
+    def footprint_misses(self, path: str) -> "FootprintMisses":
+        """How the border rays of the photo (those of its footprint) meet the
+        ground within the footprint's range: a missed ray that meets the
+        level plane below the camera left the DEM; one that meets neither
+        sees the horizon (or reaches beyond the range)."""
+        mapper = self.mapper(path)
+        width, height = mapper.image_size
+        col, row = _border_pixels(width, height, FOOTPRINT_PER_EDGE)
+        limit = mapping.DEFAULT_FOOTPRINT_RANGE_M
+        _, ok, _ = mapper.pixel_to_ground(col, row, limit)
+        missed = ~np.asarray(ok, dtype=bool)
+        off_dem = 0
+        if missed.any() and self.ground.known == Ground.DEM:
+            level = self._level_mapper(path, mapper)
+            if level is not None:
+                _, on_level, _ = level.pixel_to_ground(col[missed], row[missed], limit)
+                off_dem = int(np.count_nonzero(on_level))
+        return FootprintMisses(hit=int(np.count_nonzero(~missed)), off_dem=off_dem,
+                               horizon=int(np.count_nonzero(missed)) - off_dem)
+
+    def _level_mapper(self, path, mapper):
+        """The photo's mapper onto the level plane below its camera: at the
+        DEM's height under the camera, else the metadata ground, else the
+        DEM's lowest point (None when there is no such height)."""
+        meta = self.meta(path)
+        dem = self.ground.dem
+        z = float(dem.height(mapper.position[0], mapper.position[1]))
+        if not math.isfinite(z):
+            z = meta.ground_z if meta.ground_z is not None else dem.z_min
+        if not math.isfinite(z) or z >= mapper.position[2]:
+            return None
+        try:
+            return mapping.mapper_for(meta, self.doc, mapping.GroundSpec(known=Ground.Z, value=z),
+                                      mapper.epsg)
+        except DirectGeoError:
+            return None
 
     def folder_index(self):
         """``(paths, footprints, positions)`` of the folder's photos that can

@@ -6,6 +6,7 @@ With ``DIRECTGEO_SCREENSHOTS=<folder>`` the tests also save screenshots of
 the dock and the canvas there."""
 
 import os
+import shutil
 import struct
 
 import numpy as np
@@ -36,7 +37,7 @@ from qgis.PyQt.QtCore import (
 )
 from qgis.PyQt.QtGui import QMouseEvent, QWheelEvent
 from qgis.PyQt.QtTest import QTest
-from qgis.PyQt.QtWidgets import QAction, QApplication, QDockWidget, QToolBar
+from qgis.PyQt.QtWidgets import QAction, QApplication, QDockWidget, QMainWindow, QToolBar
 from virtualdrone import Flight, make_flight, write_dem
 
 import directgeo
@@ -590,6 +591,117 @@ def test_dem_and_fixed_z_grounds(dock, canvas, flight, tmp_path):
     assert dock.dem_combo.currentLayer().name() == "dem"
 
 
+def test_the_ground_is_remembered_per_folder(dock, canvas, flight, tmp_path):
+    drone, folder, paths, _ = flight
+    other = tmp_path / "other"
+    other.mkdir()
+    shutil.copy(paths[0], other)
+    open_flight(dock, flight)
+    dock.set_ground(Ground.Z, z=42.5)
+    assert dock.open_folder(str(other))
+    assert dock.ground_combo.currentIndex() == Ground.Z  # none of its own: the last one
+    dock.set_ground(Ground.PLANE)
+    assert dock.open_folder(folder)
+    assert dock.ground_combo.currentIndex() == Ground.Z
+    assert dock.session.ground == mapping.GroundSpec(known=Ground.Z, value=42.5)
+    assert dock.open_folder(str(other))
+    assert dock.session.ground == mapping.GroundSpec()
+
+    # A project saved before the ground was kept per folder: its single entries.
+    project = QgsProject.instance()
+    canvas.stopRendering()
+    project.clear()
+    project.writeEntry("DirectGeo", "ground_mode", int(Ground.Z))
+    project.writeEntryDouble("DirectGeo", "ground_z", 12.25)
+    project_file = str(tmp_path / "old.qgs")
+    assert project.write(project_file)
+    project.clear()
+    assert project.read(project_file)
+    assert dock.ground_combo.currentIndex() == Ground.Z
+    assert dock.session.ground == mapping.GroundSpec(known=Ground.Z, value=12.25)
+
+
+def test_map_clicks_in_a_geographic_crs_or_none_and_a_folder_in_another_zone(
+        dock, canvas, flight, tmp_path):
+    drone, path = open_flight(dock, flight, 0)
+    x, y = geodesy.lonlat_to_utm(*drone.flight.origin_lonlat, drone.epsg)
+    lon, lat = drone.flight.origin_lonlat
+    canvas.setDestinationCrs(QgsCoordinateReferenceSystem("EPSG:4326"))
+    dock.show_map_point(QgsPointXY(lon, lat))
+    assert dock.target == pytest.approx((x, y), abs=1e-3)
+
+    # A project without a CRS: its numbers are not UTM metres; refused.
+    canvas.setDestinationCrs(QgsCoordinateReferenceSystem())
+    dock.show_map_point(QgsPointXY(x + 10.0, y))
+    assert dock.target == pytest.approx((x, y), abs=1e-3)  # unchanged
+    assert "no coordinate reference system" in dock.message
+    dock.pick_at(QgsPointXY(x, y))
+    assert "no coordinate reference system" in dock.message and dock.current == path
+    canvas.setDestinationCrs(CANVAS_CRS)
+
+    # A folder in the next UTM zone: the map point is the same place there.
+    click_photo(dock, 600.0, 600.0)
+    other = tmp_path / "east"
+    other.mkdir()
+    write_photo(other / "east.jpg", PhotoSpec(lat=lat, lon=lon + 6.0))
+    assert dock.open_folder(str(other))
+    assert dock.session.epsg == drone.epsg + 1
+    want = geodesy.lonlat_to_utm(lon, lat, drone.epsg + 1)
+    assert dock.target == pytest.approx(tuple(float(v) for v in want), abs=1e-3)
+    assert not dock.points  # the points of the other grid are gone
+
+
+def test_messages_tell_off_the_dem_from_the_horizon_and_clear(dock, canvas, flight, tmp_path):
+    from virtualdrone import hilly_dem
+    drone = flight[0]
+    cam = drone.shots[0].position
+    lon, lat = geodesy.utm_to_lonlat(cam[0], cam[1], drone.epsg)
+    spec = dict(width=800, height=600, lat=lat, lon=lon, abs_alt=110.0, rel_alt=60.0, yaw=0.0,
+                roll=0.0)
+    oblique = write_photo(tmp_path / "oblique.jpg", PhotoSpec(pitch=-60.0, **spec))
+    nadir = write_photo(tmp_path / "nadir.jpg", PhotoSpec(pitch=-90.0, **spec))
+    skyward = write_photo(tmp_path / "skyward.jpg", PhotoSpec(pitch=-10.0, **spec))
+    small = QgsRasterLayer(write_dem(tmp_path / "small.tif", hilly_dem(
+        cam[:2], size_m=100.0, relief_m=1.0, base_z=50.0), drone.epsg), "small")
+    away = QgsRasterLayer(write_dem(tmp_path / "away.tif", hilly_dem(
+        (cam[0] + 3000.0, cam[1]), size_m=200.0, relief_m=1.0, base_z=50.0), drone.epsg), "away")
+    QgsProject.instance().addMapLayers([small, away])
+
+    def footprint_drawn():
+        return not dock.overlay.footprint.asGeometry().isEmpty()
+
+    assert dock.open_photo(skyward)  # on the metadata plane: rays above the horizon
+    assert "sees the horizon" in dock.message and "DEM" not in dock.message
+    dock.set_ground(Ground.DEM, layer=small)
+    assert dock.open_photo(oblique)  # its upper rays leave the small DEM: no horizon
+    assert "partly off the DEM" in dock.message and "horizon" not in dock.message
+    assert footprint_drawn()
+    dock.set_ground(Ground.DEM, layer=away)  # the nadir photo lies wholly off it
+    assert dock.open_photo(nadir)
+    assert "lies off the DEM: no footprint" in dock.message and not footprint_drawn()
+
+    # Old messages go with the ground that brought them, and with Clear.
+    dock.set_ground(Ground.PLANE)
+    assert dock.message == "" and footprint_drawn()
+    assert dock.open_photo(skyward)
+    dock.add_pixel(400.0, 10.0)  # above the horizon
+    assert "No ground" in dock.message
+    dock.clear_points()
+    assert dock.message == ""
+
+    # A fixed Z far from the photo's metadata ground (50 m) is flagged.
+    assert dock.open_photo(nadir)
+    dock.set_ground(Ground.Z, z=60.0)
+    assert dock.message == ""
+    dock.set_ground(Ground.Z, z=300.0)
+    assert "fixed Z (300.00 m) is 250 m from this photo's metadata ground" in dock.message
+    # The status line keeps its height whatever it says: the photo does not move.
+    height = dock.view.height()
+    dock.set_ground(Ground.Z, z=60.0)
+    QApplication.processEvents()
+    assert dock.message == "" and dock.view.height() == height
+
+
 def test_save_points_to_a_memory_layer_and_a_geopackage(dock, canvas, flight, tmp_path):
     drone, path = open_flight(dock, flight, 0)
     for col, row in ((300.0, 300.0), (900.0, 700.0)):
@@ -685,6 +797,44 @@ def test_plugin_gui_and_unload_leave_nothing_behind(qgis_iface, canvas, flight, 
     assert not [t for t in main.findChildren(QToolBar) if t.objectName() == "DirectGeoToolbar"]
     assert canvas.mapTool() is None
     plugin.unload()  # twice is harmless
+
+
+def test_the_dock_is_a_tab_beside_a_right_processing_toolbox_and_fits_a_screen(
+        qgis_iface, canvas, monkeypatch):
+    main = qgis_iface.mainWindow()
+    if not isinstance(main, QMainWindow):
+        pytest.skip("pytest-qgis's main window is no QMainWindow")
+    toolbox = QDockWidget("Processing Toolbox", main)
+    toolbox.setObjectName("ProcessingToolbox")
+    main.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, toolbox)
+    tabified, added = [], []
+    monkeypatch.setattr(qgis_iface, "addTabifiedDockWidget",
+                        lambda *a: tabified.append(a), raising=False)
+    monkeypatch.setattr(qgis_iface, "addDockWidget", lambda *a: added.append(a), raising=False)
+    for name in ("removeDockWidget", "addPluginToMenu", "removePluginMenu"):
+        monkeypatch.setattr(qgis_iface, name, lambda *a: None, raising=False)
+    plugin = directgeo.classFactory(qgis_iface)
+    plugin.initGui()
+    try:
+        dock = plugin._ensure_dock()
+        assert tabified and tabified[0][1] is dock and tabified[0][2] == ["ProcessingToolbox"]
+        assert not added
+        # All sections shown, the dock still fits a small screen's height.
+        dock.here_label.show()
+        dock.here_list.show()
+        assert dock.minimumSizeHint().height() <= 500
+        # A floating toolbox: the dock goes alone on the right.
+        plugin.dock = None
+        toolbox.setFloating(True)
+        other = plugin._ensure_dock()
+        assert added and added[0][1] is other and len(tabified) == 1
+        plugin.dock = dock
+        other.shutdown()
+        other.deleteLater()
+    finally:
+        plugin.unload()
+        toolbox.deleteLater()
+        flush_deletes()
 
 
 def test_class_factory_without_iface_still_registers_processing(qgis_processing):

@@ -1,0 +1,99 @@
+"""The text of the photo dock's information panel (HTML), from what the
+dock holds: the measurement's points, the map point and where it is in the
+open photo.  No widget: ``info_html`` is tested on its own."""
+
+import os
+
+from qgis.PyQt.QtCore import QCoreApplication
+
+from ..core.codes import PixelStatus
+
+
+def _tr(text: str) -> str:
+    return QCoreApplication.translate("PhotoDock", text)
+
+
+def info_html(measuring, ground_text: str, target=None, current=None, target_pixel=None) -> str:
+    """The panel's HTML: the last point of ``measuring`` (a
+    ``core.measurement.MeasurementModel`` of ``GroundPoint``) on the ground
+    ``ground_text`` names, the measurement, and the map point ``target``
+    (grid x, y) with ``target_pixel`` (col, row, status) in the open photo
+    ``current``; a hint when there is nothing to show."""
+    parts = []
+    points = measuring.points
+    if points:
+        p = points[-1]
+        parts.append("<br>".join([
+            _tr("<b>Point {0}</b> · {1} · col {2:.2f}, row {3:.2f}").format(
+                len(points), p.photo, p.col, p.row),
+            _tr("X {0:.3f}, Y {1:.3f}, Z {2:.3f} m · EPSG:{3}").format(p.x, p.y, p.z, p.epsg),
+            _tr("lat {0:.7f}°, lon {1:.7f}°").format(p.lat, p.lon),
+            _tr("range {0:.1f} m · {1} · {2}").format(p.range_m, p.method, ground_text)]))
+    m = measuring.measure()
+    if m is not None:
+        n = len(points)
+        total = _tr("Perimeter") if m.closed else _tr("Total")
+        lines = [_tr("<b>{0}: {1:.2f} m</b> (grid {2:.2f} m)").format(
+            total, m.total_m, m.total_grid_m)]
+        if m.area_m2 is not None:
+            lines.append(_tr("<b>Area: {0:.2f} m²</b> (grid {1:.2f} m²)").format(
+                m.area_m2, m.area_grid_m2))
+        lines += [_tr("{0}→{1}: {2:.2f} m (grid {3:.2f} m)").format(i + 1, (i + 1) % n + 1, d, g)
+                  for i, (d, g) in enumerate(zip(m.segments_m, m.segments_grid_m))]
+        lines.append(_tr("<i>Horizontal, on the WGS 84 ellipsoid; grid: in the UTM plane.</i>"))
+        parts.append("<br>".join(lines))
+    if target is not None:
+        text = _tr("<b>Map point</b> X {0:.3f}, Y {1:.3f}").format(*target)
+        if current is not None and target_pixel is not None:
+            col, row, status = target_pixel
+            name = os.path.basename(current)
+            if status == PixelStatus.INSIDE:
+                text += _tr(" → col {0:.2f}, row {1:.2f} of {2}").format(col, row, name)
+            else:
+                text += " → " + _tr("not on {0}").format(name)
+        parts.append(text)
+    if not parts:
+        return _tr("Click the photo: the ground point appears on the map. Click again to "
+                   "measure; click the first point again (or Close) for an area. The map → "
+                   "photo tool shows a map point in the photos.")
+    return "<br><br>".join(parts)
+
+
+def footprint_note(name: str, misses, clipped: bool, range_m: float):
+    """What to say of the footprint of the photo ``name``: ``(text, level)``
+    or None when it lies whole on the ground.  ``misses`` is the photo's
+    ``session.FootprintMisses``; ``clipped``, the footprint's flag."""
+    off, horizon = misses.off_dem, misses.horizon
+    if misses.hit == 0:
+        if off and not horizon:
+            text = _tr("{0} lies off the DEM: no footprint on this ground.")
+        elif off:
+            text = _tr("{0} lies off the DEM and sees the horizon: no footprint on this ground.")
+        else:
+            text = _tr("{0}: no footprint on this ground: its rays miss it within {1:.0f} m.")
+        return text.format(name, range_m), "warning"
+    if off and horizon:
+        text = _tr("{0}: the footprint is partly off the DEM and sees the horizon; it is cut "
+                   "at {1:.0f} m.")
+    elif off:
+        text = _tr("{0}: the footprint is partly off the DEM; beyond the DEM it is drawn on a "
+                   "level plane.")
+    elif horizon or clipped:
+        text = _tr("{0}: the footprint sees the horizon; it is cut at {1:.0f} m.")
+    else:
+        return None
+    return text.format(name, range_m), "info"
+
+
+FIXED_Z_WARN_M = 50.0  # a fixed Z this far from a photo's metadata ground is flagged
+
+
+def fixed_z_note(name: str, z: float, ground_z):
+    """A warning ``(text, level)`` when the fixed Z ``z`` is more than
+    FIXED_Z_WARN_M from the photo's metadata ground ``ground_z`` (a Z kept
+    from another site?), else None."""
+    if ground_z is None or abs(z - ground_z) <= FIXED_Z_WARN_M:
+        return None
+    return _tr("{0}: the fixed Z ({1:.2f} m) is {2:.0f} m from this photo's metadata ground "
+               "({3:.2f} m); is it this site's height?").format(
+        name, z, abs(z - ground_z), ground_z), "warning"

@@ -43,11 +43,24 @@ def drone_folder(tmp_path_factory):
     return drone, photos, paths, points, root
 
 
+_LAYER_TREE_VIEWS = []  # kept alive as long as the stand-in iface hands them out
+
+
 def run_loaded(name, params):
     """Run ``directgeo:<name>`` as the Processing dialog does (project set,
     outputs loaded on completion, QGIS's post-processing); returns the
     results and the loaded layer of OUTPUT."""
     import processing
+    from qgis import utils
+
+    if utils.iface is not None and not hasattr(utils.iface, "layerTreeView"):
+        # pytest-qgis's stand-in iface has none; QGIS ≥ 3.34's post-processing uses it.
+        from qgis.core import QgsLayerTreeModel
+        from qgis.gui import QgsLayerTreeView
+        view = QgsLayerTreeView()
+        view.setModel(QgsLayerTreeModel(QgsProject.instance().layerTreeRoot(), view))
+        _LAYER_TREE_VIEWS.append(view)
+        utils.iface.layerTreeView = lambda: view
 
     results = processing.runAndLoadResults("directgeo:" + name,
                                            dict(params, OUTPUT="TEMPORARY_OUTPUT"))

@@ -157,10 +157,9 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             raise QgsProcessingException(self.tr(
                 "{0} reference photo(s) cannot be read (see the log).").format(self.skipped))
         epsg = qgis_io.run_epsg(metas)
-        utm = qgis_io.utm_crs(epsg)
-        transforms = {id(layer): qgis_io.transform(layer.sourceCrs(), utm, context)
-                      for layer in (source, extra) if layer is not None}
-        features = [f._replace(to_utm=transforms[f.to_utm]) for f in features]
+        to_utm = {id(layer): qgis_io.transform(layer.sourceCrs(), qgis_io.utm_crs(epsg), context)
+                  for layer in (source, extra) if layer is not None}
+        features = [f._replace(to_utm=to_utm[f.to_utm]) for f in features]
         dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context)
         dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
         feedback.setProgress(15)
@@ -189,12 +188,13 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                 push(line)
         run.doc = calibration_run.finish_doc(run.doc, metas[0], "DirectGeo %s"
                                              % qgis_io.plugin_version())
+        page = calibration_run.report_page(run, run.photos_used) if report_path else None
         write_texts([(out_path, calibration_text(out_path, run.doc))] + (
-            [(report_path, calibration_run.report_page(run, len(metas)))] if report_path else []))
+            [(report_path, page)] if report_path else []))
         feedback.pushInfo(self.tr("Calibration written to {0}: RMS residual {1:.3f} m on {2} "
                                   "reference photos{3}").format(
-            out_path, run.doc["rmse_m"], len(metas),
+            out_path, run.doc["rmse_m"], run.photos_used,
             self.tr("; report: {0}").format(report_path) if report_path else ""))
         return {self.OUTPUT: out_path, self.REPORT: report_path or None,
-                self.RMSE_M: run.doc["rmse_m"], self.PHOTOS_USED: len(metas)}
+                self.RMSE_M: run.doc["rmse_m"], self.PHOTOS_USED: run.photos_used}
 

@@ -50,6 +50,12 @@ class CalibrationRun:
     log: List[str] = field(default_factory=list)
     warnings: List[str] = field(default_factory=list)
 
+    @property
+    def photos_used(self) -> int:
+        """The reference photos the calibration was fitted to: those of the
+        document less any left out of the fit as an outlier."""
+        return sum(not p.get("left_out") for p in self.doc["photos"])
+
 
 def reference_heights(xy, given, dem, meta, label: str) -> np.ndarray:
     """Ground heights of reference points (N, 2): ``given`` (N,) when not

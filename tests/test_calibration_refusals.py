@@ -325,7 +325,7 @@ def test_a_wrong_reference_photo_is_left_out_with_a_warning(run_alg, nadir, tmp_
     cal, page = str(tmp_path / "cal.json"), str(tmp_path / "report.html")
     result = run_alg("calibrate", {"PHOTOS": str(folder), "REFERENCE": gcps, "OUTPUT": cal,
                                    "REPORT": page}, feedback)
-    assert result["PHOTOS_USED"] == 5
+    assert result["PHOTOS_USED"] == 4  # the fit's: the photo left out is not used
     warned = [w for w in feedback.warnings if "DJI_0016.JPG left out of the fit" in w]
     assert len(warned) == 1
     assert not any("DJI_0016.JPG left out" in line for line in feedback.infos)

@@ -8,9 +8,10 @@ horizontal ground errors, against the truth, of pixels of photos that were
 
 import glob
 import os
+from pathlib import Path
 
 import numpy as np
-from virtualdrone import Flight, make_flight
+from virtualdrone import Flight, make_flight, write_dem, write_geojson
 
 from directgeo.core.geometry import terrain
 from directgeo.core.io import metadata
@@ -134,3 +135,23 @@ def p4rtk_leave_one_out(folder, seed=0, gcps_per_photo=12):
             good = ok & ok_t
             sink.append(np.hypot(*(pts[good, :2] - true_pts[good, :2]).T))
     return np.concatenate(cal_err), np.concatenate(unc_err), results
+
+
+def small_rtk_survey(root, seed):
+    """A small RTK nadir survey (2 lines of 4 photos, 100 m above flat
+    ground) with the inputs every algorithm reads, for the tests of how runs
+    treat their files: the photos in ``root/photos``, a flat DEM under them
+    (``root/dem.tif``) and points at the first three cameras
+    (``root/points.geojson``).  (drone, photo paths, DEM path, points path)."""
+    flight = Flight(boresight_deg=(0.5, -0.4, 0.3), focal_error=0.03, seed=seed)
+    drone = make_flight(flight, height_agl=100.0, pitch=-90.0, lines=2, per_line=4)
+    os.makedirs(os.path.join(str(root), "photos"), exist_ok=True)
+    paths = drone.write_photos(Path(root) / "photos")
+    centre = np.mean([s.position[:2] for s in drone.shots], axis=0)
+    dem = os.path.join(str(root), "dem.tif")
+    write_dem(dem, terrain.Dem(np.full((300, 300), flight.ground_z), centre[0] - 300.0,
+                               centre[1] + 300.0, 2.0, 2.0), drone.epsg)
+    points = write_geojson(os.path.join(str(root), "points.geojson"), [
+        ({"type": "Point", "coordinates": [float(x), float(y)]}, {"name": "p"})
+        for x, y in [s.position[:2] for s in drone.shots[:3]]], drone.epsg)
+    return drone, paths, dem, points

@@ -19,11 +19,10 @@ import hostile
 import hostile_inputs
 import numpy as np
 import pytest
+import scenarios
 from conftest import RecordingFeedback, qgis_process
 from qgis.core import QgsProcessingException, QgsVectorLayer
-from virtualdrone import Flight, make_flight, reference_polygons, write_dem, write_geojson
-
-from directgeo.core.geometry import terrain
+from virtualdrone import reference_polygons
 
 EVERY_CASE_THROUGH_QGIS_PROCESS = os.environ.get("DIRECTGEO_HOSTILE_QGIS_PROCESS") == "1"
 SECONDS_PER_RUN = 60  # a run that hangs (a FIFO read) fails instead of stalling the suite
@@ -34,28 +33,19 @@ MAPPING = ("footprints", "pixelstoground", "groundtopixel", "coverage", "georefe
 def world(tmp_path_factory):
     """Good inputs for every algorithm, and every hostile one."""
     root = tmp_path_factory.mktemp("hostile_runs")
-    flight = Flight(boresight_deg=(0.5, -0.4, 0.3), focal_error=0.03, seed=43)
-    drone = make_flight(flight, height_agl=100.0, pitch=-90.0, lines=2, per_line=4)
+    drone, _, dem, points = scenarios.small_rtk_survey(root, seed=43)
     photos = root / "photos"
-    photos.mkdir()
-    drone.write_photos(photos)
     corpus = root / "corpus"
     hostile.write_corpus(corpus, secret_path=str(root / "secret.txt"))
     for name in os.listdir(photos)[:3]:
         shutil.copyfile(photos / name, corpus / name)
-    centre = np.mean([s.position[:2] for s in drone.shots], axis=0)
-    dem = str(root / "dem.tif")
-    write_dem(dem, terrain.Dem(np.full((300, 300), flight.ground_z), centre[0] - 300.0,
-                               centre[1] + 300.0, 2.0, 2.0), drone.epsg)
     photo = drone.shots[0].name + ".JPG"
     good = {
         "photos": str(photos), "corpus": str(corpus), "dem": dem,
         "reference": reference_polygons(drone, drone.shots[:4], root / "ref.geojson",
                                         noise_m=0.1, rng=np.random.default_rng(43)),
         "pixels": str(root / "pixels.csv"),
-        "points": write_geojson(root / "points.geojson", [
-            ({"type": "Point", "coordinates": [float(x), float(y)]}, {"n": 1})
-            for x, y in [s.position[:2] for s in drone.shots[:3]]], drone.epsg),
+        "points": points,
     }
     with open(good["pixels"], "w") as fh:
         fh.write("photo,col,row\n%s,2000,1500\n%s,10,10\n" % (photo, photo))

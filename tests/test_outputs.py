@@ -9,17 +9,12 @@ import shutil
 
 import numpy as np
 import pytest
+import scenarios
 from qgis.core import QgsProcessingException, QgsVectorLayer
 from virtualdrone import (
-    Flight,
     control_points,
-    make_flight,
     reference_polygons,
-    write_dem,
-    write_geojson,
 )
-
-from directgeo.core.geometry import terrain
 
 
 def digest(path):
@@ -31,27 +26,18 @@ def digest(path):
 def inputs(tmp_path_factory):
     """A small RTK nadir flight with every kind of input file a run reads."""
     root = tmp_path_factory.mktemp("inputs")
-    flight = Flight(boresight_deg=(0.5, -0.4, 0.3), focal_error=0.03, seed=41)
-    drone = make_flight(flight, height_agl=100.0, pitch=-90.0, lines=2, per_line=4)
+    drone, paths, dem, points = scenarios.small_rtk_survey(root, seed=41)
     photos = root / "photos"
-    photos.mkdir()
-    paths = drone.write_photos(photos)
     rng = np.random.default_rng(41)
     files = {
         "photo": paths[0],
         "reference": reference_polygons(drone, drone.shots[:4], root / "ref.geojson",
                                         noise_m=0.1, rng=rng),
         "gcps": control_points(drone, drone.shots[:3], root / "gcps.geojson", 6, rng),
-        "dem": str(root / "dem.tif"),
+        "dem": dem,
         "pixels": str(root / "pixels.csv"),
-        "points": write_geojson(root / "points.geojson", [
-            ({"type": "Point", "coordinates": [float(x), float(y)]}, {"name": "p"})
-            for x, y in [p.position[:2] for p in drone.shots[:2]]], drone.epsg),
+        "points": points,
     }
-    centre = np.mean([s.position[:2] for s in drone.shots], axis=0)
-    flat = terrain.Dem(np.full((300, 300), flight.ground_z), centre[0] - 300.0,
-                       centre[1] + 300.0, 2.0, 2.0)
-    write_dem(files["dem"], flat, drone.epsg)
     with open(files["pixels"], "w") as fh:
         fh.write("photo,col,row\n%s,2000,1500\n" % os.path.basename(paths[0]))
     return drone, photos, files

@@ -12,6 +12,7 @@ from qgis.core import (
     QgsGeometry,
     QgsPointXY,
     QgsProject,
+    QgsRectangle,
 )
 from qgis.gui import QgsRubberBand, QgsVertexMarker
 from qgis.PyQt.QtGui import QColor
@@ -140,6 +141,24 @@ class CanvasOverlay:
     def to_canvas(self, x: float, y: float) -> QgsPointXY:
         """A grid point in canvas coordinates (raises QgsCsException)."""
         return self.transform().transform(QgsPointXY(x, y))
+
+    def reveal(self, points_xy):
+        """Pan the map to the grid points when none of them is in view (the
+        scale stays: the user chose it)."""
+        if self._epsg is None:
+            return
+        try:
+            mapped = [self.to_canvas(float(x), float(y)) for x, y in points_xy]
+        except QgsCsException:
+            return
+        extent = self.canvas.extent()
+        if not mapped or any(extent.contains(p) for p in mapped):
+            return
+        box = QgsRectangle(mapped[0], mapped[0])
+        for p in mapped[1:]:
+            box.combineExtentWith(p.x(), p.y())
+        self.canvas.setCenter(box.center())
+        self.canvas.refresh()
 
     def redraw(self):
         if self.removed:

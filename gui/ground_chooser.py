@@ -6,18 +6,24 @@ from typing import Callable, Optional
 
 from qgis.core import QgsMapLayerProxyModel, QgsProject
 from qgis.gui import QgsMapLayerComboBox
-from qgis.PyQt.QtCore import pyqtSignal
+from qgis.PyQt.QtCore import QCoreApplication, pyqtSignal
 from qgis.PyQt.QtWidgets import QComboBox, QDoubleSpinBox, QHBoxLayout, QWidget
 
 from ..adapter import qgis_io
+from ..adapter.messages import user_message
 from ..core import mapping
 from ..core.codes import Ground
+from ..core.errors import DirectGeoError
 from .project_entries import GroundChoice
 
 
+def _tr(text: str) -> str:
+    return QCoreApplication.translate("PhotoDock", text)
+
+
 class GroundChooser(QWidget):
-    """A mode combo (its index is the Ground value: PLANE, DEM, Z), a DEM
-    layer combo and a fixed Z spin box in a row.
+    """A mode combo (its index is the Ground value: PLANE, DEM, Z) and, beside
+    it, the DEM layer combo or the fixed Z spin box of that mode.
 
     ``changed`` is emitted when the user changes the choice (the mode, or
     the widget of the chosen mode).  The first time Fixed Z is chosen
@@ -50,7 +56,7 @@ class GroundChooser(QWidget):
         self.z_spin.valueChanged.connect(lambda _: self._widget_changed(Ground.Z))
         row.addWidget(self.mode_combo)
         row.addWidget(self.dem_combo, 1)
-        row.addWidget(self.z_spin)
+        row.addWidget(self.z_spin, 1)
         self._enable()
 
     def mode(self) -> Ground:
@@ -84,9 +90,11 @@ class GroundChooser(QWidget):
         self._enable()
 
     def _enable(self):
+        # Only the chosen mode's widget is shown: the row stays narrow.
         mode = self.mode()
-        self.dem_combo.setEnabled(mode == Ground.DEM)
-        self.z_spin.setEnabled(mode == Ground.Z)
+        for widget, its_mode in ((self.dem_combo, Ground.DEM), (self.z_spin, Ground.Z)):
+            widget.setEnabled(mode == its_mode)
+            widget.setVisible(mode == its_mode)
 
     def _seed_z(self):
         if self.mode() != Ground.Z or self._z_set:
@@ -142,3 +150,41 @@ def ground_spec(choice: GroundChoice, dem) -> mapping.GroundSpec:
     if choice.mode == Ground.DEM and dem is not None:
         return mapping.GroundSpec(known=Ground.DEM, dem=dem)
     return mapping.GroundSpec()
+
+
+def show_choice(chooser: GroundChooser, choice: GroundChoice):
+    """Show a remembered choice in ``chooser`` (a DEM layer since removed:
+    the metadata plane)."""
+    layer = layer_of(choice)
+    mode = Ground.PLANE if choice.mode == Ground.DEM and layer is None else choice.mode
+    chooser.set_choice(mode, layer=layer, z=choice.z)
+
+
+def resolve_ground(chooser: GroundChooser, reader: DemReader, epsg: Optional[int]):
+    """``(GroundSpec, note)``: the ground ``chooser`` shows, its DEM read by
+    ``reader`` in the grid ``epsg``; the metadata plane, with the reason in
+    the note ``(text, level)``, when the chosen DEM cannot be used (else the
+    note is None)."""
+    choice = chooser.choice()
+    if choice.mode != Ground.DEM or epsg is None:
+        return ground_spec(choice, None), None
+    layer = chooser.layer()
+    if layer is None:
+        reader.forget()
+        return mapping.GroundSpec(), (_tr(
+            "No DEM layer in the project: the ground is the metadata plane."), "warning")
+    try:
+        dem = reader.dem(layer, epsg)
+    except DirectGeoError as err:
+        return mapping.GroundSpec(), (_tr("{0} The ground is the metadata plane.").format(
+            user_message(err)), "error")
+    return ground_spec(choice, dem), None
+
+
+def ground_text(ground: mapping.GroundSpec, dem_layer) -> str:
+    """How the info panel names the ground in use."""
+    if ground.known == Ground.DEM:
+        return _tr("DEM {0}").format(dem_layer.name() if dem_layer else "")
+    if ground.known == Ground.Z:
+        return _tr("fixed Z = {0:.2f} m").format(ground.value)
+    return _tr("metadata plane")

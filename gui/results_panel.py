@@ -1,7 +1,9 @@
-"""The photo dock's results panel, below the photo: the information text,
-the measurement's buttons and the list of the photos that see the map
-point.  It shows what the dock gives it and says what the user asks
-through its buttons' signals; it holds no state of its own."""
+"""The photo dock's results, below the photo, as tabs of a fixed, small
+height (the photo gets the room): "Points" — the measurement's buttons and
+the information text — and "Photos here", the photos that see the map
+point (the dock adds its calibration and ground tab).  It shows what the
+dock gives it and says what the user asks through its buttons' signals; it
+holds no state of its own."""
 
 import os
 
@@ -13,7 +15,7 @@ from qgis.PyQt.QtWidgets import (
     QListWidget,
     QListWidgetItem,
     QMenu,
-    QPushButton,
+    QTabWidget,
     QTextBrowser,
     QToolButton,
     QVBoxLayout,
@@ -21,9 +23,10 @@ from qgis.PyQt.QtWidgets import (
 )
 
 from ..adapter.compat import QAction
+from .tool_button import tool_button
 
 
-class ResultsPanel(QWidget):
+class ResultsPanel(QTabWidget):
     """``close_clicked``, ``undo_clicked``, ``clear_clicked``: the measurement's
     buttons; ``save_clicked``: save to the last destination; ``save_memory``,
     ``save_geopackage``: the save menu; ``photo_chosen(path)``: a photo of the
@@ -39,30 +42,24 @@ class ResultsPanel(QWidget):
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.setSpacing(4)
-        self.info = QTextBrowser()
-        self.info.setOpenLinks(False)
-        self.info.setMinimumHeight(80)  # the dock must fit a small screen
-        layout.addWidget(self.info, 1)
-        self.copy_button = QPushButton(self.tr("Copy"))
-        self.copy_button.setToolTip(self.tr("Copy the coordinates and the measurement"))
-        self.copy_button.clicked.connect(self.copy)
-        self.close_button = QPushButton(self.tr("Close"))
-        self.close_button.setToolTip(self.tr(
-            "Close the polygon and measure its area (or click the first point again)"))
-        self.close_button.clicked.connect(self.close_clicked)
-        self.undo_button = QPushButton(self.tr("Undo"))
-        self.undo_button.setToolTip(self.tr("Remove the last point"))
-        self.undo_button.clicked.connect(self.undo_clicked)
-        self.clear_button = QPushButton(self.tr("Clear"))
-        self.clear_button.setToolTip(self.tr("Forget the points and the map point"))
-        self.clear_button.clicked.connect(self.clear_clicked)
-        self.save_button = QToolButton()
+        self.setDocumentMode(True)
+        points = QWidget()
+        layout = QVBoxLayout(points)
+        layout.setContentsMargins(0, 2, 0, 0)
+        layout.setSpacing(2)
+        self.copy_button = tool_button("mActionEditCopy.svg", self.tr("Copy"), self.tr(
+            "copy the coordinates and the measurement"), self.copy)
+        self.close_button = tool_button("mActionCapturePolygon.svg", self.tr("Close"), self.tr(
+            "close the polygon and measure its area (or click the first point again)"),
+            self.close_clicked)
+        self.undo_button = tool_button("mActionUndo.svg", self.tr("Undo"),
+                                       self.tr("remove the last point"), self.undo_clicked)
+        self.clear_button = tool_button("mActionDeleteSelected.svg", self.tr("Clear"), self.tr(
+            "forget the points and the map point"), self.clear_clicked)
+        self.save_button = tool_button("mActionFileSave.svg", self.tr("Save points"), self.tr(
+            "append the points to a layer with the fields of 'Pixels to ground'"),
+            self.save_clicked)
         self.save_button.setPopupMode(QToolButton.ToolButtonPopupMode.MenuButtonPopup)
-        self.save_button.setToolTip(self.tr(
-            "Append the points to a layer with the fields of 'Pixels to ground'"))
         save_menu = QMenu(self.save_button)
         self.save_memory_action = QAction(self.tr("Save points to a memory layer"), save_menu)
         self.save_memory_action.triggered.connect(self.save_memory)
@@ -71,21 +68,33 @@ class ResultsPanel(QWidget):
         save_menu.addAction(self.save_memory_action)
         save_menu.addAction(self.save_gpkg_action)
         self.save_button.setMenu(save_menu)
-        self.save_button.setText(self.tr("Save points"))
-        self.save_button.clicked.connect(self.save_clicked)
-        buttons = QHBoxLayout()
+        # The buttons sit beside the tabs, always at hand, and take no row.
+        corner = QWidget()
+        buttons = QHBoxLayout(corner)
+        buttons.setContentsMargins(0, 0, 0, 0)
+        buttons.setSpacing(0)
         for button in (self.copy_button, self.close_button, self.undo_button,
                        self.clear_button, self.save_button):
             buttons.addWidget(button)
-        layout.addLayout(buttons)
+        self.setCornerWidget(corner, Qt.Corner.TopRightCorner)
+        self.info = QTextBrowser()
+        self.info.setOpenLinks(False)
+        self.info.setMinimumHeight(3 * self.info.fontMetrics().lineSpacing())
+        layout.addWidget(self.info, 1)
+        self.addTab(points, self.tr("Points"))
+
+        here = QWidget()
+        layout = QVBoxLayout(here)
+        layout.setContentsMargins(0, 2, 0, 0)
+        layout.setSpacing(2)
         self.here_label = QLabel()
         self.here_label.setWordWrap(True)
         self.here_list = QListWidget()
-        self.here_list.setMaximumHeight(110)
         self.here_list.itemActivated.connect(self._on_item)
         self.here_list.itemClicked.connect(self._on_item)
         layout.addWidget(self.here_label)
-        layout.addWidget(self.here_list)
+        layout.addWidget(self.here_list, 1)
+        self.here_index = self.addTab(here, "")
         self.show_here([], has_target=False)
 
     def show_info(self, html: str, n_points: int, can_close: bool, has_target: bool):
@@ -109,8 +118,12 @@ class ResultsPanel(QWidget):
             item.setData(Qt.ItemDataRole.UserRole, path)
             self.here_list.addItem(item)
         self.here_list.setVisible(bool(found))
-        self.here_label.setVisible(has_target)
-        if has_target and not found:
+        self.setTabText(self.here_index, self.tr("Photos here ({0})").format(len(found))
+                        if has_target else self.tr("Photos here"))
+        if not has_target:
+            self.here_label.setText(self.tr(
+                "Click the map with the map → photo tool: the photos that see that point."))
+        elif not found:
             self.here_label.setText(self.tr("No photo of the folder sees the map point."))
         else:
             self.here_label.setText(self.tr(

@@ -837,6 +837,36 @@ def test_the_dock_is_a_tab_beside_a_right_processing_toolbox_and_fits_a_screen(
         flush_deletes()
 
 
+def test_the_photo_gets_the_room_and_the_tabs_follow_the_last_action(dock, canvas, flight):
+    # A right dock of a 1280 x 800 QGIS window (toolbox tabified, two
+    # toolbar rows) is about 340 x 600 px.
+    drone, path = open_flight(dock, flight)
+    dock.resize(340, 600)
+    QApplication.processEvents()
+    assert dock.view.height() >= 380
+    hint = dock.minimumSizeHint()
+    assert hint.height() <= 360 and hint.width() <= 300
+    click_photo(dock, 1000, 800)
+    assert dock.results.currentIndex() == 0 and dock.points
+    show_flight_area(canvas, drone)
+    centre = to_canvas(dock.points[0].x, dock.points[0].y, drone.epsg)
+    dock.show_map_point(centre)
+    assert dock.results.currentIndex() == dock.results.here_index
+    assert dock.results.tabText(dock.results.here_index) == \
+        "Photos here (%d)" % dock.here_list.count() and dock.here_list.count() >= 1
+    height = dock.view.height()
+    dock.clear_points()  # the message line empties, the photo keeps its size
+    QApplication.processEvents()
+    assert dock.message == "" and dock.view.height() == height
+    assert dock.results.tabText(dock.results.here_index) == "Photos here"
+    # The ground row shows only the chosen mode's widget.
+    row = dock.ground_chooser
+    dock.set_ground(Ground.Z, z=12.0)
+    assert dock.z_spin.isVisibleTo(row) and not dock.dem_combo.isVisibleTo(row)
+    dock.set_ground(Ground.PLANE)
+    assert not dock.z_spin.isVisibleTo(row) and not dock.dem_combo.isVisibleTo(row)
+
+
 def test_class_factory_without_iface_still_registers_processing(qgis_processing):
     plugin = directgeo.classFactory(None)
     plugin.initProcessing()

@@ -5,11 +5,14 @@ from collections import namedtuple
 
 import pytest
 from qgis.core import QgsProject
+from qgis.PyQt.QtWidgets import QToolButton
 
 from directgeo.core.codes import Ground, PixelStatus
 from directgeo.core.measurement import MeasurementModel
+from directgeo.gui.calibration_chooser import CalibrationChooser
 from directgeo.gui.ground_chooser import GroundChooser
 from directgeo.gui.info_text import info_html
+from directgeo.gui.photo_bar import PhotoBar
 from directgeo.gui.project_entries import PROJECT_SCOPE, GroundChoice, ProjectEntries
 
 pytestmark = pytest.mark.gui
@@ -147,3 +150,32 @@ def test_footprint_and_fixed_z_notes(qgis_new_project):
     assert fixed_z_note("a.jpg", 100.0, 60.0) is None and fixed_z_note("a.jpg", 1.0, None) is None
     text, level = fixed_z_note("a.jpg", 300.0, 60.0)
     assert "240 m from this photo's metadata ground" in text and level == "warning"
+
+
+def test_photo_bar_lists_photos_and_says_which_is_chosen(qgis_new_project, tmp_path):
+    bar = PhotoBar()
+    chosen = []
+    bar.photo_chosen.connect(chosen.append)
+    paths = [str(tmp_path / name) for name in ("a.jpg", "b.jpg")]
+    bar.set_photos(paths)
+    assert [bar.photo_combo.itemText(i) for i in range(2)] == ["a.jpg", "b.jpg"]
+    bar.select(paths[1])
+    assert bar.photo_combo.currentIndex() == 1 and chosen == []  # showing is not choosing
+    bar.photo_combo.activated.emit(0)
+    assert chosen == [paths[0]]
+    bar.remember_folder(str(tmp_path))
+    assert bar.last_folder() == str(tmp_path)
+
+
+def test_calibration_chooser_shows_the_file_and_asks_for_none(qgis_new_project, tmp_path):
+    chooser = CalibrationChooser()
+    asked = []
+    chooser.chosen.connect(asked.append)
+    path = str(tmp_path / "cal.json")
+    chooser.show_file(path)
+    assert chooser.edit.text() == "cal.json" and chooser.edit.toolTip() == path
+    clear = [b for b in chooser.findChildren(QToolButton) if b.text() == "×"][0]
+    clear.click()
+    assert asked == [""]
+    chooser.show_file(None)
+    assert chooser.edit.text() == "" and chooser.edit.placeholderText()

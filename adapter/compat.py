@@ -5,11 +5,12 @@ exists, else the old one."""
 from qgis.core import Qgis, QgsWkbTypes
 from qgis.PyQt.QtCore import QVariant
 
-# QAction moved from QtWidgets (Qt 5) to QtGui (Qt 6); the plugin takes it from here.
+# QAction and QShortcut moved from QtWidgets (Qt 5) to QtGui (Qt 6); the plugin
+# takes them from here.
 try:
-    from qgis.PyQt.QtGui import QAction  # noqa: F401 (re-exported)
+    from qgis.PyQt.QtGui import QAction, QShortcut  # noqa: F401 (re-exported)
 except ImportError:
-    from qgis.PyQt.QtWidgets import QAction  # noqa: F401 (re-exported)
+    from qgis.PyQt.QtWidgets import QAction, QShortcut  # noqa: F401 (re-exported)
 
 # Geometry and WKB types: Qgis.WkbType / Qgis.GeometryType from QGIS 3.30
 # (QgsWkbTypes.Type / GeometryType are deprecated from then on).

@@ -35,6 +35,7 @@ from ..core.errors import DirectGeoError
 from ..core.geometry import measure
 from ..core.io.calibration_file import camera_mismatch
 from .canvas_items import CanvasOverlay
+from .control_tab import ControlTab
 from .ground_chooser import DemReader, ground_text, resolve_ground, show_choice
 from .info_text import fixed_z_note, footprint_note, info_html
 from .map_target import MapTarget
@@ -74,6 +75,10 @@ class PhotoDock(QDockWidget):
         self.measure.changed.connect(self._points_changed)
         self.map_target = MapTarget(self.session, self.canvas, self.overlay, self.view,
                                     self.results, self._say)
+        self.control = ControlTab(self)
+        index = self.results.addTab(self.control.panel, self.tr("Control points"))
+        self.results.setTabToolTip(index, self.tr(
+            "Ground control points picked in the photo and on the map; calibrate from them"))
         self._update_info()
         self.toggleViewAction().triggered.connect(self._on_view_action)
         project = QgsProject.instance()
@@ -175,6 +180,7 @@ class PhotoDock(QDockWidget):
         show_choice(self.ground_chooser, self.entries.ground(self.session.folder))
         self._apply_ground(remember=False)
         self.measure.gpkg_path = self.entries.points_gpkg()
+        self.control.load_project()
         if not self.set_calibration_file(self.entries.calibration(), remember=False):
             refusal = self.message  # not the previous project's calibration instead
             self.set_calibration_file(None, remember=False)
@@ -199,6 +205,7 @@ class PhotoDock(QDockWidget):
         self.current = None
         self.view.clear()
         self.bar.set_photos(paths)
+        self.control.folder_changed()
         show_choice(self.ground_chooser, self.entries.ground(self.session.folder))
         self._apply_ground(remember=False)
         if not paths:
@@ -248,6 +255,7 @@ class PhotoDock(QDockWidget):
         notes[:0] = [n for n in (self._draw_photo(centre=True), self._fixed_z_note()) if n]
         self.status.say_all(notes)
         self.measure.mark(path)
+        self.control.flow.draw()
         self.map_target.update_crosshair(path)
         self._update_info()
         return True
@@ -306,6 +314,10 @@ class PhotoDock(QDockWidget):
         self.ground_chooser.set_choice(mode, layer=layer, z=z)
         self._apply_ground(remember=True)
 
+    def dem_layer_in_use(self):
+        """The DEM layer the ground is read from (None: another ground)."""
+        return self.dem_combo.currentLayer() if self.session.ground.known == Ground.DEM else None
+
     def _photo_ground_z(self):
         """The open photo's metadata ground height (None: no photo or none)."""
         return self.session.meta(self.current).ground_z if self.current is not None else None
@@ -329,6 +341,7 @@ class PhotoDock(QDockWidget):
         notes = list(notes)
         note = self._draw_photo()
         dropped = self.measure.remap(self.current)
+        self.control.flow.refresh()
         if self.target is not None:
             self.map_target.update_crosshair(self.current)
             self.map_target.list_photos()
@@ -351,8 +364,13 @@ class PhotoDock(QDockWidget):
 
     # -- points and the map point ---------------------------------------------------
     def add_pixel(self, col: float, row: float):
-        """A click on the photo at (col, row): see ``MeasureFlow.add_pixel``."""
-        if self.current is not None:
+        """A click on the photo at (col, row): a control point's pixel while
+        picking them, else a measured point (``MeasureFlow.add_pixel``)."""
+        if self.current is None:
+            return
+        if self.control.picking:
+            self.control.flow.photo_click(self.current, col, row)
+        else:
             self.results.setCurrentIndex(0)
             self.measure.add_pixel(self.current, col, row)
 
@@ -407,6 +425,7 @@ class PhotoDock(QDockWidget):
         self._draw_photo()
 
     def closeEvent(self, event):
+        self.control.set_picking(False)
         self.overlay.clear()
         self.closed.emit()
         super().closeEvent(event)
@@ -415,6 +434,7 @@ class PhotoDock(QDockWidget):
         # The panel's own toggle (View › Panels) hides the dock without a
         # closeEvent: clear the canvas all the same.
         if not checked:
+            self.control.set_picking(False)
             self.overlay.clear()
             self.closed.emit()
 
@@ -424,5 +444,6 @@ class PhotoDock(QDockWidget):
         project = QgsProject.instance()
         project.readProject.disconnect(self._load_project_settings)
         project.cleared.disconnect(self._load_project_settings)
+        self.control.shutdown()
         self.view.shutdown()
         self.overlay.remove()

@@ -105,6 +105,7 @@ class PhotoView(QWidget):
     """
 
     pixelClicked = pyqtSignal(float, float)  # noqa: N815 (Qt's signal naming)
+    pixelShiftClicked = pyqtSignal(float, float)  # noqa: N815 (a click with Shift held)
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -126,6 +127,8 @@ class PhotoView(QWidget):
         self._marks_closed = False
         self._marks_joined = True
         self._crosshair = None            # (col, row)
+        self._control_marks = []          # [(col, row, label)] of control points
+        self._control_selected = None     # index into _control_marks
         self._placeholder = ""
         self._pool = QThreadPool(self)
         self._pool.setMaxThreadCount(1)
@@ -214,6 +217,17 @@ class PhotoView(QWidget):
         """A crosshair at ``(col, row)``, or none (None)."""
         self._crosshair = None if pixel is None else (float(pixel[0]), float(pixel[1]))
         self.update()
+
+    def set_control_marks(self, marks, selected=None):
+        """Control points ``[(col, row, label)]``, drawn as squares; the one at
+        index ``selected`` highlighted."""
+        self._control_marks = list(marks)
+        self._control_selected = selected
+        self.update()
+
+    @property
+    def control_marks(self):
+        return list(self._control_marks), self._control_selected
 
     @property
     def marks(self):
@@ -366,7 +380,8 @@ class PhotoView(QWidget):
         col, row = self.view_to_image(event_position(event))
         w, h = self.image_size()
         if 0.0 <= col <= w and 0.0 <= row <= h:
-            self.pixelClicked.emit(col, row)
+            shift = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+            (self.pixelShiftClicked if shift else self.pixelClicked).emit(col, row)
 
     # -- painting -------------------------------------------------------------
     def paintEvent(self, event):
@@ -384,7 +399,11 @@ class PhotoView(QWidget):
         self._paint_image(painter, w, h)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         self._paint_marks(painter)
-        self._paint_crosshair(painter)
+        paint_control_marks(painter, [self.image_to_view(c, r) for c, r, _ in
+                                      self._control_marks],
+                            [m[2] for m in self._control_marks], self._control_selected)
+        if self._crosshair is not None:
+            paint_crosshair(painter, self.image_to_view(*self._crosshair))
         self._paint_status(painter)
         painter.end()
 
@@ -435,18 +454,6 @@ class PhotoView(QWidget):
             painter.setPen(QColor(255, 255, 255))
             painter.drawText(text_pos, label)
 
-    def _paint_crosshair(self, painter):
-        if self._crosshair is None:
-            return
-        p = self.image_to_view(*self._crosshair)
-        gap, arm = 4.0, 16.0
-        painter.setBrush(Qt.BrushStyle.NoBrush)
-        for width, color in ((4.0, QColor(0, 0, 0, 180)), (2.0, QColor(0, 230, 255))):
-            painter.setPen(QPen(color, width))
-            for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-                painter.drawLine(p + QPointF(dx * gap, dy * gap), p + QPointF(dx * arm, dy * arm))
-            painter.drawEllipse(p, arm * 0.6, arm * 0.6)
-
     def _paint_status(self, painter):
         text = "%.0f %%" % (self._scale * 100.0)
         if self._full_pending and self._preview_magnified():
@@ -457,3 +464,33 @@ class PhotoView(QWidget):
         painter.drawText(rect.translated(1.0, 1.0), text, option)
         painter.setPen(QColor(235, 235, 235))
         painter.drawText(rect, text, option)
+
+
+def paint_crosshair(painter, p: QPointF):
+    """The map point's (or a predicted point's) crosshair at view position ``p``."""
+    gap, arm = 4.0, 16.0
+    painter.setBrush(Qt.BrushStyle.NoBrush)
+    for width, color in ((4.0, QColor(0, 0, 0, 180)), (2.0, QColor(0, 230, 255))):
+        painter.setPen(QPen(color, width))
+        for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            painter.drawLine(p + QPointF(dx * gap, dy * gap), p + QPointF(dx * arm, dy * arm))
+        painter.drawEllipse(p, arm * 0.6, arm * 0.6)
+
+
+def paint_control_marks(painter, points, labels, selected):
+    """Control points at view positions ``points``: green squares with their
+    labels, the ``selected`` one (an index, or None) larger and yellow."""
+    for i, (p, label) in enumerate(zip(points, labels)):
+        half = MARK_RADIUS_PX + (3.0 if i == selected else 0.0)
+        painter.setPen(QPen(QColor(0, 0, 0), 3.0))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawRect(QRectF(p.x() - half, p.y() - half, 2 * half, 2 * half))
+        painter.setPen(QPen(QColor(255, 230, 0) if i == selected else QColor(40, 220, 90), 1.5))
+        painter.drawRect(QRectF(p.x() - half, p.y() - half, 2 * half, 2 * half))
+        painter.drawLine(p + QPointF(-2.0, 0.0), p + QPointF(2.0, 0.0))
+        painter.drawLine(p + QPointF(0.0, -2.0), p + QPointF(0.0, 2.0))
+        text_pos = p + QPointF(half + 2.0, half + 12.0)
+        painter.setPen(QColor(0, 0, 0))
+        painter.drawText(text_pos + QPointF(1.0, 1.0), label)
+        painter.setPen(QColor(255, 255, 255))
+        painter.drawText(text_pos, label)

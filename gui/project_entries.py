@@ -3,6 +3,7 @@ one place that reads and writes them.
 
 - ``calibration``: the calibration file (a project-relative path);
 - ``points_gpkg``: the GeoPackage the points are appended to;
+- ``control_layer``: the id of the control-point layer in use;
 - the ground choice, per folder of photos: ``ground_by_folder/<key>/``
   ``folder``, ``mode``, ``dem``, ``z`` (``<key>`` is made from the folder's
   path, which the ``folder`` entry holds, project-relative);
@@ -63,6 +64,13 @@ class ProjectEntries:
     def set_points_gpkg(self, path: Optional[str]):
         project = self._project()
         project.writeEntry(PROJECT_SCOPE, "points_gpkg", project.writePath(path) if path else "")
+
+    def control_layer(self) -> str:
+        value, _ = self._project().readEntry(PROJECT_SCOPE, "control_layer", "")
+        return value
+
+    def set_control_layer(self, layer_id: str):
+        self._project().writeEntry(PROJECT_SCOPE, "control_layer", layer_id or "")
 
     # -- ground ------------------------------------------------------------------
     def ground(self, folder: Optional[str] = None) -> GroundChoice:

@@ -93,6 +93,12 @@ class PhotoSession:
     def contains(self, path: str) -> bool:
         return os.path.abspath(path) in self.paths
 
+    def path_of(self, name: str) -> Optional[str]:
+        """The folder's photo a reference names (``photos.photo_key``: any case,
+        with or without extension), or None."""
+        key = photos.photo_key(name)
+        return next((p for p in self.paths if photos.photo_key(p) == key), None)
+
     # -- settings --------------------------------------------------------------
     def set_calibration(self, doc: Optional[dict], path: Optional[str]):
         """A validated calibration document (``mapping.check_calibration``), or

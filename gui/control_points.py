@@ -1,0 +1,198 @@
+"""The control-point layer the photo dock makes and edits: a GeoPackage
+point layer whose fields are what ``calibrate``'s REFERENCE takes (photo,
+col, row, z) with a ground-point id and a name — one ground point seen in
+several photos is one ``gcp_id`` on several rows.
+
+Pixels are DirectGeo's (col right, row down from the photo's top-left
+corner, in pixels); the geometry is the ground point in the layer's CRS,
+with its height as Z and in the ``z`` field.
+
+Every change goes through the layer's edit buffer, as one edit command:
+QGIS's undo and redo, the attribute table and the dock see one story, and
+no second handle to the GeoPackage is ever opened (a second writer crashed
+QGIS 3.40).  The layer stays in edit mode; saving is QGIS's (Save Layer
+Edits, or on saving the project).
+"""
+
+import math
+import os
+from dataclasses import dataclass
+from typing import List, Optional
+
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsCoordinateTransform,
+    QgsFeature,
+    QgsFeatureRequest,
+    QgsGeometry,
+    QgsPoint,
+    QgsProject,
+    QgsVectorFileWriter,
+    QgsVectorLayer,
+)
+
+from ..adapter import compat
+from ..adapter.fields import make_fields
+from ..core.errors import QT_TRANSLATE_NOOP, OutputError
+
+CONTROL_POINT_FIELDS = [("gcp_id", "int"), ("name", "string"), ("photo", "string"),
+                        ("col", "double"), ("row", "double"), ("z", "double")]
+GPKG_LAYER = "control_points"
+
+
+@dataclass(frozen=True)
+class ControlPoint:
+    """One row: the pixel (col, row) of ground point ``gcp_id`` in ``photo``;
+    (x, y, z) the ground point in the grid the rows were asked in."""
+
+    fid: int
+    gcp_id: int
+    name: str
+    photo: str
+    col: float
+    row: float
+    x: float
+    y: float
+    z: float
+
+
+def is_control_layer(layer) -> bool:
+    """A point layer with the fields ``calibrate`` needs of control points."""
+    return (isinstance(layer, QgsVectorLayer) and layer.isValid()
+            and layer.geometryType() == compat.POINT_GEOMETRY
+            and all(layer.fields().indexOf(name) >= 0 for name in ("photo", "col", "row")))
+
+
+def new_layer_path(folder: str, stem: str = "control_points") -> str:
+    """A GeoPackage path in ``folder`` that does not exist yet."""
+    path, k = os.path.join(folder, stem + ".gpkg"), 1
+    while os.path.exists(path):
+        k += 1
+        path = os.path.join(folder, "%s_%d.gpkg" % (stem, k))
+    return path
+
+
+def create_layer(path: str, epsg: int, name: str) -> QgsVectorLayer:
+    """A new, empty control-point GeoPackage at ``path`` (which must not
+    exist: no file is overwritten), opened and added to the project."""
+    if os.path.exists(path):
+        raise OutputError(QT_TRANSLATE_NOOP("core", "{0} exists already: choose a new file."),
+                          path)
+    template = QgsVectorLayer("PointZ?crs=EPSG:%d" % epsg, GPKG_LAYER, "memory")
+    template.dataProvider().addAttributes(make_fields(CONTROL_POINT_FIELDS).toList())
+    template.updateFields()
+    options = QgsVectorFileWriter.SaveVectorOptions()
+    options.driverName = "GPKG"
+    options.layerName = GPKG_LAYER
+    # One call that opens and closes its own handle: no writer stays open.
+    error, message = QgsVectorFileWriter.writeAsVectorFormatV3(
+        template, path, QgsProject.instance().transformContext(), options)[:2]
+    if error != QgsVectorFileWriter.WriterError.NoError:
+        raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot create {0}: {1}"), path, message)
+    layer = QgsVectorLayer("%s|layername=%s" % (path, GPKG_LAYER), name, "ogr")
+    if not layer.isValid():
+        raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot open {0}."), path)
+    QgsProject.instance().addMapLayer(layer)
+    return layer
+
+
+class ControlPoints:
+    """The rows of a control-point ``layer`` in the UTM grid ``epsg``, and
+    the edits the dock makes to them."""
+
+    def __init__(self, layer: QgsVectorLayer, epsg: int):
+        self.layer = layer
+        self.epsg = epsg
+        context = QgsProject.instance().transformContext()
+        grid = QgsCoordinateReferenceSystem("EPSG:%d" % epsg)
+        self._to_layer = QgsCoordinateTransform(grid, layer.crs(), context)
+        self._to_grid = QgsCoordinateTransform(layer.crs(), grid, context)
+
+    # -- reading -------------------------------------------------------------------
+    def rows(self) -> List[ControlPoint]:
+        """Every row with a photo, a finite pixel and a point (the edit buffer
+        included), by ground-point id then photo."""
+        out = []
+        for feature in self.layer.getFeatures(QgsFeatureRequest()):
+            row = self._row(feature)
+            if row is not None:
+                out.append(row)
+        return sorted(out, key=lambda r: (r.gcp_id, r.photo.lower(), r.fid))
+
+    def _row(self, feature) -> Optional[ControlPoint]:
+        geometry = feature.geometry()
+        values = {name: _value(feature, name) for name, _ in CONTROL_POINT_FIELDS}
+        if geometry is None or geometry.isEmpty() or not values["photo"]:
+            return None
+        try:
+            col, row = float(values["col"]), float(values["row"])
+        except (TypeError, ValueError):  # user text
+            return None
+        geometry = QgsGeometry(geometry)
+        geometry.transform(self._to_grid)
+        point = geometry.constGet()
+        z = _number(values["z"])
+        if z is None and point.is3D():
+            z = point.z()
+        gcp_id = _number(values["gcp_id"])
+        return ControlPoint(
+            fid=feature.id(), gcp_id=int(gcp_id) if gcp_id is not None else -feature.id(),
+            name=str(values["name"] or ""), photo=str(values["photo"]), col=col, row=row,
+            x=point.x(), y=point.y(), z=math.nan if z is None else z)
+
+    def next_id(self) -> int:
+        return max([r.gcp_id for r in self.rows()] + [0]) + 1
+
+    # -- editing ---------------------------------------------------------------------
+    def add(self, photo: str, col: float, row: float, xyz, gcp_id: int, name: str) -> bool:
+        """A row: the pixel (col, row) of ``photo`` sees the ground point
+        ``xyz`` (grid) of id ``gcp_id``."""
+        feature = QgsFeature(self.layer.fields())
+        geometry = QgsGeometry(QgsPoint(float(xyz[0]), float(xyz[1]), float(xyz[2])))
+        geometry.transform(self._to_layer)
+        feature.setGeometry(geometry)
+        for key, value in (("gcp_id", int(gcp_id)), ("name", name), ("photo", photo),
+                           ("col", float(col)), ("row", float(row)), ("z", float(xyz[2]))):
+            index = self.layer.fields().indexOf(key)
+            if index >= 0:
+                feature.setAttribute(index, value)
+        return self._edit("DirectGeo: add control point", lambda: self.layer.addFeature(feature))
+
+    def move(self, fid: int, col: float, row: float) -> bool:
+        """The row ``fid`` at the pixel (col, row)."""
+        fields = self.layer.fields()
+        return self._edit("DirectGeo: move control point", lambda: all(
+            self.layer.changeAttributeValue(fid, fields.indexOf(key), float(value))
+            for key, value in (("col", col), ("row", row))))
+
+    def delete(self, fids) -> bool:
+        return self._edit("DirectGeo: delete control point",
+                          lambda: self.layer.deleteFeatures(list(fids)))
+
+    def _edit(self, description: str, change) -> bool:
+        """``change()`` as one command of the layer's edit buffer."""
+        if not self.layer.isEditable() and not self.layer.startEditing():
+            return False
+        self.layer.beginEditCommand(description)
+        if change():
+            self.layer.endEditCommand()
+            self.layer.triggerRepaint()
+            return True
+        self.layer.destroyEditCommand()
+        return False
+
+
+def _value(feature, name):
+    index = feature.fields().indexOf(name)
+    if index < 0:
+        return None
+    value = feature.attribute(index)
+    return None if value is None or (hasattr(value, "isNull") and value.isNull()) else value
+
+
+def _number(value) -> Optional[float]:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):  # user text
+        return None
+    return number if math.isfinite(number) else None

@@ -4,10 +4,14 @@ from qgis.core import (
     QgsFillSymbol,
     QgsGraduatedSymbolRenderer,
     QgsMarkerSymbol,
+    QgsPalLayerSettings,
     QgsProcessingLayerPostProcessorInterface,
     QgsProperty,
     QgsRendererRange,
     QgsSingleSymbolRenderer,
+    QgsTextBufferSettings,
+    QgsTextFormat,
+    QgsVectorLayerSimpleLabeling,
     QgsWkbTypes,
 )
 
@@ -16,6 +20,8 @@ GROUND_POINT = {"name": "cross2", "color": "217,65,59,255", "size": "3.5",
                 "outline_color": "217,65,59,255", "outline_width": "0.6"}
 CAMERA = {"name": "triangle", "color": "60,111,180,255", "size": "3",
           "outline_color": "255,255,255,255", "angle": "0"}
+CONTROL_POINT = {"name": "square", "color": "40,220,90,0", "size": "3.2",
+                 "outline_color": "0,120,40,255", "outline_width": "0.6"}
 CAMERA_ANGLE_FIELD = "yaw"  # the camera marker's rotation: degrees clockwise from north
 COVERAGE_FIELD = "photo_count"
 # (lowest, highest photo count, colour, label): none red, one orange, more greens.
@@ -87,3 +93,18 @@ def style_on_load(algorithm, context, dest_id, kind: str, properties: dict = Non
     keeper = algorithm.provider() or algorithm
     keeper.post_processors = getattr(keeper, "post_processors", []) + [processor]
     context.layerToLoadOnCompletionDetails(dest_id).setPostProcessor(processor)
+
+
+def style_control_points(layer, id_field: str = "gcp_id"):
+    """Control points as open green squares labelled with their ground-point id."""
+    layer.setRenderer(QgsSingleSymbolRenderer(QgsMarkerSymbol.createSimple(CONTROL_POINT)))
+    settings = QgsPalLayerSettings()
+    settings.fieldName = id_field
+    text = QgsTextFormat()
+    text.setSize(8)
+    buffer = QgsTextBufferSettings()
+    buffer.setEnabled(True)
+    text.setBuffer(buffer)
+    settings.setFormat(text)
+    layer.setLabeling(QgsVectorLayerSimpleLabeling(settings))
+    layer.setLabelsEnabled(True)

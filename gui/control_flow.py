@@ -21,6 +21,7 @@ from qgis.PyQt.QtCore import QCoreApplication, QObject, pyqtSignal
 from ..adapter.messages import user_message
 from ..core.codes import PixelStatus
 from ..core.errors import DirectGeoError
+from ..core.io.photos import photo_key
 from .control_canvas import ControlCanvas
 from .control_points import ControlPoints, create_layer, is_control_layer, new_layer_path
 
@@ -49,6 +50,7 @@ class ControlFlow(QObject):
         self.pending = None       # ("photo", path, col, row) or ("map", xyz, gcp_id)
         self.selected = None      # fid
         self.residuals = {}       # fid → (metres, pixels) under the mapping in use
+        self.loo_m = {}           # fid → leave-one-photo-out error of the last calibration
         self.summary = ""
 
     # -- the layer ---------------------------------------------------------------
@@ -60,7 +62,7 @@ class ControlFlow(QObject):
         """Use ``layer`` (None: none); a layer without the fields is refused.
         Its rows are read once the session has a grid."""
         self._disconnect()
-        self.points, self.pending, self.selected = None, None, None
+        self.points, self.pending, self.selected, self.loo_m = None, None, None, {}
         if layer is not None and not is_control_layer(layer):
             self.say(_tr("{0} is not a control-point layer (fields photo, col, row).")
                      .format(layer.name()), "error")
@@ -266,6 +268,24 @@ class ControlFlow(QObject):
         chosen = self._row(self.selected) if self.selected is not None else None
         self.items.set_selected(self.session.epsg, None if chosen is None else
                                 (chosen.x, chosen.y))
+
+    def set_leave_one_out(self, doc):
+        """Each row's leave-one-photo-out error (m) from the calibration
+        document ``doc``: its photos list the errors of their points in the
+        order ``calibrate`` read them — the layer's feature order."""
+        self.loo_m = {}
+        if self._layer is None or not doc:
+            return
+        by_photo = {photo_key(p.get("photo", "")): p.get("loo_m") or [] for p in
+                    doc.get("photos", []) if isinstance(p, dict)}
+        seen = {}
+        for feature in self._layer.getFeatures():
+            key = photo_key(str(feature.attribute("photo") or ""))
+            k = seen.get(key, 0)
+            seen[key] = k + 1
+            errors = by_photo.get(key, [])
+            if k < len(errors) and isinstance(errors[k], (int, float)):
+                self.loo_m[feature.id()] = float(errors[k])
 
     def rms(self):
         """(metres, pixels, n) RMS of the residuals that could be had."""

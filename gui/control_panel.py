@@ -24,7 +24,7 @@ from .tool_button import tool_button
 
 CALIBRATE_ICON = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                               "icons", "calibrate.svg")
-COLUMNS = ("ID", "Name", "Photo", "col", "row", "X", "Y", "Z", "res m", "res px")
+COLUMNS = ("ID", "Name", "Photo", "col", "row", "X", "Y", "Z", "res m", "res px", "LOO m")
 
 
 class ControlPanel(QWidget):
@@ -88,9 +88,10 @@ class ControlPanel(QWidget):
         self.summary.hide()
         layout.addWidget(self.summary)
 
-    def show_rows(self, rows, residuals, selected_fid=None):
+    def show_rows(self, rows, residuals, loo_m, selected_fid=None):
         """The table of ``rows`` (``ControlPoint``) with ``residuals``
-        {fid: (metres, pixels)}; the row of ``selected_fid`` selected."""
+        {fid: (metres, pixels)} and leave-one-photo-out errors ``loo_m``
+        {fid: metres}; the row of ``selected_fid`` selected."""
         blocked = self.table.blockSignals(True)
         self.table.clearSelection()  # only ``selected_fid``'s row stays selected
         self.table.setRowCount(len(rows))
@@ -98,7 +99,7 @@ class ControlPanel(QWidget):
             res_m, res_px = residuals.get(r.fid, (math.nan, math.nan))
             values = (str(r.gcp_id), r.name, r.photo, "%.1f" % r.col, "%.1f" % r.row,
                       "%.3f" % r.x, "%.3f" % r.y, _text(r.z, "%.2f"), _text(res_m, "%.2f"),
-                      _text(res_px, "%.1f"))
+                      _text(res_px, "%.1f"), _text(loo_m.get(r.fid), "%.2f"))
             for j, value in enumerate(values):
                 item = QTableWidgetItem(value)
                 item.setData(Qt.ItemDataRole.UserRole, r.fid)

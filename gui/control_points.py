@@ -33,6 +33,7 @@ from qgis.core import (
 
 from ..adapter import compat
 from ..adapter.fields import make_fields
+from ..adapter.styles import style_control_points
 from ..core.errors import QT_TRANSLATE_NOOP, OutputError
 
 CONTROL_POINT_FIELDS = [("gcp_id", "int"), ("name", "string"), ("photo", "string"),
@@ -92,6 +93,7 @@ def create_layer(path: str, epsg: int, name: str) -> QgsVectorLayer:
     layer = QgsVectorLayer("%s|layername=%s" % (path, GPKG_LAYER), name, "ogr")
     if not layer.isValid():
         raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot open {0}."), path)
+    style_control_points(layer)
     QgsProject.instance().addMapLayer(layer)
     return layer
 

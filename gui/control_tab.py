@@ -49,6 +49,7 @@ class ControlTab(QObject):
         self.panel.row_selected.connect(self.flow.select)
         self.flow.changed.connect(self._show)
         dock.view.pixelShiftClicked.connect(self._move)
+        dock.canvas.mapToolSet.connect(self._on_map_tool)
         for key, slot in ((Qt.Key.Key_Escape, self.flow.cancel),
                           (Qt.Key.Key_Delete, self.flow.delete_selected)):
             shortcut = QShortcut(QKeySequence(key), dock)
@@ -73,6 +74,10 @@ class ControlTab(QObject):
             self.flow.cancel()
             if self.dock.canvas.mapTool() is self.tool:
                 self.dock.canvas.unsetMapTool(self.tool)
+
+    def _on_map_tool(self, tool, *_):
+        if tool is not self.tool and self.picking:
+            self.panel.pick_button.setChecked(False)  # another tool took the map
 
     def new_layer(self):
         """A new control-point GeoPackage beside the photos, in use at once."""
@@ -104,7 +109,7 @@ class ControlTab(QObject):
 
     def _show(self):
         self.panel.show_rows(self.flow.points.rows() if self.flow.points else [],
-                             self.flow.residuals, self.flow.selected)
+                             self.flow.residuals, self.flow.loo_m, self.flow.selected)
 
     # -- calibrating ---------------------------------------------------------------
     def calibrate(self):
@@ -126,6 +131,7 @@ class ControlTab(QObject):
             self.panel.show_summary(reason)
             return None
         self.dock.set_calibration_file(path)
+        self.flow.set_leave_one_out(self.dock.session.doc)
         self.flow.refresh()
         after = self.flow.rms()
         self.last_rms = (before, after)
@@ -156,6 +162,7 @@ class ControlTab(QObject):
         return float(10 ** math.floor(math.log10(raw)))
 
     def shutdown(self):
+        self.dock.canvas.mapToolSet.disconnect(self._on_map_tool)
         if self.dock.canvas.mapTool() is self.tool:
             self.dock.canvas.unsetMapTool(self.tool)
         self.flow.shutdown()

@@ -151,7 +151,8 @@ def test_control_points_clicked_in_the_dock_calibrate_the_camera(
     before, after = dock.control.last_rms
     limit_m = 0.45 if case == "nadir" else 1.5
     assert after[2] == 20 and after[0] < limit_m and after[0] * 3.0 < before[0], (before, after)
-    assert dock.control.panel.table.item(0, 9).text() != ""
+    table = dock.control.panel.table
+    assert all(table.item(i, 9).text() and table.item(i, 10).text() for i in range(20))
     assert dock.control.flow.items.vectors.numberOfVertices() > 0
     cal, unc = held_out_errors(drone, paths, mine, ground)
     assert unc >= 3.0 * cal, (cal, unc)
@@ -229,3 +230,23 @@ def test_undo_redo_attribute_table_delete_escape_and_reopening(nadir_dock, canva
     dock.open_folder(str(tmp_path / "photos"), open_first=False)
     assert len(dock.control.flow.points.rows()) == 3
 
+
+
+def test_points_that_cannot_calibrate_say_why_and_write_nothing(nadir_dock, canvas, tmp_path):
+    dock, drone, paths = nadir_dock
+    layer = dock.control.new_layer()
+    dock.control.set_picking(True)
+    pick(dock, canvas, drone, paths[1], drone.shots[1], np.random.default_rng(5), n=2)
+    before = sorted(p.name for p in (tmp_path / "photos").iterdir())
+    assert dock.control.calibrate() is None
+    assert dock.message and dock.status.level == "error"
+    assert dock.control.panel.summary.text() == dock.message
+    assert sorted(p.name for p in (tmp_path / "photos").iterdir()) == before
+    assert dock.session.calibration_path is None
+    # Another map tool chosen: picking stops.
+    from qgis.gui import QgsMapToolPan
+    pan = QgsMapToolPan(canvas)
+    canvas.setMapTool(pan)
+    assert not dock.control.picking
+    canvas.unsetMapTool(pan)
+    assert layer.renderer() is not None and layer.labelsEnabled()

@@ -22,7 +22,6 @@ here, calibration and ground).  Pixels follow DirectGeo's convention
 """
 
 import os
-from dataclasses import replace
 
 from qgis.core import QgsProject
 from qgis.PyQt.QtCore import Qt, pyqtSignal
@@ -32,15 +31,15 @@ from ..adapter.messages import user_message
 from ..core import mapping
 from ..core.codes import Ground
 from ..core.errors import DirectGeoError
-from ..core.geometry import measure
 from ..core.io.calibration_file import camera_mismatch
 from .canvas_items import CanvasOverlay
 from .control_tab import ControlTab
 from .ground_chooser import DemReader, ground_text, resolve_ground, show_choice
-from .info_text import fixed_z_note, footprint_note, info_html
+from .info_text import fixed_z_note, info_html
 from .map_target import MapTarget
 from .measure_flow import MeasureFlow
 from .photo_bar import PhotoBar
+from .photo_drawing import draw_photo
 from .photo_view import PhotoView
 from .project_entries import ProjectEntries
 from .results_panel import ResultsPanel
@@ -261,31 +260,8 @@ class PhotoDock(QDockWidget):
         return True
 
     def _draw_photo(self, centre: bool = False):
-        """The open photo's footprint, camera and heading on the canvas;
-        returns a note ``(text, level)`` when something is amiss, else None."""
-        if self.current is None:
-            return None
-        name = os.path.basename(self.current)
-        try:
-            mapper = self.session.mapper(self.current)
-            ring, clipped = self.session.footprint(self.current)
-            misses = self.session.footprint_misses(self.current) if ring is None or clipped \
-                else None
-        except DirectGeoError as err:
-            self.overlay.clear_photo()
-            return self.tr("{0} cannot be mapped: {1}").format(name, user_message(err)), "error"
-        note = None
-        if misses is not None:
-            if ring is None:
-                misses = replace(misses, hit=0)
-            elif misses.hit == 0:
-                ring = None  # not one border ray on the ground: nothing to draw
-            note = footprint_note(name, misses, clipped, mapping.DEFAULT_FOOTPRINT_RANGE_M)
-        self.overlay.set_photo(None if ring is None else ring[:, :2], mapper.position[:2],
-                               measure.heading_arrow(mapper))
-        if centre:
-            self.overlay.reveal(ring[:, :2] if ring is not None else [mapper.position[:2]])
-        return note
+        """The open photo on the canvas (``draw_photo``); a note or None."""
+        return draw_photo(self.session, self.overlay, self.current, centre)
 
     # -- calibration and ground -----------------------------------------------------
     def set_calibration_file(self, path, remember: bool = True) -> bool:

@@ -9,8 +9,15 @@ import os
 from typing import NamedTuple
 
 import numpy as np
-from qgis.core import QgsCoordinateReferenceSystem, QgsCsException, QgsPointXY, QgsWkbTypes
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsCsException,
+    QgsGeometry,
+    QgsPointXY,
+    QgsWkbTypes,
+)
 
+from ..core import mapping
 from ..core.calibration_run import reference_heights
 from ..core.codes import ObservationKind
 from ..core.errors import QT_TRANSLATE_NOOP, CalibrationError, DirectGeoError, PaperError
@@ -83,6 +90,19 @@ def read_features(source, kind_label, field_name, index, folder, feedback):
     if not out:
         raise CalibrationError(QT_TRANSLATE_NOOP("core", "The {0} layer has no features."),
                                kind_label)
+    return out
+
+
+def read_layers(layers, field_name, index, folder, feedback):
+    """``read_features`` of each ``(layer, label)`` whose layer is not None,
+    joined; None when cancelled."""
+    out = []
+    for layer, label in layers:
+        if layer is not None:
+            found = read_features(layer, label, field_name, index, folder, feedback)
+            if found is None:
+                return None
+            out += found
     return out
 
 
@@ -170,6 +190,70 @@ def paper_polygons(metas, references):
     if problems:
         raise _all_of(problems, tr("reference"))
     return polygons
+
+
+CORNER_NAMES = ("TL", "TR", "BR", "BL")
+ORDER_FIELD = "corner_order"   # how a footprint was drawn: "TL,TR,BR,BL" — vertex 0 is TL …
+
+
+def recorded_order(ref):
+    """The vertex index of each image corner TL, TR, BR, BL as the
+    reference's ``corner_order`` field records it, or None (no field, or not
+    a permutation of the four names)."""
+    index = ref.fields.lookupField(ORDER_FIELD)
+    if index < 0:
+        return None
+    names = [n.strip().upper() for n in str(ref.attrs[index] or "").split(",")]
+    if sorted(names) != sorted(CORNER_NAMES):
+        return None
+    return [names.index(c) for c in CORNER_NAMES]
+
+
+def apply_recorded_orders(metas, references, order: int, epsg: int):
+    """With CORNER_ORDER automatic and every footprint's order recorded (the
+    photo dock records it): ``(references, order, warnings)`` with the
+    footprints' vertices put in TL, TR, BR, BL and that order for the run —
+    and a warning for a footprint whose vertices sit nearer the photo's
+    metadata footprint in another order (drawn otherwise than recorded).
+    Else the references and order unchanged, no warnings."""
+    corners = [r for r in references if r.kind == ObservationKind.CORNER]
+    recorded = [recorded_order(r) for r in corners]
+    if order != calibration.CORNER_ORDER_AUTO or not corners or None in recorded:
+        return references, order, []
+    by_path = {m.path: m for m in metas}
+    out, warnings = [], []
+    for ref in references:
+        vertices = polygon_vertices(ref.geometry) if ref.kind == ObservationKind.CORNER else []
+        if len(vertices) != 4:
+            out.append(ref)  # a control point; or a bad polygon, which observations() names
+            continue
+        ordered = [vertices[i] for i in recorded_order(ref)]
+        geometry = QgsGeometry.fromPolygonXY([[QgsPointXY(v[0], v[1]) for v in ordered]])
+        out.append(ref._replace(geometry=geometry))
+        if _fits_another_order(by_path[ref.path], transformed(ordered, ref.to_utm, ref.label),
+                               epsg):
+            warnings.append(tr("{0}: drawn as {1}, but its vertices fit the photo's metadata "
+                               "footprint better in another order; check the polygon.").format(
+                ref.label, ",".join(CORNER_NAMES)))
+    return out, calibration.CORNER_ORDER_TL_TR_BR_BL, warnings
+
+
+def _fits_another_order(meta, vertices_utm, epsg: int) -> bool:
+    """Whether another of the 8 vertex orders lies at least twice nearer the
+    metadata footprint's corners than TL, TR, BR, BL (metadata errors are
+    metres; a footprint drawn in another order is off by its size)."""
+    try:
+        mapper = mapping.mapper_for(meta, None, mapping.GroundSpec(), epsg)
+        col, row = calibration.corner_pixels(meta.frame_width or meta.width,
+                                             meta.frame_height or meta.height)
+        predicted, ok, _ = mapper.pixel_to_ground(col, row)
+    except DirectGeoError:
+        return False
+    if not np.all(ok):
+        return False
+    candidates = calibration.corner_candidates(vertices_utm)
+    distance = np.hypot(*(candidates[:, :, :2] - predicted[None, :, :2]).transpose(2, 0, 1)).sum(1)
+    return bool(distance.min() < 0.5 * distance[0])
 
 
 def observations(metas, references, dem, order: int):

@@ -98,8 +98,18 @@ def style_on_load(algorithm, context, dest_id, kind: str, properties: dict = Non
 def style_control_points(layer, id_field: str = "gcp_id"):
     """Control points as open green squares labelled with their ground-point id."""
     layer.setRenderer(QgsSingleSymbolRenderer(QgsMarkerSymbol.createSimple(CONTROL_POINT)))
+    _label_with(layer, id_field)
+
+
+def style_footprints(layer, photo_field: str = "photo"):
+    """Reference footprints as the footprints' fill, labelled with their photo."""
+    layer.setRenderer(QgsSingleSymbolRenderer(QgsFillSymbol.createSimple(FOOTPRINT)))
+    _label_with(layer, photo_field)
+
+
+def _label_with(layer, field: str):
     settings = QgsPalLayerSettings()
-    settings.fieldName = id_field
+    settings.fieldName = field
     text = QgsTextFormat()
     text.setSize(8)
     buffer = QgsTextBufferSettings()

@@ -91,8 +91,9 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
             self.CORNER_ORDER, self.tr("Corner order of the polygons"),
             options=[self.tr(o) for o in self.CORNER_ORDERS], defaultValue=0),
             "How a polygon's vertices map to the image corners: found automatically per "
-            "polygon (the order that fits, any start vertex, either winding), or given as "
-            "image corners: top-left TL, bottom-left BL, bottom-right BR, top-right TR.")
+            "polygon (the order that fits, any start vertex, either winding; the order its "
+            "corner_order field records, as the photo dock draws them), or given as image "
+            "corners: top-left TL, bottom-left BL, bottom-right BR, top-right TR.")
         self.add(QgsProcessingParameterEnum(
             self.METHOD, self.tr("Method"), options=[self.tr(o) for o in self.METHODS],
             defaultValue=0),
@@ -142,16 +143,12 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         index, duplicates = index_by_key(self.photo_paths(parameters, self.PHOTOS, context,
                                                           feedback))
         for dropped, kept in duplicates:
-            feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
-                                 .format(dropped, kept))
-        features = []
-        for layer, label in ((source, self.tr("reference")), (extra, self.tr("control point"))):
-            if layer is not None:
-                found = references.read_features(layer, label, field_name, index, folder,
-                                                 feedback)
-                if found is None:
-                    raise QgsProcessingException(self.tr("Cancelled."))
-                features += found
+            feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter").format(
+                dropped, kept))
+        features = references.read_layers(((source, self.tr("reference")), (
+            extra, self.tr("control point"))), field_name, index, folder, feedback)
+        if features is None:
+            raise QgsProcessingException(self.tr("Cancelled."))
         metas = list(self.read_photos(sorted({f.path for f in features}), feedback, 0.0, 10.0))
         if self.skipped:
             raise QgsProcessingException(self.tr(
@@ -160,6 +157,9 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         to_utm = {id(layer): qgis_io.transform(layer.sourceCrs(), qgis_io.utm_crs(epsg), context)
                   for layer in (source, extra) if layer is not None}
         features = [f._replace(to_utm=to_utm[f.to_utm]) for f in features]
+        features, order, notes = references.apply_recorded_orders(metas, features, order, epsg)
+        for note in notes:
+            feedback.pushWarning(note)
         dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context)
         dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
         feedback.setProgress(15)

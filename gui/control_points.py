@@ -73,29 +73,47 @@ def new_layer_path(folder: str, stem: str = "control_points") -> str:
     return path
 
 
-def create_layer(path: str, epsg: int, name: str) -> QgsVectorLayer:
-    """A new, empty control-point GeoPackage at ``path`` (which must not
-    exist: no file is overwritten), opened and added to the project."""
+def create_layer(path: str, epsg: int, name: str, fields=CONTROL_POINT_FIELDS,
+                 geometry: str = "PointZ", layer_name: str = GPKG_LAYER,
+                 style=style_control_points) -> QgsVectorLayer:
+    """A new, empty GeoPackage layer at ``path`` (which must not exist: no
+    file is overwritten) with ``fields`` (``[(name, kind)]``) and
+    ``geometry`` ("PointZ", "Polygon" …) in the grid ``epsg``, styled by
+    ``style(layer)``, opened and added to the project."""
     if os.path.exists(path):
         raise OutputError(QT_TRANSLATE_NOOP("core", "{0} exists already: choose a new file."),
                           path)
-    template = QgsVectorLayer("PointZ?crs=EPSG:%d" % epsg, GPKG_LAYER, "memory")
-    template.dataProvider().addAttributes(make_fields(CONTROL_POINT_FIELDS).toList())
+    template = QgsVectorLayer("%s?crs=EPSG:%d" % (geometry, epsg), layer_name, "memory")
+    template.dataProvider().addAttributes(make_fields(fields).toList())
     template.updateFields()
     options = QgsVectorFileWriter.SaveVectorOptions()
     options.driverName = "GPKG"
-    options.layerName = GPKG_LAYER
+    options.layerName = layer_name
     # One call that opens and closes its own handle: no writer stays open.
     error, message = QgsVectorFileWriter.writeAsVectorFormatV3(
         template, path, QgsProject.instance().transformContext(), options)[:2]
     if error != QgsVectorFileWriter.WriterError.NoError:
         raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot create {0}: {1}"), path, message)
-    layer = QgsVectorLayer("%s|layername=%s" % (path, GPKG_LAYER), name, "ogr")
+    layer = QgsVectorLayer("%s|layername=%s" % (path, layer_name), name, "ogr")
     if not layer.isValid():
         raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot open {0}."), path)
-    style_control_points(layer)
+    style(layer)
     QgsProject.instance().addMapLayer(layer)
     return layer
+
+
+def edit(layer, description: str, change) -> bool:
+    """``change()`` as one command of ``layer``'s edit buffer (editing
+    starts if it has not): QGIS's undo and redo see it whole."""
+    if not layer.isEditable() and not layer.startEditing():
+        return False
+    layer.beginEditCommand(description)
+    if change():
+        layer.endEditCommand()
+        layer.triggerRepaint()
+        return True
+    layer.destroyEditCommand()
+    return False
 
 
 class ControlPoints:
@@ -158,31 +176,19 @@ class ControlPoints:
             index = self.layer.fields().indexOf(key)
             if index >= 0:
                 feature.setAttribute(index, value)
-        return self._edit("DirectGeo: add control point", lambda: self.layer.addFeature(feature))
+        return edit(self.layer, "DirectGeo: add control point",
+                    lambda: self.layer.addFeature(feature))
 
     def move(self, fid: int, col: float, row: float) -> bool:
         """The row ``fid`` at the pixel (col, row)."""
         fields = self.layer.fields()
-        return self._edit("DirectGeo: move control point", lambda: all(
+        return edit(self.layer, "DirectGeo: move control point", lambda: all(
             self.layer.changeAttributeValue(fid, fields.indexOf(key), float(value))
             for key, value in (("col", col), ("row", row))))
 
     def delete(self, fids) -> bool:
-        return self._edit("DirectGeo: delete control point",
+        return edit(self.layer, "DirectGeo: delete control point",
                           lambda: self.layer.deleteFeatures(list(fids)))
-
-    def _edit(self, description: str, change) -> bool:
-        """``change()`` as one command of the layer's edit buffer."""
-        if not self.layer.isEditable() and not self.layer.startEditing():
-            return False
-        self.layer.beginEditCommand(description)
-        if change():
-            self.layer.endEditCommand()
-            self.layer.triggerRepaint()
-            return True
-        self.layer.destroyEditCommand()
-        return False
-
 
 def _value(feature, name):
     index = feature.fields().indexOf(name)

@@ -66,6 +66,7 @@ class ControlTab(QObject):
             self.panel.pick_button.setChecked(on)  # comes back here through the signal
             return
         if on:
+            self.dock.footprints.set_drawing(False)
             self.dock.canvas.setMapTool(self.tool)
             if self.flow.layer is None:
                 self.flow.say(_tr("Choose a control-point layer or make a new one first."),

@@ -34,6 +34,7 @@ from ..core.errors import DirectGeoError
 from ..core.io.calibration_file import camera_mismatch
 from .canvas_items import CanvasOverlay
 from .control_tab import ControlTab
+from .footprint_tab import FootprintTab
 from .ground_chooser import DemReader, ground_text, resolve_ground, show_choice
 from .info_text import fixed_z_note, info_html
 from .map_target import MapTarget
@@ -78,6 +79,10 @@ class PhotoDock(QDockWidget):
         index = self.results.addTab(self.control.panel, self.tr("Control points"))
         self.results.setTabToolTip(index, self.tr(
             "Ground control points picked in the photo and on the map; calibrate from them"))
+        self.footprints = FootprintTab(self)
+        index = self.results.addTab(self.footprints.panel, self.tr("Footprints"))
+        self.results.setTabToolTip(index, self.tr(
+            "Reference footprints drawn on the map, corner by corner; calibrate from them"))
         self._update_info()
         self.toggleViewAction().triggered.connect(self._on_view_action)
         project = QgsProject.instance()
@@ -255,6 +260,7 @@ class PhotoDock(QDockWidget):
         self.status.say_all(notes)
         self.measure.mark(path)
         self.control.flow.draw()
+        self.footprints.restart()
         self.map_target.update_crosshair(path)
         self._update_info()
         return True
@@ -346,6 +352,9 @@ class PhotoDock(QDockWidget):
             return
         if self.control.picking:
             self.control.flow.photo_click(self.current, col, row)
+        elif self.footprints.drawing:
+            self._say(self.tr("Drawing footprints: click the marked corner's ground point on "
+                              "the map."), "warning")
         else:
             self.results.setCurrentIndex(0)
             self.measure.add_pixel(self.current, col, row)
@@ -402,6 +411,7 @@ class PhotoDock(QDockWidget):
 
     def closeEvent(self, event):
         self.control.set_picking(False)
+        self.footprints.set_drawing(False)
         self.overlay.clear()
         self.closed.emit()
         super().closeEvent(event)
@@ -411,6 +421,7 @@ class PhotoDock(QDockWidget):
         # closeEvent: clear the canvas all the same.
         if not checked:
             self.control.set_picking(False)
+            self.footprints.set_drawing(False)
             self.overlay.clear()
             self.closed.emit()
 
@@ -421,5 +432,6 @@ class PhotoDock(QDockWidget):
         project.readProject.disconnect(self._load_project_settings)
         project.cleared.disconnect(self._load_project_settings)
         self.control.shutdown()
+        self.footprints.shutdown()
         self.view.shutdown()
         self.overlay.remove()

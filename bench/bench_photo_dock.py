@@ -7,7 +7,9 @@ For each: the time from ``PhotoDock.open_photo`` (metadata, camera model,
 footprint, preview decode) to the end of the first paint — the first open
 of the session and the median of re-opens —, the time the full resolution
 then takes in the background once zoomed in, and for reference a plain full
-decode.  Budget: the first image in under a second (exit status 1 if not).
+decode; and the first draw of the photo on the map (its mesh mapped, the
+canvas painted).  Budget: the first image and the photo on the map each in
+under a second (exit status 1 if not).
 
 Run: ``.venv/bin/python bench/bench_photo_dock.py`` (headless).
 """
@@ -88,6 +90,21 @@ def time_first_image(dock, path) -> float:
     return time.perf_counter() - start
 
 
+def time_photo_on_map(dock, path) -> float:
+    """Seconds from switching "photo on the map" on (the photo open) to the
+    end of the canvas paint that draws it."""
+    assert dock.open_photo(path), dock.message
+    dock.bar.on_map_button.setChecked(False)
+    start = time.perf_counter()
+    dock.bar.on_map_button.setChecked(True)
+    dock.canvas.zoomToFeatureExtent(dock.photo_on_map.rect())  # the whole photo on screen
+    dock.canvas.viewport().repaint()  # the canvas items' paint, synchronous
+    elapsed = time.perf_counter() - start
+    assert dock.photo_on_map.isVisible()
+    dock.bar.on_map_button.setChecked(False)
+    return elapsed
+
+
 def time_photo(dock, path, repeats=3):
     """(first open, median of re-opens, full resolution in the background,
     plain full decode) in seconds, and the preview's size."""
@@ -130,21 +147,23 @@ def main():
 
     canvas = QgsMapCanvas()
     canvas.resize(800, 600)
+    canvas.show()  # shown (offscreen), so that painting the photo on the map is timed
     canvas.setDestinationCrs(QgsCoordinateReferenceSystem("EPSG:3857"))
     dock = PhotoDock(_Iface(canvas))
     dock.resize(440, 820)
     dock.show()
     app.processEvents()
     slow = []
-    print("%-18s %6s %11s %11s %13s %12s" % ("photo", "MB", "first open", "re-open",
-                                           "full res (bg)", "full decode"))
+    print("%-18s %6s %11s %11s %13s %12s %13s" % ("photo", "MB", "first open", "re-open",
+                                                "full res (bg)", "full decode", "photo on map"))
     for path in (flat, textured):
         first, again, full, plain, preview = time_photo(dock, path)
+        on_map = time_photo_on_map(dock, path)
         name = os.path.basename(path)
-        print("%-18s %6.1f %10.3fs %10.3fs %12.3fs %11.3fs   (preview %d × %d)" % (
-            name, os.path.getsize(path) / 1e6, first, again, full, plain, *preview),
+        print("%-18s %6.1f %10.3fs %10.3fs %12.3fs %11.3fs %12.3fs   (preview %d × %d)" % (
+            name, os.path.getsize(path) / 1e6, first, again, full, plain, on_map, *preview),
             flush=True)
-        if max(first, again) >= BUDGET_S:
+        if max(first, again, on_map) >= BUDGET_S:
             slow.append(name)
     dock.shutdown()
     dock.deleteLater()
@@ -154,7 +173,7 @@ def main():
     shutil.rmtree(folder)
     if slow:
         sys.exit("first image over %.1f s budget: %s" % (BUDGET_S, ", ".join(slow)))
-    print("first image under %.1f s for both" % BUDGET_S)
+    print("first image and first photo on the map under %.1f s for both" % BUDGET_S)
 
 
 if __name__ == "__main__":

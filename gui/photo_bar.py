@@ -17,7 +17,8 @@ LAST_FOLDER_KEY = "DirectGeo/last_folder"
 class PhotoBar(QWidget):
     """``folder_chosen(path)``: a folder chosen in the dialog;
     ``photo_chosen(path)``: a photo chosen in the list or the dialog;
-    ``fit_clicked``: show the whole photo."""
+    ``fit_clicked``: show the whole photo; ``on_map_button``: the switch
+    for the photo on the map."""
 
     folder_chosen = pyqtSignal(str)
     photo_chosen = pyqtSignal(str)
@@ -40,7 +41,12 @@ class PhotoBar(QWidget):
         self.photo_combo.activated.connect(self._on_combo)
         self.fit_button = tool_button("mActionZoomFullExtent.svg", self.tr("Fit"), self.tr(
             "show the whole photo (wheel: zoom, drag: pan)"), self.fit_clicked)
-        for widget in (self.folder_button, self.file_button, self.photo_combo, self.fit_button):
+        self.on_map_button = tool_button("mActionAddImage.svg", self.tr("Photo on the map"),
+                                         self.tr("draw the photo on the map, where the "
+                                                 "calibration and the ground put it"))
+        self.on_map_button.setCheckable(True)
+        for widget in (self.folder_button, self.file_button, self.photo_combo, self.fit_button,
+                       self.on_map_button):
             row.addWidget(widget, 1 if widget is self.photo_combo else 0)
 
     @staticmethod

@@ -41,6 +41,7 @@ from .map_target import MapTarget
 from .measure_flow import MeasureFlow
 from .photo_bar import PhotoBar
 from .photo_drawing import draw_photo
+from .photo_on_map import PhotoOnMap
 from .photo_view import PhotoView
 from .project_entries import ProjectEntries
 from .results_panel import ResultsPanel
@@ -66,6 +67,7 @@ class PhotoDock(QDockWidget):
         self.canvas = iface.mapCanvas()
         self.session = PhotoSession()
         self.overlay = CanvasOverlay(self.canvas)
+        self.photo_on_map = PhotoOnMap(self.canvas)
         self.entries = ProjectEntries()
         self.dem_reader = DemReader()
         self.current = None          # path of the open photo
@@ -128,6 +130,7 @@ class PhotoDock(QDockWidget):
         self.bar.folder_chosen.connect(self.open_folder)
         self.bar.photo_chosen.connect(self._on_photo_chosen)
         self.bar.fit_clicked.connect(lambda: self.view.fit())
+        self.bar.on_map_button.toggled.connect(lambda _: self._draw_photo())
         self.photo_combo = self.bar.photo_combo
         layout.addWidget(self.bar)
         self.status = StatusLine()
@@ -266,8 +269,17 @@ class PhotoDock(QDockWidget):
         return True
 
     def _draw_photo(self, centre: bool = False):
-        """The open photo on the canvas (``draw_photo``); a note or None."""
-        return draw_photo(self.session, self.overlay, self.current, centre)
+        """The open photo on the canvas (``draw_photo``; the photo itself too
+        when the switch is on); a note or None."""
+        note = draw_photo(self.session, self.overlay, self.current, centre)
+        if not self.bar.on_map_button.isChecked() or self.current is None or note and \
+                note[1] == "error":
+            self.photo_on_map.hide_photo()
+        else:
+            self.photo_on_map.show_photo(self.view.preview_image(),
+                                         self.session.mapper(self.current), self.session.epsg,
+                                         self.view.image_size())
+        return note
 
     # -- calibration and ground -----------------------------------------------------
     def set_calibration_file(self, path, remember: bool = True) -> bool:
@@ -410,6 +422,7 @@ class PhotoDock(QDockWidget):
         self._draw_photo()
 
     def closeEvent(self, event):
+        self.photo_on_map.hide_photo()
         self.control.set_picking(False)
         self.footprints.set_drawing(False)
         self.overlay.clear()
@@ -420,6 +433,7 @@ class PhotoDock(QDockWidget):
         # The panel's own toggle (View › Panels) hides the dock without a
         # closeEvent: clear the canvas all the same.
         if not checked:
+            self.photo_on_map.hide_photo()
             self.control.set_picking(False)
             self.footprints.set_drawing(False)
             self.overlay.clear()
@@ -434,4 +448,5 @@ class PhotoDock(QDockWidget):
         self.control.shutdown()
         self.footprints.shutdown()
         self.view.shutdown()
+        self.photo_on_map.remove()
         self.overlay.remove()

@@ -184,6 +184,10 @@ class PhotoView(QWidget):
         """(width, height) of the full image in pixels; (0, 0) when empty."""
         return self._size.width(), self._size.height()
 
+    def preview_image(self) -> QImage:
+        """The downscaled decode shown until zoomed in (null when empty)."""
+        return self._preview
+
     def has_full_resolution(self) -> bool:
         return not self._full.isNull()
 

@@ -108,7 +108,9 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         try:
             destinations.refuse_overwriting(self.input_places(parameters, context),
                                             self.output_places(parameters, context))
-            return self.process(parameters, context, feedback)
+            results = self.process(parameters, context, feedback)
+            self._close_sinks()
+            return results
         except QgsProcessingException:
             self._discard_open_sinks()
             raise
@@ -294,6 +296,14 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
             raise QgsProcessingException(self.invalidSinkError(parameters, name))
         self._sinks.append((sink, dest_id))
         return sink, dest_id
+
+    def _close_sinks(self):
+        """Close the run's outputs now: a file writer left open (the
+        algorithm instance lives on in QGIS's dialog) keeps a GeoPackage
+        from opening when QGIS loads the result."""
+        for sink, _ in self._sinks:
+            sip.delete(sink)
+        self._sinks = []
 
     def _discard_open_sinks(self):
         """A failed run leaves no half-made output."""

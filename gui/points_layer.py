@@ -11,12 +11,15 @@ from qgis.core import (
     QgsCoordinateTransform,
     QgsFeature,
     QgsGeometry,
+    QgsMarkerSymbol,
     QgsPoint,
     QgsProject,
+    QgsSingleSymbolRenderer,
     QgsVectorFileWriter,
     QgsVectorLayer,
 )
 
+from ..adapter import styles
 from ..adapter.fields import GROUND_POINT_FIELDS, make_fields
 from ..core.errors import QT_TRANSLATE_NOOP, OutputError
 
@@ -142,7 +145,10 @@ class PointsWriter:
             raise OutputError(QT_TRANSLATE_NOOP("core", "Cannot create {0}: {1}"), path, message)
 
     def _adopt(self, layer):
-        """Put the layer in the project (if it is not) and write there next time."""
+        """Put the layer in the project (if it is not: then with the ground
+        points' style) and write there next time."""
         if QgsProject.instance().mapLayer(layer.id()) is None:
+            layer.setRenderer(QgsSingleSymbolRenderer(QgsMarkerSymbol.createSimple(
+                styles.GROUND_POINT)))
             QgsProject.instance().addMapLayer(layer)
         self._layer_id = layer.id()

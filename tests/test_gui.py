@@ -708,6 +708,8 @@ def test_save_points_to_a_memory_layer_and_a_geopackage(dock, canvas, flight, tm
         click_photo(dock, col, row)
     layer = dock.save_points(None)
     assert layer.providerType() == "memory" and layer.crs().authid() == "EPSG:%d" % drone.epsg
+    symbol = layer.renderer().symbol()   # the ground points' style, not QGIS's random one
+    assert symbol.symbolLayer(0).shape() == symbol.symbolLayer(0).decodeShape("cross2")[0]
     assert [f.name() for f in layer.fields()] == [name for name, _ in OWN_FIELDS]
     features = list(layer.getFeatures())
     assert len(features) == 2

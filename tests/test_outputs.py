@@ -149,3 +149,24 @@ def test_a_failed_run_leaves_no_output(run_alg, inputs, tmp_path, monkeypatch):
         run_alg("pixelstoground", {"PHOTOS": str(photos), "PIXELS": inputs[2]["pixels"],
                                    "OUTPUT": str(out)})
     assert not out.exists()
+
+
+def test_a_file_output_opens_while_the_algorithm_lives_on(provider, inputs, tmp_path,
+                                                         feedback):
+    """QGIS's dialog keeps the algorithm instance after the run and then loads
+    the output: its writer must be closed by then (a GeoPackage left open by
+    a kept sink could not be opened)."""
+    from qgis.core import QgsApplication, QgsProcessingContext
+
+    algorithm = QgsApplication.processingRegistry().createAlgorithmById(
+        "directgeo:photometadata")
+    out = str(tmp_path / "cameras.gpkg")
+    params, context = {"INPUT": str(inputs[1]), "OUTPUT": out}, QgsProcessingContext()
+    # What QgsProcessingAlgRunnerTask does, keeping the instance until the
+    # layers are loaded.
+    assert algorithm.prepare(params, context, feedback)
+    results = algorithm.runPrepared(params, context, feedback)
+    assert results and not feedback.errors, feedback.errors
+    layer = QgsVectorLayer(results["OUTPUT"], "cameras", "ogr")
+    assert layer.isValid() and layer.featureCount() > 0
+    assert algorithm is not None  # still alive, as in the dialog

@@ -6,7 +6,7 @@ PY := .venv/bin/python
 ENV := source tools/env.sh
 DEMO_OUT ?= demo_output
 
-.PHONY: setup demo test test-fast test-qgis340 test-qgis344 zip bench fuzz clean
+.PHONY: setup demo test test-fast test-qgis340 test-qgis344 zip bench fuzz desktop-trial clean
 
 setup:
 	@tools/setup.sh
@@ -43,6 +43,12 @@ bench: setup .venv-bench/.done
 fuzz: setup
 	@$(ENV); DIRECTGEO_FUZZ_EXAMPLES=$${DIRECTGEO_FUZZ_EXAMPLES:-20000} $(PY) -m pytest tests/test_fuzz.py tests/test_calibration_file_fuzz.py -q -s
 	@$(ENV); DIRECTGEO_HOSTILE_QGIS_PROCESS=1 $(PY) -m pytest tests/test_hostile_runs.py -q -k qgis_process
+
+# The real QGIS desktop under Xvfb at 1280 × 800 and 1600 × 1000, the plugin
+# installed from the ZIP: screenshots and issue 15's checklist in
+# .build/desktop-trial (TRIAL_ARGS=--update-docs also writes docs/photo_dock*.png).
+desktop-trial: zip
+	@/usr/bin/python3 tools/desktop_trial.py $(TRIAL_ARGS)
 
 clean:
 	rm -rf .build dist $(DEMO_OUT) .hypothesis

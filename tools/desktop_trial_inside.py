@@ -1,0 +1,714 @@
+"""The inside half of ``tools/desktop_trial.py``: run by the real QGIS
+desktop (``qgis --code``), it drives the DirectGeo photo dock as a user
+would — toolbar and map clicks with xdotool, the dock's public methods for
+what a file dialog would do — measures the layout, saves screenshots
+(imagemagick ``import -window root``) and writes what it saw to a JSON file
+the outer script reads.
+
+Settings come from the environment (the outer script sets them):
+DIRECTGEO_TRIAL_JSON (result file), DIRECTGEO_TRIAL_OUT (screenshots),
+DIRECTGEO_TRIAL_TAG (e.g. ``1280x800``), DIRECTGEO_TRIAL_SAMPLE (the sample
+photos), DIRECTGEO_TRIAL_SHARED (``../shared/data`` or ""),
+DIRECTGEO_TRIAL_FULL ("1": also the Processing and message checks).
+
+It relies only on object names (DirectGeoToolbar, DirectGeoPhotoDock,
+ProcessingToolbox, ResultsViewer), the class name PhotoView, the buttons'
+texts, and the dock's public methods and attributes: open_folder,
+open_photo, set_ground, clear_points, show_map_point, save_points, points
+(x, y, epsg, col, row of each), message, target.
+
+Runs as a generator stepped by QTimer, so that QGIS's event loop keeps
+running between steps (``yield ms`` waits that long)."""
+
+import glob
+import json
+import os
+import re
+import subprocess
+import time
+import traceback
+
+from qgis.core import (
+    Qgis,
+    QgsApplication,
+    QgsCoordinateReferenceSystem,
+    QgsCoordinateTransform,
+    QgsPointXY,
+    QgsProcessingParameterFile,
+    QgsProject,
+    QgsRasterLayer,
+    QgsSymbol,
+    QgsWkbTypes,
+)
+from qgis.PyQt.QtCore import QPoint, QRect, Qt, QTimer
+from qgis.PyQt.QtWidgets import (
+    QAbstractButton,
+    QApplication,
+    QDockWidget,
+    QScrollArea,
+    QTextEdit,
+    QToolBar,
+    QWidget,
+)
+from qgis.utils import iface, plugins
+
+ENV = os.environ
+RESULT = ENV["DIRECTGEO_TRIAL_JSON"]
+OUT = ENV["DIRECTGEO_TRIAL_OUT"]
+TAG = ENV["DIRECTGEO_TRIAL_TAG"]
+SAMPLE = ENV["DIRECTGEO_TRIAL_SAMPLE"]
+SHARED = ENV.get("DIRECTGEO_TRIAL_SHARED", "")
+FULL = ENV.get("DIRECTGEO_TRIAL_FULL") == "1"
+P4RTK = os.path.join(SHARED, "p4rtk-oblique") if SHARED else ""
+P1 = os.path.join(SHARED, "p1-nadir") if SHARED else ""
+FAR_Z_M = 25.31  # the P1 photo's fixed Z that the issue's trial kept for a Taiwan frame
+DOCK_BUTTONS = ("Copy", "Undo", "Clear", "Save points")
+
+report = {"tag": TAG, "checks": [], "measures": {}, "screenshots": {}, "events": [],
+          "qgis_log": [], "finished": False}
+
+
+# -- helpers ------------------------------------------------------------------
+def log(text):
+    report["events"].append("%.1f s %s" % (time.monotonic() - T0, text))
+    write_report()
+
+
+def write_report():
+    tmp = RESULT + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(report, f, indent=1, default=str)
+    os.replace(tmp, RESULT)
+
+
+def check(key, name, ok, saw):
+    """A checklist line: ok True (PASS), False (FAIL) or None (SKIP)."""
+    status = {True: "PASS", False: "FAIL", None: "SKIP"}[ok]
+    report["checks"].append({"key": key, "name": name, "status": status, "saw": saw})
+    log("%s %s: %s" % (status, key, saw))
+
+
+def shot(name, rect=None):
+    """A screenshot of the whole screen; ``rect`` (a global QRect) is kept
+    with it so the outer script can crop the dock out of it."""
+    QApplication.processEvents()
+    path = os.path.join(OUT, "%s_%s.png" % (TAG, name))
+    subprocess.run(["import", "-window", "root", path], check=False, timeout=60)
+    report["screenshots"][name] = {"path": path, "crop": rect_list(rect) if rect else None}
+    log("screenshot " + path)
+
+
+def rect_list(r):
+    return [r.x(), r.y(), r.width(), r.height()]
+
+
+def screen_rect():
+    return QApplication.primaryScreen().geometry()
+
+
+def global_rect(widget):
+    return QRect(widget.mapToGlobal(QPoint(0, 0)), widget.size())
+
+
+def on_screen(widget) -> bool:
+    """Shown, and its whole rectangle inside the screen."""
+    return widget.isVisible() and screen_rect().contains(global_rect(widget))
+
+
+def xclick(x, y):
+    subprocess.run(["xdotool", "mousemove", "--sync", str(int(x)), str(int(y)), "click", "1"],
+                   check=False, timeout=30)
+
+
+def click_widget(widget, fx=0.5, fy=0.5):
+    g = global_rect(widget)
+    xclick(g.x() + g.width() * fx, g.y() + g.height() * fy)
+
+
+def main_window():
+    return iface.mainWindow()
+
+
+def photo_view(dock):
+    for w in dock.findChildren(QWidget):
+        if type(w).__name__ == "PhotoView":
+            return w
+    return None
+
+
+def dock_buttons(dock):
+    found = {}
+    for b in dock.findChildren(QAbstractButton):
+        text = b.text().replace("&", "")
+        if text in DOCK_BUTTONS and text not in found:
+            found[text] = b
+    return found
+
+
+def toolbar_button(text):
+    """The DirectGeo toolbar's button of the action ``text``."""
+    bar = main_window().findChild(QToolBar, "DirectGeoToolbar")
+    if bar is None:
+        return None, None
+    for action in bar.actions():
+        if action.text().replace("&", "") == text:
+            return action, bar.widgetForAction(action)
+    return None, None
+
+
+def use_toolbar(text):
+    """Click the toolbar button (xdotool); trigger the action when the
+    button is not on the screen (toolbar overflow)."""
+    action, button = toolbar_button(text)
+    if action is None:
+        raise RuntimeError("no DirectGeoToolbar action %r" % text)
+    if button is not None and on_screen(button):
+        click_widget(button)
+        return "clicked"
+    action.trigger()
+    return "triggered (button not on screen)"
+
+
+def layout_measures(dock, label):
+    """The numbers of the layout now: photo view on screen, main window,
+    status bar, the dock's buttons."""
+    QApplication.processEvents()
+    main = main_window()
+    view = photo_view(dock)
+    screen = screen_rect()
+    m = {"screen": [screen.width(), screen.height()],
+         "frame": rect_list(main.frameGeometry()),
+         "frame_height": main.frameGeometry().height(),
+         "min_height": main.minimumSizeHint().height() + (main.frameGeometry().height()
+                                                          - main.height()),
+         "maximized": bool(main.windowState() & Qt.WindowState.WindowMaximized)}
+    if view is not None:
+        g = global_rect(view).intersected(screen)
+        visible = view.visibleRegion().boundingRect()
+        m["view_height"] = view.height()
+        m["view_on_screen_height"] = min(g.height(), visible.height()) if view.isVisible() else 0
+        m["view_width"] = view.width()
+    bar = main.statusBar()
+    m["status_bar"] = rect_list(global_rect(bar))
+    m["status_bar_on_screen"] = on_screen(bar)
+    m["buttons_on_screen"] = {t: on_screen(b) for t, b in dock_buttons(dock).items()}
+    m["dock"] = rect_list(global_rect(dock))
+    m["message"] = dock.message
+    report["measures"][label] = m
+    log("measures %s: %s" % (label, m))
+    return m
+
+
+def grid_to_screen(x, y, epsg):
+    """The global screen position of the grid point (x, y) on the canvas."""
+    canvas = iface.mapCanvas()
+    ct = QgsCoordinateTransform(QgsCoordinateReferenceSystem("EPSG:%d" % epsg),
+                                canvas.mapSettings().destinationCrs(), QgsProject.instance())
+    p = ct.transform(QgsPointXY(x, y))
+    px = canvas.getCoordinateTransform().transform(p)
+    return canvas.mapToGlobal(QPoint(int(round(px.x())), int(round(px.y())))), p
+
+
+def map_pixel_in(message):
+    """(col, row) from "The map point is at col C, row R of NAME.", else None."""
+    m = re.search(r"col (-?[\d.]+), row (-?[\d.]+) of", message)
+    return (float(m.group(1)), float(m.group(2))) if m else None
+
+
+def ground_enum():
+    from directgeo.core.codes import Ground  # the plugin's own enum for set_ground
+    return Ground
+
+
+def photos(folder):
+    return sorted(p for p in glob.glob(os.path.join(folder, "*"))
+                  if p.lower().endswith((".jpg", ".jpeg")))
+
+
+def wait_dialog_log(dialog, seconds=120):
+    """The text of an algorithm dialog's log once its run ends."""
+    log_widget = None
+    for w in dialog.findChildren(QTextEdit):
+        if w.objectName() == "txtLog":
+            log_widget = w
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        QApplication.processEvents()
+        text = log_widget.toPlainText() if log_widget is not None else ""
+        if ("Execution completed" in text or "Execution failed" in text
+                or "finished" in text.lower() and "Algorithm" in text):
+            for _ in range(20):  # the messages after the end of the run
+                QApplication.processEvents()
+                time.sleep(0.05)
+            return log_widget.toPlainText()
+        time.sleep(0.1)
+    return log_widget.toPlainText() if log_widget is not None else "(no log widget)"
+
+
+# -- the scenario ---------------------------------------------------------------
+def scenario():
+    deadline = time.monotonic() + 90
+    while not (plugins.get("directgeo") and plugins.get("processing")):
+        if time.monotonic() > deadline:
+            raise RuntimeError("the directgeo or processing plugin did not load: %s"
+                               % sorted(plugins))
+        yield 500
+    yield 3000
+    main = main_window()
+    log("QGIS ready; main window %s, maximized %s" % (
+        rect_list(main.frameGeometry()), bool(main.windowState() & Qt.WindowState.WindowMaximized)))
+    # A fresh profile opens QGIS in a window smaller than the screen; one
+    # works with it maximized (the issue's trial: 975 px of 1000).
+    main.showMaximized()
+    yield 2000
+
+    # Processing Toolbox and Results Viewer docked on the right.
+    right = Qt.DockWidgetArea.RightDockWidgetArea
+    toolbox = main.findChild(QDockWidget, "ProcessingToolbox")
+    results = main.findChild(QDockWidget, "ResultsViewer")
+    for dock in (toolbox, results):
+        if dock is None:
+            raise RuntimeError("no Processing Toolbox or Results Viewer dock")
+        dock.setFloating(False)
+        main.addDockWidget(right, dock)
+        dock.show()
+    yield 1500
+    report["measures"]["before_dock_frame_height"] = main.frameGeometry().height()
+    shot("00_start")
+
+    how = use_toolbar("DirectGeo photo")
+    yield 2500
+    dock = main.findChild(QDockWidget, "DirectGeoPhotoDock")
+    if dock is None:
+        raise RuntimeError("the toolbar's DirectGeo photo (%s) opened no DirectGeoPhotoDock"
+                           % how)
+    log("dock opened: " + how)
+    tabbed = [d.objectName() for d in main.tabifiedDockWidgets(dock)]
+    check("tabified", "Dock tabified with the Processing Toolbox", "ProcessingToolbox" in tabbed,
+          "dock area %s, tabified with %s" % (int(main.dockWidgetArea(dock)), tabbed or "none"))
+    layout_measures(dock, "dock_opened")
+
+    # The sample photos: open, click three pixels on the photo.
+    dock.open_folder(SAMPLE)
+    yield 2500
+    view = photo_view(dock)
+    if view is None:
+        raise RuntimeError("no PhotoView in the dock")
+    shot("01_sample_open", global_rect(dock))
+    for fx, fy in ((0.35, 0.40), (0.62, 0.45), (0.55, 0.72)):
+        click_widget(view, fx, fy)
+        yield 900
+    n_points = len(dock.points)
+    log("3 clicks on the photo: %d point(s); message %r" % (n_points, dock.message))
+    report["measures"]["sample_points"] = n_points
+    shot("02_sample_clicks", global_rect(dock))
+
+    # The dock's points layer, saved to memory.
+    if FULL:
+        layer = dock.save_points(None) if dock.points else None
+        check_points_style(layer)
+
+    # Map → photo: the tool from the toolbar, a click on the canvas where the
+    # last clicked pixel lies on the ground; it should come back to that pixel.
+    if dock.points:
+        yield from map_to_photo_round_trip(dock, "sample")
+    shot("03_sample_map_to_photo", global_rect(dock))
+    with_list = layout_measures(dock, "map_to_photo_list")
+
+    if FULL:
+        # The message line comes and goes: the photo keeps its size.
+        with_message = with_list.get("view_height")
+        buttons = dock_buttons(dock)
+        if "Clear" in buttons and on_screen(buttons["Clear"]):
+            click_widget(buttons["Clear"])
+            how = "Clear clicked"
+        else:
+            dock.clear_points()
+            how = "clear_points() (the Clear button is not on the screen)"
+        yield 1200
+        cleared = layout_measures(dock, "cleared")
+        check("clear_message", "No old message after Clear", dock.message == "",
+              "%s; message before %r, after %r" % (how, with_list["message"], dock.message))
+        log("photo view %s px with the map point's list and message, %s px after Clear" % (
+            with_message, cleared.get("view_height")))
+        shot("04_sample_cleared", global_rect(dock))
+        yield from no_project_crs(dock, cleared.get("view_height"))
+
+    if P4RTK and os.path.isdir(P4RTK):
+        yield from p4rtk(dock)
+    else:
+        for key, name in (("oblique_note", "Footprint note of an oblique frame on a small DSM"),
+                          ("nadir_off_dem", "A nadir photo wholly off the DEM: no footprint"),
+                          ("second_utm_zone", "Map → photo with a second folder in another "
+                                              "UTM zone"),
+                          ("ground_change_message", "No old message after a ground change")):
+            if FULL:
+                check(key, name, None, "../shared/data absent")
+
+    if FULL:
+        yield from fixed_z(dock)
+        yield from processing_checks()
+
+    # The layout at the end (with the map point's list), and the dock for README.
+    dock.raise_()
+    yield 1500
+    layout_measures(dock, "final")
+    shot("09_final", global_rect(dock))
+
+
+def check_points_style(layer):
+    name = "The dock's \"DirectGeo points\" layer styled"
+    if layer is None:
+        check("points_style", name, False, "save_points(None) returned no layer")
+        return
+    renderer = layer.renderer()
+    symbol = renderer.symbol() if hasattr(renderer, "symbol") else None
+    props = symbol.symbolLayer(0).properties() if symbol is not None else {}
+    default = QgsSymbol.defaultSymbol(QgsWkbTypes.GeometryType.PointGeometry)
+    default_props = default.symbolLayer(0).properties()
+    same = all(props.get(k) == default_props.get(k) for k in ("name", "size", "outline_color"))
+    try:
+        from directgeo.adapter.styles import GROUND_POINT
+        like_tool = all(props.get(k) == v for k, v in GROUND_POINT.items()
+                        if k in ("name", "size", "color"))
+    except ImportError:
+        like_tool = None
+    check("points_style", name, not same,
+          "layer %r: %s, marker %s size %s colour %s (QGIS's default: %s size %s); same "
+          "marker as pixelstoground's output: %s" % (
+              layer.name(), renderer.type(), props.get("name"), props.get("size"),
+              props.get("color"), default_props.get("name"), default_props.get("size"),
+              like_tool))
+
+
+def map_to_photo_round_trip(dock, label, key=None):
+    """Click the last measured point on the canvas with the map → photo tool;
+    returns (saw text, ok)."""
+    p = dock.points[-1]
+    how = use_toolbar("Map to photo")
+    yield 800
+    pos, map_xy = grid_to_screen(p.x, p.y, p.epsg)
+    canvas = iface.mapCanvas()
+    if not global_rect(canvas).contains(pos):
+        canvas.setCenter(map_xy)
+        canvas.refresh()
+        yield 1500
+        pos, map_xy = grid_to_screen(p.x, p.y, p.epsg)
+    xclick(pos.x(), pos.y())
+    yield 2000
+    pixel = map_pixel_in(dock.message)
+    # One screen pixel on the canvas is some decimetres on the ground: a
+    # few photo pixels back.
+    delta = (None if pixel is None
+             else ((pixel[0] - p.col) ** 2 + (pixel[1] - p.row) ** 2) ** 0.5)
+    saw = ("tool %s; clicked the canvas at (%d, %d) on point %d (col %.1f, row %.1f of %s); "
+           "message %r; back %.1f px from it" % (
+               how, pos.x(), pos.y(), len(dock.points), p.col, p.row, p.photo, dock.message,
+               delta if delta is not None else float("nan")))
+    log("map → photo %s: %s" % (label, saw))
+    report["measures"]["map_to_photo_" + label] = {"message": dock.message, "delta_px": delta,
+                                                  "target": getattr(dock, "target", None)}
+    if key:
+        check(key[0], key[1], delta is not None and delta < 25.0, saw)
+    return saw
+
+
+def no_project_crs(dock, quiet_height):
+    """A map → photo click while the project has no CRS: refused with a
+    reason, not read as UTM metres.  The refusal is a message and nothing
+    else: the photo view should keep the height it had without one
+    (``quiet_height``)."""
+    project = QgsProject.instance()
+    old = project.crs()
+    before = getattr(dock, "target", None)
+    project.setCrs(QgsCoordinateReferenceSystem())
+    yield 1000
+    canvas_crs = iface.mapCanvas().mapSettings().destinationCrs()
+    lon, lat = 98.5480, 29.8885  # the sample photos' site, in the numbers a lon/lat map has
+    dock.show_map_point(QgsPointXY(lon, lat))
+    yield 1000
+    message, after = dock.message, getattr(dock, "target", None)
+    loud_height = photo_view(dock).height()
+    check("message_resize", "The photo keeps its size as the message line comes and goes",
+          quiet_height == loud_height,
+          "photo view %s px tall with no message, %s px with %r (nothing else changed)" % (
+              quiet_height, loud_height, message[:70]))
+    shot("04b_no_project_crs", global_rect(dock))
+    ok = bool(message) and "off the DEM" not in message and after == before
+    check("no_project_crs", "Map → photo with no project CRS", ok,
+          "canvas CRS valid: %s; show_map_point(%.4f, %.4f): message %r; map point %s → %s" % (
+              canvas_crs.isValid(), lon, lat, message, before, after))
+    project.setCrs(old)
+    yield 1000
+
+
+def p4rtk(dock):
+    """The real oblique frames with their DSM as the dock's ground."""
+    Ground = ground_enum()
+    frames = photos(P4RTK)
+    dsm = QgsRasterLayer(os.path.join(P4RTK, "dsm.tif"), "dsm")
+    QgsProject.instance().addMapLayer(dsm)
+    dock.open_folder(P4RTK)
+    yield 1500
+    dock.set_ground(Ground.DEM, layer=dsm)
+    yield 2500
+    notes = {}
+    for frame in frames:
+        dock.open_photo(frame)
+        yield 1500
+        notes[os.path.basename(frame)] = dock.message
+    if FULL:
+        lying = [n for n, t in notes.items() if "horizon" in t]
+        check("oblique_note", "Footprint note of an oblique frame (−60°) on a small DSM: off the "
+              "DEM, not the horizon", not lying and any("off the DEM" in t for t in
+                                                      notes.values()),
+              "; ".join("%s: %r" % kv for kv in notes.items()))
+    partly = next((f for f in frames if "off the DEM" in notes[os.path.basename(f)]), frames[0])
+    dock.open_photo(partly)
+    yield 2000
+    if FULL:
+        before = dock.message
+        dock.set_ground(Ground.PLANE)
+        yield 1500
+        after = dock.message
+        check("ground_change_message", "No old message after a ground change",
+              "off the DEM" in before and "off the DEM" not in after,
+              "%s on the DSM: %r; after set_ground(PLANE): %r" % (
+                  os.path.basename(partly), before, after))
+        dock.set_ground(Ground.DEM, layer=dsm)
+        yield 2500
+    view = photo_view(dock)
+    for fx, fy in ((0.40, 0.55), (0.60, 0.60)):
+        click_widget(view, fx, fy)
+        yield 1000
+    shot("05_p4rtk_dsm", global_rect(dock))
+    if not dock.points:
+        if FULL:
+            check("second_utm_zone", "Map → photo with a second folder in another UTM zone",
+                  False, "no ground point from two clicks on %s" % os.path.basename(partly))
+        return
+    yield from map_to_photo_round_trip(
+        dock, "p4rtk", ("map_to_photo_dsm", "Map → photo on the DSM lands on the clicked pixel")
+        if FULL else None)
+    # The whole site in view for the screenshot (README's).
+    canvas = iface.mapCanvas()
+    ct = QgsCoordinateTransform(dsm.crs(), canvas.mapSettings().destinationCrs(),
+                                QgsProject.instance())
+    extent = ct.transformBoundingBox(dsm.extent())
+    extent.scale(1.3)
+    canvas.setExtent(extent)
+    canvas.refresh()
+    yield 2500
+    shot("06_p4rtk_map_to_photo", global_rect(dock))
+    layout_measures(dock, "p4rtk_map_to_photo")
+    if not FULL:
+        return
+    first = dock.message
+    target = getattr(dock, "target", None)
+    dock.open_folder(SAMPLE)   # UTM 47N
+    yield 2500
+    in_sample = dock.message
+    target_sample = getattr(dock, "target", None)
+    dock.open_folder(P4RTK)    # UTM 51N again
+    yield 2500
+    dock.open_photo(partly)
+    yield 2500
+    again = dock.message
+    a, b = map_pixel_in(first), map_pixel_in(again)
+    delta = None if a is None or b is None else ((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2) ** 0.5
+    check("second_utm_zone", "Map → photo with a second folder in another UTM zone "
+          "(51N → 47N → 51N)", delta is not None and delta < 1.0,
+          "first %r; map point %s; in the sample folder (47N): %s, %r; back in p4rtk-oblique: "
+          "%r (%s px from the first)" % (first, target, target_sample,
+                                     in_sample, again, "%.2f" % delta if delta is not None
+                                     else "no pixel"))
+    dock.clear_points()
+    yield 500
+
+    # A nadir photo wholly off the DEM (the P1 frame, far from Taiwan's DSM).
+    if P1 and os.path.isdir(P1):
+        dock.open_folder(P1)
+        yield 2000
+        dock.set_ground(Ground.DEM, layer=dsm)
+        yield 2500
+        msg = dock.message
+        check("nadir_off_dem", "A nadir photo wholly off the DEM says no footprint",
+              "no footprint" in msg.lower(), "P1 nadir frame on the Taiwan DSM: %r" % msg)
+        shot("07_p1_off_dem", global_rect(dock))
+    else:
+        check("nadir_off_dem", "A nadir photo wholly off the DEM says no footprint", None,
+              "../shared/data/p1-nadir absent")
+
+
+def fixed_z(dock):
+    """A fixed Z of another site (the P1's 25.31 m) on a Taiwan frame (or on
+    the sample photos, high in the mountains, without the shared data)."""
+    Ground = ground_enum()
+    folder = P4RTK if P4RTK and os.path.isdir(P4RTK) else SAMPLE
+    dock.open_folder(folder)
+    yield 2000
+    dock.set_ground(Ground.Z, z=FAR_Z_M)
+    yield 1500
+    msg = dock.message
+    check("fixed_z_far", "A fixed Z carried over to a far site is flagged",
+          "fixed Z" in msg, "%s with fixed Z %.2f m: %r" % (
+              os.path.basename(dock.points[0].path) if dock.points else os.path.basename(
+                  photos(folder)[0]), FAR_Z_M, msg))
+    shot("08_fixed_z", global_rect(dock))
+    dock.set_ground(Ground.PLANE)
+    yield 1000
+
+
+def processing_checks():
+    import processing
+    registry = QgsApplication.processingRegistry()
+    provider = registry.providerById("directgeo")
+    with_photos, lacking, labels, choosers = [], [], {}, set()
+    for alg in provider.algorithms():
+        photos_def = photo_folder_parameter(alg)
+        if photos_def is None:
+            continue
+        with_photos.append(alg.name())
+        labels[alg.name()] = photos_def.description()
+        choosers.add("folder-only" if photos_def.behavior()
+                     == QgsProcessingParameterFile.Behavior.Folder else "file")
+        if alg.parameterDefinition("PHOTO_PATTERN") is None:
+            lacking.append(alg.name())
+
+    # photometadata in its dialog, one photo chosen by PHOTO_PATTERN: to
+    # the dialog's default (a temporary layer), then to a GeoPackage file.
+    one = os.path.basename(photos(SAMPLE)[0])
+    out = os.path.join(OUT, "%s_photometadata.gpkg" % TAG)
+    if os.path.exists(out):
+        os.remove(out)
+    loaded = {}
+    for destination in ("TEMPORARY_OUTPUT", out):
+        before = set(QgsProject.instance().mapLayers())
+        dialog = processing.createAlgorithmDialog("directgeo:photometadata", {
+            "INPUT": SAMPLE, "PHOTO_PATTERN": one, "OUTPUT": destination})
+        dialog.show()
+        yield 1000
+        dialog.runAlgorithm()
+        text = wait_dialog_log(dialog)
+        yield 1500
+        new = [QgsProject.instance().mapLayer(i)
+               for i in set(QgsProject.instance().mapLayers()) - before]
+        loaded[destination] = ([lyr for lyr in new if lyr is not None
+                                and lyr.type() == lyr.VectorLayer], text)
+        dialog.close()
+        yield 500
+    new, text = loaded["TEMPORARY_OUTPUT"]
+    counts = {lyr.name(): lyr.featureCount() for lyr in new}
+    check("photo_pattern", "One photo chosen in the dialogs (PHOTOS labelled a folder; "
+          "PHOTO_PATTERN)", not lacking and bool(with_photos) and list(counts.values()) == [1],
+          "a photo folder parameter on %d algorithms, labelled %s, its \"…\" %s; PHOTO_PATTERN "
+          "missing on %s; photometadata dialog with PHOTO_PATTERN=%s loaded %s" % (
+              len(with_photos), sorted(set(labels.values())), "/".join(sorted(choosers)),
+              lacking or "none", one, counts))
+    styled = []
+    for lyr in new:
+        renderer = lyr.renderer()
+        symbol = renderer.symbol() if hasattr(renderer, "symbol") else None
+        angle = symbol.dataDefinedAngle() if symbol is not None else None
+        styled.append("%s: %s, angle %s" % (
+            lyr.name(), renderer.type(),
+            angle.asExpression() if angle is not None and angle.isActive() else "fixed"))
+    check("metadata_style", "photometadata output styled (cameras rotated by yaw)",
+          bool(new) and all("yaw" in s for s in styled), "; ".join(styled) or
+          "no layer loaded; log: %r" % text[-300:])
+    gpkg_layers, text = loaded[out]
+    check("dialog_gpkg", "photometadata from its dialog to a GeoPackage file is loaded",
+          [lyr.featureCount() for lyr in gpkg_layers] == [1],
+          "%s: loaded %s; end of the log: %r" % (
+              os.path.basename(out), {lyr.name(): lyr.featureCount() for lyr in gpkg_layers},
+              " ".join(text.split())[-260:]))
+
+    # calibrate: its dialog at its default size, then a run without a report
+    # and a failed one.
+    calibration = os.path.join(OUT, "%s_calibration.json" % TAG)
+    if os.path.exists(calibration):
+        os.remove(calibration)
+    dialog = processing.createAlgorithmDialog("directgeo:calibrate", {
+        "PHOTOS": SAMPLE, "REFERENCE": os.path.join(SAMPLE, "reference.geojson"),
+        "OUTPUT": calibration})
+    dialog.show()
+    yield 2000
+    sideways = []
+    for area in dialog.findChildren(QScrollArea):
+        if area.isVisible():
+            bar = area.horizontalScrollBar()
+            sideways.append((area.width(), bar.isVisible(), bar.maximum()))
+    check("calibrate_hscroll", "No sideways scroll in the calibrate dialog at its default size",
+          bool(sideways) and not any(visible or maximum > 0 for _, visible, maximum in sideways),
+          "dialog %d × %d; scroll areas (width, horizontal bar shown, its range): %s" % (
+              dialog.width(), dialog.height(), sideways))
+    shot("10_calibrate_dialog", QRect(dialog.frameGeometry()))
+    dialog.runAlgorithm()
+    ok_text = wait_dialog_log(dialog, 300)
+    dialog.close()
+    yield 500
+    dialog = processing.createAlgorithmDialog("directgeo:calibrate", {
+        "PHOTOS": SAMPLE, "REFERENCE": os.path.join(SAMPLE, "reference.geojson"),
+        "PHOTO_PATTERN": "no_such_photo_*", "OUTPUT": calibration + ".failed.json"})
+    dialog.show()
+    yield 1000
+    dialog.runAlgorithm()
+    fail_text = wait_dialog_log(dialog, 120)
+    yield 500
+    dialog.close()
+    html_ok, html_fail = "HTML output" in ok_text, "HTML output" in fail_text
+    check("no_html_message", "No \"HTML output\" message when no report was written",
+          not html_ok and not html_fail and "Execution completed" in ok_text,
+          "run without REPORT: %s, \"HTML output\" said: %s; failed run (PHOTO_PATTERN matches "
+          "nothing): %r, \"HTML output\" said: %s" % (
+              "completed" if "Execution completed" in ok_text else "did not complete: %r"
+              % ok_text[-200:], html_ok, last_error(fail_text), html_fail))
+    yield 500
+
+
+def photo_folder_parameter(alg):
+    """The algorithm's photos parameter (PHOTOS; photometadata's INPUT): a
+    file parameter whose name or label says photos."""
+    for d in alg.parameterDefinitions():
+        if (isinstance(d, QgsProcessingParameterFile)
+                and ("PHOTOS" in d.name() or "photo" in d.description().lower())):
+            return d
+    return None
+
+
+def last_error(text):
+    lines = [ln for ln in text.splitlines() if ln.strip()]
+    errors = [ln for ln in lines if "rror" in ln or "No photo" in ln]
+    return (errors or lines or [""])[-1][:200]
+
+
+# -- the driver -------------------------------------------------------------------
+T0 = time.monotonic()
+STEPS = scenario()
+
+
+def step():
+    try:
+        delay = next(STEPS)
+    except StopIteration:
+        report["finished"] = True
+        log("finished")
+        return
+    except Exception:  # the trial's own error: reported, and the trial ends
+        report["error"] = traceback.format_exc()
+        report["finished"] = True
+        log("trial error")
+        return
+    QTimer.singleShot(int(delay), step)
+
+
+def keep_message(message, tag, level):
+    """QGIS's warnings and errors (a Python traceback, a layer not loaded)."""
+    if level >= Qgis.MessageLevel.Warning and len(report["qgis_log"]) < 50:
+        report["qgis_log"].append("[%s] %s" % (tag, message[-1500:]))
+
+
+os.makedirs(OUT, exist_ok=True)
+QgsApplication.messageLog().messageReceived.connect(keep_message)
+write_report()
+QTimer.singleShot(1000, step)

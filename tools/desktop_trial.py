@@ -65,6 +65,8 @@ CHECKLIST = (
     ("fixed_z_far", "A fixed Z carried over to a far site is flagged"),
     ("photo_pattern", "One photo chosen in the dialogs (PHOTOS a folder; PHOTO_PATTERN)"),
     ("metadata_style", "photometadata output styled"),
+    ("dialog_gpkg", "photometadata from its dialog to a GeoPackage file is loaded (not in "
+                    "the issue; seen in this trial)"),
     ("points_style", "The dock's \"DirectGeo points\" layer styled"),
     ("no_html_message", "No \"HTML output\" message when no report"),
     ("calibrate_hscroll", "No sideways scroll in the calibrate dialog at its default size"),
@@ -196,11 +198,13 @@ def layout_checks(tag, report):
         return rows
     with_list = measures.get("map_to_photo_list") or states[-1][1]
     view = with_list.get("view_on_screen_height")
-    if tag == "1280x800":
-        rows.append(("view_height", view is not None and view >= MIN_VIEW_PX,
-                     "photo view %s px on screen (%s px tall, %s px wide) with the map point's "
-                     "list shown" % (view, with_list.get("view_height"),
-                                     with_list.get("view_width"))))
+    views = ", ".join("%s %s" % (k, m.get("view_on_screen_height")) for k, m in states)
+    saw = ("photo view %s px on screen (%s px tall, %s px wide) with the map point's list "
+           "shown; in each state: %s" % (view, with_list.get("view_height"),
+                                         with_list.get("view_width"), views))
+    # The bound is the issue's at 1280 × 800; at other sizes it is told only.
+    rows.append(("view_height", (view is not None and view >= MIN_VIEW_PX)
+                 if tag == "1280x800" else None, saw))
     heights = {k: m["frame_height"] for k, m in states}
     before = measures.get("before_dock_frame_height")
     rows.append(("window_height", max(heights.values()) <= screen_h,
@@ -217,9 +221,11 @@ def layout_checks(tag, report):
     rows.append(("status_bar", not bad, "; ".join(off) if bad else
                  "on screen in all %d states (buttons found: %s)" % (
                      len(states), sorted(states[-1][1]["buttons_on_screen"]))))
-    min_h = with_list.get("min_height")
+    listed = {k: m["min_height"] for k, m in states if "map_to_photo" in k}
+    min_h = max(listed.values()) if listed else None
     rows.append(("list_min_height", min_h is not None and min_h <= screen_h,
-                 "minimum window height %s px with the list (screen %d px)" % (min_h, screen_h)))
+                 "minimum window height with the list %s px (%s; screen %d px)" % (
+                     min_h, ", ".join("%s %d" % kv for kv in listed.items()), screen_h)))
     return rows
 
 
@@ -228,7 +234,8 @@ def checklist(reports):
     found = {}
     for tag, report in reports.items():
         for key, ok, saw in layout_checks(tag, report):
-            found.setdefault(key, []).append((tag, "PASS" if ok else "FAIL", saw))
+            found.setdefault(key, []).append(
+                (tag, {True: "PASS", False: "FAIL", None: "INFO"}[ok], saw))
         for c in report.get("checks", []):
             found.setdefault(c["key"], []).append((tag, c["status"], c["saw"]))
     rows = []
@@ -236,7 +243,7 @@ def checklist(reports):
         seen = found.pop(key, [])
         statuses = {s for _, s, _ in seen}
         status = ("FAIL" if "FAIL" in statuses else "PASS" if "PASS" in statuses
-                  else "SKIP" if statuses else "MISSING")
+                  else "SKIP" if "SKIP" in statuses else "MISSING")
         rows.append((key, name, status, seen))
     for key, seen in found.items():  # a check the inside script adds later
         statuses = {s for _, s, _ in seen}

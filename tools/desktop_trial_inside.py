@@ -193,6 +193,8 @@ def layout_measures(dock, label):
     m["status_bar_on_screen"] = on_screen(bar)
     m["buttons_on_screen"] = {t: on_screen(b) for t, b in dock_buttons(dock).items()}
     m["dock"] = rect_list(global_rect(dock))
+    results = main.findChild(QDockWidget, "ResultsViewer")
+    m["results_viewer"] = rect_list(global_rect(results)) if results is not None else None
     m["message"] = dock.message
     report["measures"][label] = m
     log("measures %s: %s" % (label, m))
@@ -235,8 +237,7 @@ def wait_dialog_log(dialog, seconds=120):
     while time.monotonic() < deadline:
         QApplication.processEvents()
         text = log_widget.toPlainText() if log_widget is not None else ""
-        if ("Execution completed" in text or "Execution failed" in text
-                or "finished" in text.lower() and "Algorithm" in text):
+        if "Execution completed" in text or "Execution failed" in text:
             for _ in range(20):  # the messages after the end of the run
                 QApplication.processEvents()
                 time.sleep(0.05)
@@ -382,8 +383,8 @@ def check_points_style(layer):
 
 
 def map_to_photo_round_trip(dock, label, key=None):
-    """Click the last measured point on the canvas with the map → photo tool;
-    returns (saw text, ok)."""
+    """Click the last measured point on the canvas with the map → photo tool
+    (checked as ``key`` = (key, name) when given); returns what was seen."""
     p = dock.points[-1]
     how = use_toolbar("Map to photo")
     yield 800
@@ -552,8 +553,7 @@ def fixed_z(dock):
     msg = dock.message
     check("fixed_z_far", "A fixed Z carried over to a far site is flagged",
           "fixed Z" in msg, "%s with fixed Z %.2f m: %r" % (
-              os.path.basename(dock.points[0].path) if dock.points else os.path.basename(
-                  photos(folder)[0]), FAR_Z_M, msg))
+              os.path.basename(photos(folder)[0]), FAR_Z_M, msg))
     shot("08_fixed_z", global_rect(dock))
     dock.set_ground(Ground.PLANE)
     yield 1000

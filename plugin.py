@@ -11,6 +11,8 @@ from .adapter.compat import QAction
 from .algorithms.provider import DirectGeoProvider
 
 PROCESSING_TOOLBOX = "ProcessingToolbox"  # the object name of QGIS's Processing Toolbox dock
+RESULTS_VIEWER = "ResultsViewer"          # … and of its Results Viewer
+VIEWER_SHARE = 0.25   # of the right column left to a Results Viewer under the dock
 ICON_DIR = os.path.join(os.path.dirname(__file__), "icons")
 
 
@@ -107,10 +109,29 @@ class DirectGeoPlugin:
         else:
             self.iface.addDockWidget(right, dock)
 
+    def _give_room(self, dock):
+        """The photo gets the room: a Results Viewer docked under the dock on
+        the right keeps VIEWER_SHARE of the column (once, when the dock first
+        opens; the user's later sizes stay)."""
+        main = self.iface.mainWindow()
+        viewer = main.findChild(QDockWidget, RESULTS_VIEWER) if main is not None else None
+        right = Qt.DockWidgetArea.RightDockWidgetArea
+        if (viewer is None or not isinstance(main, QMainWindow) or viewer.isHidden()
+                or viewer.isFloating() or main.dockWidgetArea(viewer) != right
+                or viewer in main.tabifiedDockWidgets(dock)):
+            return
+        column = dock.height() + viewer.height()
+        viewer_height = max(viewer.minimumSizeHint().height(), int(column * VIEWER_SHARE))
+        main.resizeDocks([dock, viewer], [column - viewer_height, viewer_height],
+                         Qt.Orientation.Vertical)
+
     def _toggle_dock(self, checked: bool):
         if checked:
+            first = self.dock is None
             self._ensure_dock().show()
             self.dock.raise_()
+            if first:
+                self._give_room(self.dock)
         elif self.dock is not None and not self.dock.isHidden():
             self.dock.close()
 

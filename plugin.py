@@ -3,7 +3,7 @@
 import os
 
 from qgis.core import QgsApplication
-from qgis.PyQt.QtCore import QCoreApplication, Qt
+from qgis.PyQt.QtCore import QCoreApplication, Qt, QTimer
 from qgis.PyQt.QtGui import QIcon
 from qgis.PyQt.QtWidgets import QDockWidget, QMainWindow
 
@@ -114,7 +114,9 @@ class DirectGeoPlugin:
         the right keeps VIEWER_SHARE of the column (once, when the dock first
         opens; the user's later sizes stay)."""
         main = self.iface.mainWindow()
-        viewer = main.findChild(QDockWidget, RESULTS_VIEWER) if main is not None else None
+        if dock is None or main is None:
+            return
+        viewer = main.findChild(QDockWidget, RESULTS_VIEWER)
         right = Qt.DockWidgetArea.RightDockWidgetArea
         if (viewer is None or not isinstance(main, QMainWindow) or viewer.isHidden()
                 or viewer.isFloating() or main.dockWidgetArea(viewer) != right
@@ -130,8 +132,8 @@ class DirectGeoPlugin:
             first = self.dock is None
             self._ensure_dock().show()
             self.dock.raise_()
-            if first:
-                self._give_room(self.dock)
+            if first:  # once laid out: the docks' heights are known then
+                QTimer.singleShot(0, lambda: self._give_room(self.dock))
         elif self.dock is not None and not self.dock.isHidden():
             self.dock.close()
 

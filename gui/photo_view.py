@@ -110,7 +110,7 @@ class PhotoView(QWidget):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
-        self.setMinimumSize(160, 120)
+        self.setMinimumSize(160, 90)
         self.setCursor(Qt.CursorShape.CrossCursor)
         self._path = None
         self._size = QSize(0, 0)

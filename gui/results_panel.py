@@ -15,6 +15,7 @@ from qgis.PyQt.QtWidgets import (
     QListWidget,
     QListWidgetItem,
     QMenu,
+    QSizePolicy,
     QTabWidget,
     QTextBrowser,
     QToolButton,
@@ -80,6 +81,7 @@ class ResultsPanel(QTabWidget):
         self.info = QTextBrowser()
         self.info.setOpenLinks(False)
         self.info.setMinimumHeight(3 * self.info.fontMetrics().lineSpacing())
+        self.info.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Ignored)
         layout.addWidget(self.info, 1)
         self.addTab(points, self.tr("Points"))
 
@@ -90,6 +92,9 @@ class ResultsPanel(QTabWidget):
         self.here_label = QLabel()
         self.here_label.setWordWrap(True)
         self.here_list = QListWidget()
+        # Small minimums: the dock must fit a 1280 × 800 screen beside QGIS's docks.
+        self.here_list.setMinimumHeight(2 * self.here_list.fontMetrics().lineSpacing() + 6)
+        self.here_list.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Ignored)
         self.here_list.itemActivated.connect(self._on_item)
         self.here_list.itemClicked.connect(self._on_item)
         layout.addWidget(self.here_label)
@@ -126,8 +131,7 @@ class ResultsPanel(QTabWidget):
         elif not found:
             self.here_label.setText(self.tr("No photo of the folder sees the map point."))
         else:
-            self.here_label.setText(self.tr(
-                "Photos that see the map point (nearest camera first; click to open):"))
+            self.here_label.setText(self.tr("Nearest camera first; click to open:"))
 
     def copy(self):
         QGuiApplication.clipboard().setText(self.info.toPlainText())

@@ -12,7 +12,6 @@ from .algorithms.provider import DirectGeoProvider
 
 PROCESSING_TOOLBOX = "ProcessingToolbox"  # the object name of QGIS's Processing Toolbox dock
 RESULTS_VIEWER = "ResultsViewer"          # … and of its Results Viewer
-VIEWER_SHARE = 0.25   # of the right column left to a Results Viewer under the dock
 ICON_DIR = os.path.join(os.path.dirname(__file__), "icons")
 
 
@@ -111,21 +110,20 @@ class DirectGeoPlugin:
 
     def _give_room(self, dock):
         """The photo gets the room: a Results Viewer docked under the dock on
-        the right keeps VIEWER_SHARE of the column (once, when the dock first
-        opens; the user's later sizes stay)."""
+        the right (which leaves the photo a strip on a laptop screen) joins
+        the dock's tabs, once, when the dock first opens; the dock stays in
+        front.  The user's later arrangement is left alone."""
         main = self.iface.mainWindow()
-        if dock is None or main is None:
+        if dock is None or not isinstance(main, QMainWindow):
             return
         viewer = main.findChild(QDockWidget, RESULTS_VIEWER)
         right = Qt.DockWidgetArea.RightDockWidgetArea
-        if (viewer is None or not isinstance(main, QMainWindow) or viewer.isHidden()
-                or viewer.isFloating() or main.dockWidgetArea(viewer) != right
+        if (viewer is None or viewer.isHidden() or viewer.isFloating() or dock.isFloating()
+                or main.dockWidgetArea(viewer) != right or main.dockWidgetArea(dock) != right
                 or viewer in main.tabifiedDockWidgets(dock)):
             return
-        column = dock.height() + viewer.height()
-        viewer_height = max(viewer.minimumSizeHint().height(), int(column * VIEWER_SHARE))
-        main.resizeDocks([dock, viewer], [column - viewer_height, viewer_height],
-                         Qt.Orientation.Vertical)
+        main.tabifyDockWidget(dock, viewer)
+        dock.raise_()
 
     def _toggle_dock(self, checked: bool):
         if checked:

@@ -825,6 +825,18 @@ def test_the_dock_is_a_tab_beside_a_right_processing_toolbox_and_fits_a_screen(
         dock.here_label.show()
         dock.here_list.show()
         assert dock.minimumSizeHint().height() <= 500
+        # A Results Viewer docked under it joins its tabs when it first opens.
+        viewer = QDockWidget("Results Viewer", main)
+        viewer.setObjectName("ResultsViewer")
+        main.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, viewer)
+        main.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)  # as QGIS would
+        main.tabifyDockWidget(toolbox, dock)
+        main.show()
+        QApplication.processEvents()
+        plugin._give_room(dock)
+        assert viewer in main.tabifiedDockWidgets(dock)
+        main.hide()
+        viewer.deleteLater()
         # A floating toolbox: the dock goes alone on the right.
         plugin.dock = None
         toolbox.setFloating(True)

@@ -60,3 +60,30 @@ def test_the_photo_sits_where_the_mapping_puts_it_and_leaves_no_layer(dock, canv
     QgsProject.instance().clear()
     assert QgsProject.instance().read(project_path)
     assert all(layer.isValid() for layer in QgsProject.instance().mapLayers().values())
+
+
+def test_the_photo_on_the_map_with_the_papers_calibration(dock, canvas, run_alg, tmp_path):
+    """The paper's method maps pixels too: its worked example's photo sits where
+    its calibrated basis puts it (the paper's A and B within a screen pixel)."""
+    import os
+
+    sample = os.path.join(test_gui.ROOT, "sample_data", "paper")
+    cal = str(tmp_path / "paper.json")
+    run_alg("calibrate", {"PHOTOS": sample, "REFERENCE": os.path.join(sample, "reference.geojson"),
+                          "METHOD": 1, "PAPER_VIEW": "d=(-π/2, -3π/2, -3π/2) s=(-1, -1, -1) "
+                                                    "c=(1, 0, 2)", "OUTPUT": cal})
+    assert dock.set_calibration_file(cal)
+    path = os.path.join(sample, "DJI_20221115144415_0107_V.JPG")
+    assert dock.open_photo(path)
+    dock.bar.on_map_button.setChecked(True)
+    item = dock.photo_on_map
+    assert item.isVisible()
+    mapper = dock.session.mapper(path)
+    assert mapper.method == "paper"
+    canvas.zoomToFeatureExtent(item.rect())
+    for col, row in ((2142, 2216), (2222, 3113)):   # the paper's A and B (pixels.csv)
+        xyz, ok, _ = mapper.pixel_to_ground([col], [row])
+        drawn = item.image_to_item(col, row) + item.pos()
+        truth = canvas.getCoordinateTransform().transform(
+            to_canvas(xyz[0][0], xyz[0][1], mapper.epsg))
+        assert np.hypot(drawn.x() - truth.x(), drawn.y() - truth.y()) <= 1.0

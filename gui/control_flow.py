@@ -106,7 +106,6 @@ class ControlFlow(QObject):
             self._add(path, col, row, xyz, gcp_id)
             return
         self.pending = ("photo", path, col, row)
-        predicted = None
         try:
             point = self.session.pixel_point(path, col, row)
             predicted = None if point is None else (point.x, point.y)

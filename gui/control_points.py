@@ -22,6 +22,7 @@ from typing import List, Optional
 from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsCoordinateTransform,
+    QgsCsException,
     QgsFeature,
     QgsFeatureRequest,
     QgsGeometry,
@@ -140,20 +141,25 @@ class ControlPoints:
         return sorted(out, key=lambda r: (r.gcp_id, r.photo.lower(), r.fid))
 
     def _row(self, feature) -> Optional[ControlPoint]:
-        geometry = feature.geometry()
+        """A feature as a row; None when it has no photo, no finite pixel or
+        no point that reaches the grid (a layer from anyone: skipped, not fatal)."""
         values = {name: _value(feature, name) for name, _ in CONTROL_POINT_FIELDS}
-        if geometry is None or geometry.isEmpty() or not values["photo"]:
+        col, row = _number(values["col"]), _number(values["row"])
+        geometry = QgsGeometry(feature.geometry())
+        if geometry.isEmpty() or not values["photo"] or col is None or row is None:
             return None
         try:
-            col, row = float(values["col"]), float(values["row"])
-        except (TypeError, ValueError):  # user text
+            geometry.transform(self._to_grid)
+        except QgsCsException:
             return None
-        geometry = QgsGeometry(geometry)
-        geometry.transform(self._to_grid)
         point = geometry.constGet()
+        if geometry.isMultipart():
+            point = point.geometryN(0) if point.numGeometries() else None
+        if point is None or not (math.isfinite(point.x()) and math.isfinite(point.y())):
+            return None
         z = _number(values["z"])
         if z is None and point.is3D():
-            z = point.z()
+            z = _number(point.z())
         gcp_id = _number(values["gcp_id"])
         return ControlPoint(
             fid=feature.id(), gcp_id=int(gcp_id) if gcp_id is not None else -feature.id(),

@@ -250,3 +250,38 @@ def test_points_that_cannot_calibrate_say_why_and_write_nothing(nadir_dock, canv
     assert not dock.control.picking
     canvas.unsetMapTool(pan)
     assert layer.renderer() is not None and layer.labelsEnabled()
+
+
+def test_a_hostile_control_point_layer_keeps_its_good_rows(nadir_dock, canvas):
+    """A point layer from anyone: text where numbers belong, NULLs, NaN,
+    empty and multi-part geometries — its usable rows are read, the rest
+    skipped, and calibrating says why it cannot, in one line."""
+    from qgis.core import QgsFeature, QgsGeometry, QgsVectorLayer
+
+    dock, drone, paths = nadir_dock
+    layer = QgsVectorLayer("MultiPoint?crs=EPSG:%d&field=photo:string&field=col:string"
+                           "&field=row:double&field=z:string&field=gcp_id:string" % drone.epsg,
+                           "hostile", "memory")
+    x, y = drone.shots[1].position[:2]
+    rows = [("DJI_0002.JPG", "1000", 800.0, "50", "7", "MultiPoint((%f %f))" % (x, y)),
+            (None, "1000", 800.0, "50", "1", "MultiPoint((%f %f))" % (x, y)),
+            ("DJI_0002.JPG", "abc", 800.0, "50", "2", "MultiPoint((%f %f))" % (x, y)),
+            ("DJI_0002.JPG", "nan", 800.0, "x", "3", "MultiPoint((%f %f))" % (x, y)),
+            ("DJI_0002.JPG", "10", 20.0, None, None, "MultiPoint EMPTY"),
+            ("DJI_0003.JPG", "1e3", 5.0, "inf", "zz", "MultiPoint((%f %f), (0 0))" % (x, y))]
+    features = []
+    for photo, col, row, z, gcp, wkt in rows:
+        f = QgsFeature(layer.fields())
+        f.setAttributes([photo, col, row, z, gcp])
+        f.setGeometry(QgsGeometry.fromWkt(wkt))
+        features.append(f)
+    layer.dataProvider().addFeatures(features)
+    QgsProject.instance().addMapLayer(layer)
+    assert dock.control.flow.set_layer(layer)
+    good = dock.control.flow.points.rows()
+    assert sorted((r.photo, r.col, r.row) for r in good) == [("DJI_0002.JPG", 1000.0, 800.0),
+                                                             ("DJI_0003.JPG", 1000.0, 5.0)]
+    assert all(math.isfinite(r.x) and math.isfinite(r.y) for r in good)
+    assert dock.control.panel.table.rowCount() == 2
+    assert dock.control.calibrate() is None
+    assert dock.message and "\n" not in dock.message and "Traceback" not in dock.message

@@ -2,8 +2,8 @@
 
 import os
 
-from qgis.core import QgsApplication
-from qgis.PyQt.QtCore import QCoreApplication, Qt, QTimer
+from qgis.core import QgsApplication, QgsSettings
+from qgis.PyQt.QtCore import QCoreApplication, QLocale, Qt, QTimer, QTranslator
 from qgis.PyQt.QtGui import QIcon
 from qgis.PyQt.QtWidgets import QDockWidget, QMainWindow
 
@@ -13,6 +13,14 @@ from .algorithms.provider import DirectGeoProvider
 PROCESSING_TOOLBOX = "ProcessingToolbox"  # the object name of QGIS's Processing Toolbox dock
 RESULTS_VIEWER = "ResultsViewer"          # … and of its Results Viewer
 ICON_DIR = os.path.join(os.path.dirname(__file__), "icons")
+I18N_DIR = os.path.join(os.path.dirname(__file__), "i18n")
+
+
+def translation_file(locale: str) -> str:
+    """The compiled translation for a QGIS locale ("ru", "ru_RU"): its first
+    two letters name the file, ``i18n/directgeo_<lang>.qm`` (built by
+    ``make zip``)."""
+    return os.path.join(I18N_DIR, "directgeo_%s.qm" % locale[:2].lower())
 
 
 class DirectGeoPlugin:
@@ -31,13 +39,31 @@ class DirectGeoPlugin:
         self.dock_action = self.pick_action = self.map_action = None
         self.dock = None
         self.tools = {}          # action → map tool, once the dock exists
+        self.translator = None   # installed while the plugin is loaded, if a file exists
 
     def tr(self, text):
         return QCoreApplication.translate("DirectGeoPlugin", text)
 
+    def _install_translator(self):
+        """The translation for QGIS's language (its setting
+        ``locale/userLocale``, else Qt's default locale, which QGIS sets),
+        once; none when there is no file for it (English)."""
+        if self.translator is not None:
+            return
+        locale = QgsSettings().value("locale/userLocale", "") or QLocale().name()
+        path = translation_file(str(locale))
+        if not os.path.isfile(path):
+            return
+        translator = QTranslator()
+        if translator.load(path):
+            QCoreApplication.installTranslator(translator)
+            self.translator = translator
+
     def initProcessing(self):
         """Register the provider once: adding a provider whose id is taken
-        makes the registry delete the Python object."""
+        makes the registry delete the Python object.  The translator comes
+        first: ``qgis_process`` calls this alone."""
+        self._install_translator()
         if self.provider is not None:
             return
         registry = QgsApplication.processingRegistry()
@@ -169,3 +195,6 @@ class DirectGeoPlugin:
         if self.provider is not None:
             QgsApplication.processingRegistry().removeProvider(self.provider)
             self.provider = None
+        if self.translator is not None:
+            QCoreApplication.removeTranslator(self.translator)
+            self.translator = None

@@ -17,18 +17,16 @@ from ..core.errors import DirectGeoError
 LOG_TAG = "DirectGeo"
 
 
-def _translate(context: str, text: str) -> str:
+def translate(context: str, text: str) -> str:
+    """``text`` in the user's language, from the translations of ``context``.
+    Called with both literal (``translate("PhotoDock", "…")``), pylupdate5
+    extracts it; core's messages are looked up under "core"."""
     return QCoreApplication.translate(context, text)
-
-
-def tr(text: str) -> str:
-    """A message of this module in the user's language."""
-    return QCoreApplication.translate("messages", text)
 
 
 def user_message(err: DirectGeoError) -> str:
     """The error's message, translated."""
-    return err.message(_translate)
+    return err.message(translate)
 
 
 def processing_error(err: DirectGeoError) -> QgsProcessingException:
@@ -44,4 +42,5 @@ def internal_error(what: str) -> str:
     inside ``except``."""
     QgsMessageLog.logMessage("%s\n%s" % (what, traceback.format_exc()), LOG_TAG,
                              Qgis.MessageLevel.Critical)
-    return tr("internal error: please report (details in the DirectGeo message log)")
+    return translate("messages", "internal error: please report (details in the DirectGeo "
+                     "message log)")

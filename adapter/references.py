@@ -25,7 +25,7 @@ from ..core.io.photos import photo_key
 from ..core.rigorous import calibration
 from . import qgis_io
 from .fields import number
-from .messages import tr
+from .messages import translate
 
 
 class Reference(NamedTuple):
@@ -107,7 +107,7 @@ def read_layers(layers, field_name, index, folder, feedback):
 
 
 def _label(feature, field_index, kind_label) -> str:
-    return tr("{0} feature {1} (photo '{2}')").format(
+    return translate("messages", "{0} feature {1} (photo '{2}')").format(
         kind_label.capitalize(), feature.id(), feature.attributes()[field_index])
 
 
@@ -188,7 +188,7 @@ def paper_polygons(metas, references):
         except CalibrationError as err:
             problems.append(err)
     if problems:
-        raise _all_of(problems, tr("reference"))
+        raise _all_of(problems, translate("messages", "reference"))
     return polygons
 
 
@@ -232,8 +232,9 @@ def apply_recorded_orders(metas, references, order: int, epsg: int):
         out.append(ref._replace(geometry=geometry))
         if _fits_another_order(by_path[ref.path], transformed(ordered, ref.to_utm, ref.label),
                                epsg):
-            warnings.append(tr("{0}: drawn as {1}, but its vertices fit the photo's metadata "
-                               "footprint better in another order; check the polygon.").format(
+            warnings.append(translate("messages", "{0}: drawn as {1}, but its vertices fit the "
+                                      "photo's metadata footprint better in another order; "
+                                      "check the polygon.").format(
                 ref.label, ",".join(CORNER_NAMES)))
     return out, calibration.CORNER_ORDER_TL_TR_BR_BL, warnings
 
@@ -278,7 +279,7 @@ def observations(metas, references, dem, order: int):
         except DirectGeoError as err:  # a feature's: named with the others
             problems.append(err)
     if problems:
-        raise _all_of(problems, tr("reference"))
+        raise _all_of(problems, translate("messages", "reference"))
     return out
 
 

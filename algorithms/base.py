@@ -96,7 +96,17 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         self._sinks = []  # (sink, destination id) open in this run
 
     def tr(self, text):
-        return QCoreApplication.translate(type(self).__name__, text)
+        """``text`` in the user's language.  pylupdate5 files a string under
+        the class it is written in (``self.tr("…")`` in a class body, or
+        ``QT_TRANSLATE_NOOP("<that class>", "…")`` for a class constant), so
+        each class of the algorithm's ancestry is a context to look in."""
+        for cls in type(self).__mro__:
+            if not issubclass(cls, DirectGeoAlgorithm):
+                break
+            translated = QCoreApplication.translate(cls.__name__, text)
+            if translated != text:
+                return translated
+        return text
 
     def createInstance(self):
         return type(self)()
@@ -202,8 +212,8 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         return "<br>".join(lines)
 
     def add(self, parameter, help_text: str, advanced: bool = False):
-        """Add a parameter with its help (shown in the dialog and the help)."""
-        help_text = self.tr(help_text)
+        """Add a parameter with its help (shown in the dialog and the help),
+        both already translated: ``self.add(…, self.tr("…"))``."""
         parameter.setHelp(help_text)
         if advanced:
             parameter.setFlags(parameter.flags()

@@ -39,83 +39,85 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
     RMSE_M = "RMSE_M"
     PHOTOS_USED = "PHOTOS_USED"
 
-    METHODS = ("Rigorous (pinhole + lens, least squares)", "Paper (Richter & Chuklin 2024)")
-    METHOD_CODES = (Method.RIGOROUS, Method.PAPER)  # METHOD's values, in METHODS' order
-    CORNER_ORDERS = ("Automatic (any start vertex, winding)", "TL, BL, BR, TR (the paper's)",
-                     "TL, TR, BR, BL")
+    METHOD_CODES = (Method.RIGOROUS, Method.PAPER)  # METHOD's values, in its options' order
 
     NAME = "calibrate"
-    DISPLAY_NAME = "Calibrate camera from reference photos"
-    GROUP = "Calibration"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("CalibrateAlgorithm", "Calibrate camera from reference photos")
+    GROUP = QT_TRANSLATE_NOOP("CalibrateAlgorithm", "Calibration")
     GROUP_ID = "calibration"
     ICON = "calibrate.svg"
-    HELP = ("Learns what the metadata of a camera gets wrong from a few reference photos whose "
-            "ground footprint (a polygon of the photo's 4 image corners) or ground control points "
-            "(points with photo, col, row and optionally z) you know, and writes a calibration "
-            "file for footprints, pixels to ground and the other algorithms. The rigorous method "
-            "(default) fits boresight, focal scale, principal point, lens k1 and a camera "
-            "position offset by robust least squares, after trying the 24 axis-aligned camera "
-            "mountings and both yaw sources, and, when the references show them clearly, a level "
-            "tilt of all cameras, the part of the aircraft's lean the gimbal follows and the "
-            "delay between the position fix and the exposure; parameters the references cannot "
-            "determine stay fixed and are reported, and a reference photo far out from the others "
-            "is left out of the fit, with a warning. The paper method reproduces Richter & "
-            "Chuklin (2024): a search over angle 'views' and the calibrated basis of formulas "
-            "(5)–(9). The optional HTML report has every parameter with its uncertainty, the "
-            "residuals per photo in metres and pixels, leave-one-out errors and a picture of "
-            "them.")
+    HELP = QT_TRANSLATE_NOOP(
+        "CalibrateAlgorithm", "Learns what the metadata of a camera gets wrong from a few "
+        "reference photos whose ground footprint (a polygon of the photo's 4 image corners) or "
+        "ground control points (points with photo, col, row and optionally z) you know, and "
+        "writes a calibration file for footprints, pixels to ground and the other algorithms. The "
+        "rigorous method (default) fits boresight, focal scale, principal point, lens k1 and a "
+        "camera position offset by robust least squares, after trying the 24 axis-aligned camera "
+        "mountings and both yaw sources, and, when the references show them clearly, a level tilt "
+        "of all cameras, the part of the aircraft's lean the gimbal follows and the delay between "
+        "the position fix and the exposure; parameters the references cannot determine stay fixed "
+        "and are reported, and a reference photo far out from the others is left out of the fit, "
+        "with a warning. The paper method reproduces Richter & Chuklin (2024): a search over "
+        "angle 'views' and the calibrated basis of formulas (5)–(9). The optional HTML report has "
+        "every parameter with its uncertainty, the residuals per photo in metres and pixels, "
+        "leave-one-out errors and a picture of them.")
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFile(
             self.PHOTOS, self.tr("Photos folder"),
             behavior=QgsProcessingParameterFile.Behavior.Folder),
-            "The folder holding the reference photos (more photos may be there).")
+            self.tr("The folder holding the reference photos (more photos may be there)."))
         self.add(QgsProcessingParameterFeatureSource(
             self.REFERENCE, self.tr("Reference footprints or control points"),
             [QgsProcessing.SourceType.TypeVectorPolygon,
              QgsProcessing.SourceType.TypeVectorPoint]),
-            "Polygons: one per reference photo, its 4 vertices the ground positions of the "
-            "photo's corners. Points: ground control points with fields col, row (the "
-            "pixel in the photo) and optionally z. Any CRS; the photo named in PHOTO_FIELD.")
+            self.tr("Polygons: one per reference photo, its 4 vertices the ground positions of "
+                    "the photo's corners. Points: ground control points with fields col, row (the "
+                    "pixel in the photo) and optionally z. Any CRS; the photo named in "
+                    "PHOTO_FIELD."))
         self.add(QgsProcessingParameterField(
             self.PHOTO_FIELD, self.tr("Photo name field"), defaultValue="photo",
             parentLayerParameterName=self.REFERENCE, optional=True),
-            "Field with the photo's file name (case-insensitive, with or without extension), "
-            "in the reference layer and the control points.")
+            self.tr("Field with the photo's file name (case-insensitive, with or without "
+                    "extension), in the reference layer and the control points."))
         self.add(QgsProcessingParameterFeatureSource(
             self.CONTROL_POINTS, self.tr("More ground control points"),
             [QgsProcessing.SourceType.TypeVectorPoint], optional=True),
-            "Rigorous method: ground control points (photo, col, row, optional z) used "
-            "together with the reference footprints.", advanced=True)
+            self.tr("Rigorous method: ground control points (photo, col, row, optional z) used "
+                    "together with the reference footprints."), advanced=True)
         self.add(QgsProcessingParameterEnum(
             self.CORNER_ORDER, self.tr("Corner order of the polygons"),
-            options=[self.tr(o) for o in self.CORNER_ORDERS], defaultValue=0),
-            "How a polygon's vertices map to the image corners: found automatically per "
-            "polygon (the order that fits, any start vertex, either winding; the order its "
-            "corner_order field records, as the photo dock draws them), or given as image "
-            "corners: top-left TL, bottom-left BL, bottom-right BR, top-right TR.")
-        self.add(QgsProcessingParameterEnum(
-            self.METHOD, self.tr("Method"), options=[self.tr(o) for o in self.METHODS],
+            options=[self.tr("Automatic (any start vertex, winding)"),
+                     self.tr("TL, BL, BR, TR (the paper's)"), self.tr("TL, TR, BR, BL")],
             defaultValue=0),
-            "Rigorous (a real camera model; the default) or the paper's method.")
+            self.tr("How a polygon's vertices map to the image corners: found automatically per "
+                    "polygon (the order that fits, any start vertex, either winding; the order "
+                    "its corner_order field records, as the photo dock draws them), or given as "
+                    "image corners: top-left TL, bottom-left BL, bottom-right BR, top-right TR."))
+        self.add(QgsProcessingParameterEnum(
+            self.METHOD, self.tr("Method"), options=[
+                self.tr("Rigorous (pinhole + lens, least squares)"),
+                self.tr("Paper (Richter & Chuklin 2024)")], defaultValue=0),
+            self.tr("Rigorous (a real camera model; the default) or the paper's method."))
         self.add(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM"), optional=True),
-                 "Ground heights of the reference points (any CRS). Without it: a point's z "
-                 "field or Z, else the photo's metadata ground plane.")
+                 self.tr("Ground heights of the reference points (any CRS). Without it: a point's "
+                         "z field or Z, else the photo's metadata ground plane."))
         self.add(QgsProcessingParameterFileDestination(
             self.OUTPUT, self.tr("Calibration file"), fileFilter="JSON (*.json)"),
-            "Where to write the calibration (JSON, written atomically).")
+            self.tr("Where to write the calibration (JSON, written atomically)."))
         self.add(QgsProcessingParameterFileDestination(
             self.REPORT, self.tr("Report"), fileFilter="HTML (*.html)", optional=True,
             createByDefault=False),
-            "Optional HTML report: parameters ± σ, residuals, leave-one-out, picture.")
+            self.tr("Optional HTML report: parameters ± σ, residuals, leave-one-out, picture."))
         self.add(QgsProcessingParameterString(
             self.PAPER_VIEW, self.tr("Paper method: force a view"), optional=True),
-            "Paper method only: use this view instead of the best by formula (4), written "
-            "as d=(-π/2, -3π/2, -3π/2) s=(-1, -1, -1) c=(1, 0, 2) (the paper's Table 6 "
-            "view 4). It must survive the view search on the references.", advanced=True)
+            self.tr("Paper method only: use this view instead of the best by formula (4), "
+                    "written as d=(-π/2, -3π/2, -3π/2) s=(-1, -1, -1) c=(1, 0, 2) (the paper's "
+                    "Table 6 view 4). It must survive the view search on the references."),
+            advanced=True)
         self.add(QgsProcessingParameterBoolean(
             self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
-            "Also look for the reference photos in sub-folders.", advanced=True)
+            self.tr("Also look for the reference photos in sub-folders."), advanced=True)
         self.add_photo_pattern()
         self.addOutput(QgsProcessingOutputNumber(self.RMSE_M, self.tr("RMS residual (m)")))
         self.addOutput(QgsProcessingOutputNumber(self.PHOTOS_USED,
@@ -139,7 +141,6 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
                              or extra is not None):
             raise QgsProcessingException(self.tr(
                 "The paper method calibrates from footprint polygons, not control points."))
-
         index, duplicates = index_by_key(self.photo_paths(parameters, self.PHOTOS, context,
                                                           feedback))
         for dropped, kept in duplicates:
@@ -163,7 +164,6 @@ class CalibrateAlgorithm(DirectGeoAlgorithm):
         dem_layer = self.parameterAsRasterLayer(parameters, self.DEM, context)
         dem = qgis_io.read_dem(dem_layer, epsg, feedback) if dem_layer is not None else None
         feedback.setProgress(15)
-
         if paper_method:
             text = self.parameterAsString(parameters, self.PAPER_VIEW, context)
             view = paper.parse_view(text) if text and text.strip() else None

@@ -16,6 +16,7 @@ from qgis.core import (
 from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import make_fields
 from ..core import mapping
+from ..core.errors import QT_TRANSLATE_NOOP
 from .base import MappingAlgorithm
 
 
@@ -24,34 +25,37 @@ class CoverageAlgorithm(MappingAlgorithm):
     MODE = "MODE"
     OUTPUT = "OUTPUT"
 
-    MODES = ("Footprint contains the polygon", "Footprint overlaps the polygon")
+    MODES = (QT_TRANSLATE_NOOP("CoverageAlgorithm", "Footprint contains the polygon"),
+             QT_TRANSLATE_NOOP("CoverageAlgorithm", "Footprint overlaps the polygon"))
 
     NAME = "coverage"
-    DISPLAY_NAME = "Photos covering features"
-    GROUP = "Mapping"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("CoverageAlgorithm", "Photos covering features")
+    GROUP = QT_TRANSLATE_NOOP("CoverageAlgorithm", "Mapping")
     GROUP_ID = "mapping"
     ICON = "coverage.svg"
-    HELP = ("How many and which photos cover each feature. A point is covered by a photo "
-            "that sees it (on the image, in front of the camera, with a DEM not hidden "
-            "behind terrain; height from a 'z' field, the geometry's Z, the DEM or the "
-            "metadata ground plane). A polygon is covered by a photo whose ground footprint "
-            "contains it, or overlaps it (MODE).")
+    HELP = QT_TRANSLATE_NOOP("CoverageAlgorithm",
+                             "How many and which photos cover each feature. A point is covered by "
+                             "a photo that sees it (on the image, in front of the camera, with a "
+                             "DEM not hidden behind terrain; height from a 'z' field, the "
+                             "geometry's Z, the DEM or the metadata ground plane). A polygon is "
+                             "covered by a photo whose ground footprint contains it, or overlaps "
+                             "it (MODE).")
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFeatureSource(
             self.INPUT, self.tr("Points or polygons"),
             [QgsProcessing.SourceType.TypeVectorPoint,
              QgsProcessing.SourceType.TypeVectorPolygon]),
-            "Features in any CRS.")
+            self.tr("Features in any CRS."))
         self.add_photo_parameters(target_crs=False)
         self.add(QgsProcessingParameterEnum(
             self.MODE, self.tr("Polygons"), options=[self.tr(m) for m in self.MODES],
             defaultValue=0),
-            "For polygons: count the photos whose footprint contains the whole polygon, or "
-            "those whose footprint overlaps it.")
+            self.tr("For polygons: count the photos whose footprint contains the whole polygon, "
+                    "or those whose footprint overlaps it."))
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Coverage"), QgsProcessing.SourceType.TypeVectorAnyGeometry),
-            "The input with photo_count and photos (comma-separated names).")
+            self.tr("The input with photo_count and photos (comma-separated names)."))
 
     def process(self, parameters, context, feedback):
         source = self.parameterAsSource(parameters, self.INPUT, context)

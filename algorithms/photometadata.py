@@ -15,6 +15,7 @@ from qgis.core import (
 
 from ..adapter import compat, styles
 from ..adapter.fields import PHOTO_FIELDS, finite_or_none, make_fields, qdatetime
+from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.geometry.camera import intrinsics_from_metadata
 from .base import DirectGeoAlgorithm
 
@@ -47,32 +48,35 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
     SKIPPED = "SKIPPED"
 
     NAME = "photometadata"
-    DISPLAY_NAME = "Read photo metadata"
-    GROUP = "Photos"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("PhotoMetadataAlgorithm", "Read photo metadata")
+    GROUP = QT_TRANSLATE_NOOP("PhotoMetadataAlgorithm", "Photos")
     GROUP_ID = "photos"
     ICON = "photometadata.svg"
-    HELP = ("Reads the EXIF and DJI XMP metadata of drone photos (the file headers only, "
-            "never the pixels) into a point layer at the camera positions (EPSG:4326): "
-            "position, absolute and relative altitude, gimbal and flight angles (degrees, "
-            "DJI's conventions), focal lengths, image size, camera model, the camera's UTM "
-            "position and the interior orientation DirectGeo will use (fx, fy, cx, cy in "
-            "pixels, and its source). A photo that cannot be read is reported by name and "
-            "skipped; missing values are NULL and explained in the 'warnings' field.")
+    HELP = QT_TRANSLATE_NOOP("PhotoMetadataAlgorithm",
+                             "Reads the EXIF and DJI XMP metadata of drone photos (the file "
+                             "headers only, never the pixels) into a point layer at the camera "
+                             "positions (EPSG:4326): position, absolute and relative altitude, "
+                             "gimbal and flight angles (degrees, DJI's conventions), focal "
+                             "lengths, image size, camera model, the camera's UTM position and the "
+                             "interior orientation DirectGeo will use (fx, fy, cx, cy in pixels, "
+                             "and its source). A photo that cannot be read is reported by name and "
+                             "skipped; missing values are NULL and explained in the 'warnings' "
+                             "field.")
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFile(
             self.INPUT, self.tr("Photos folder"),
             behavior=QgsProcessingParameterFile.Behavior.Folder),
-            "A folder of JPEG photos (a script may also give one photo's path). "
-            "PHOTO_PATTERN picks one photo or a subset.")
+            self.tr("A folder of JPEG photos (a script may also give one photo's path). "
+                    "PHOTO_PATTERN picks one photo or a subset."))
         self.add(QgsProcessingParameterBoolean(
             self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
-            "Also read the photos of every sub-folder.")
+            self.tr("Also read the photos of every sub-folder."))
         self.add_photo_pattern()
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Photo metadata"), QgsProcessing.SourceType.TypeVectorPoint),
-            "Point layer, one feature per readable photo (photos without a GPS "
-            "position get an empty geometry).")
+            self.tr("Point layer, one feature per readable photo (photos without a GPS position "
+                    "get an empty geometry)."))
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Photos read")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 

@@ -12,14 +12,12 @@ from qgis.core import (
     QgsProcessingFeedback,
     QgsProject,
 )
-from qgis.PyQt.QtCore import QCoreApplication, Qt
+from qgis.PyQt.QtCore import Qt
 from qgis.PyQt.QtWidgets import QApplication, QProgressDialog
 
+from ..adapter.messages import translate
+
 ALGORITHM_ID = "directgeo:calibrate"
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 def calibration_path(layer, folder: str) -> str:
@@ -70,9 +68,10 @@ def run_calibrate(params: dict, parent=None):
     reason)`` when it failed or was cancelled."""
     algorithm = QgsApplication.processingRegistry().createAlgorithmById(ALGORITHM_ID)
     if algorithm is None:
-        return None, _tr("The DirectGeo Processing provider is not loaded.")
+        return None, translate("PhotoDock", "The DirectGeo Processing provider is not loaded.")
     feedback = _Feedback()
-    dialog = QProgressDialog(_tr("Calibrating the camera…"), _tr("Cancel"), 0, 100, parent)
+    dialog = QProgressDialog(translate("PhotoDock", "Calibrating the camera…"),
+                             translate("PhotoDock", "Cancel"), 0, 100, parent)
     dialog.setWindowModality(Qt.WindowModality.WindowModal)
     dialog.setMinimumDuration(300)
     dialog.canceled.connect(feedback.cancel)
@@ -91,7 +90,7 @@ def run_calibrate(params: dict, parent=None):
         dialog.close()
         dialog.deleteLater()
     if feedback.isCanceled():
-        return None, _tr("Calibration cancelled: no file written.")
+        return None, translate("PhotoDock", "Calibration cancelled: no file written.")
     if not ok:
-        return None, " ".join(feedback.errors) or _tr("The calibration failed.")
+        return None, " ".join(feedback.errors) or translate("PhotoDock", "The calibration failed.")
     return results, None

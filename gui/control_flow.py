@@ -16,9 +16,9 @@ import math
 import os
 
 from qgis.PyQt import sip
-from qgis.PyQt.QtCore import QCoreApplication, QObject, pyqtSignal
+from qgis.PyQt.QtCore import QObject, pyqtSignal
 
-from ..adapter.messages import user_message
+from ..adapter.messages import translate, user_message
 from ..core.codes import PixelStatus
 from ..core.errors import DirectGeoError
 from ..core.io.photos import photo_key
@@ -26,10 +26,6 @@ from .control_canvas import ControlCanvas
 from .control_points import ControlPoints, create_layer, is_control_layer, new_layer_path
 
 EXISTING_POINT_PX = 10.0   # a map click this near a control point takes its ground point
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 class ControlFlow(QObject):
@@ -64,8 +60,8 @@ class ControlFlow(QObject):
         self._disconnect()
         self.points, self.pending, self.selected, self.loo_m = None, None, None, {}
         if layer is not None and not is_control_layer(layer):
-            self.say(_tr("{0} is not a control-point layer (fields photo, col, row).")
-                     .format(layer.name()), "error")
+            self.say(translate("PhotoDock", "{0} is not a control-point layer (fields photo, "
+                               "col, row).").format(layer.name()), "error")
             layer = None
         self._layer = layer
         if layer is not None:
@@ -83,16 +79,18 @@ class ControlFlow(QObject):
     def new_layer(self):
         """A new control-point GeoPackage in the photos' folder, in use at once."""
         if self.session.folder is None or self.session.epsg is None:
-            self.say(_tr("Open a folder of photos with GPS positions first."), "warning")
+            self.say(translate("PhotoDock", "Open a folder of photos with GPS positions first."),
+                     "warning")
             return None
         path = new_layer_path(self.session.folder)
         try:
-            layer = create_layer(path, self.session.epsg, _tr("DirectGeo control points"))
+            layer = create_layer(path, self.session.epsg,
+                                 translate("PhotoDock", "DirectGeo control points"))
         except DirectGeoError as err:
             self.say(user_message(err), "error")
             return None
         self.set_layer(layer)
-        self.say(_tr("New control-point layer {0}.").format(path))
+        self.say(translate("PhotoDock", "New control-point layer {0}.").format(path))
         return layer
 
     # -- making a point ------------------------------------------------------------
@@ -112,8 +110,8 @@ class ControlFlow(QObject):
         except DirectGeoError:
             predicted = None
         self.items.set_predicted(self.session.epsg, predicted)
-        self.say(_tr("Now click the same place on the map (the cross: where the mapping puts "
-                     "it). Esc cancels."))
+        self.say(translate("PhotoDock", "Now click the same place on the map (the cross: where "
+                           "the mapping puts it). Esc cancels."))
         self.changed.emit()
 
     def map_click(self, map_point, z_snapped: float = math.nan):
@@ -149,16 +147,18 @@ class ControlFlow(QObject):
                     self.view.center_on(col, row)
         self.view.set_crosshair(pixel)
         self.items.set_predicted(self.session.epsg, xyz[:2])
-        self.say(_tr("Ground point {0}: now click it in the photo (the crosshair: where the "
-                     "mapping puts it). Esc cancels.").format(gcp_id))
+        self.say(translate("PhotoDock", "Ground point {0}: now click it in the photo (the "
+                           "crosshair: where the mapping puts it). Esc cancels.").format(gcp_id))
         self.changed.emit()
 
     def _ready(self) -> bool:
         if self._layer is not None and self.points is None:
-            self.say(_tr("Open a folder of photos with GPS positions first."), "warning")
+            self.say(translate("PhotoDock", "Open a folder of photos with GPS positions first."),
+                     "warning")
             return False
         if self.points is None:
-            self.say(_tr("Choose a control-point layer or make a new one first."), "warning")
+            self.say(translate("PhotoDock", "Choose a control-point layer or make a new one "
+                               "first."), "warning")
             return False
         return True
 
@@ -185,16 +185,17 @@ class ControlFlow(QObject):
                 self.say(user_message(err), "error")
                 return
         if not math.isfinite(z):
-            self.say(_tr("No ground height at that map point (off the DEM): choose another "
-                         "ground or a fixed Z."), "warning")
+            self.say(translate("PhotoDock", "No ground height at that map point (off the DEM): "
+                               "choose another ground or a fixed Z."), "warning")
             return
         self.cancel()
-        name = _tr("GCP {0}").format(gcp_id)
+        name = translate("PhotoDock", "GCP {0}").format(gcp_id)
         if self.points.add(os.path.basename(path), col, row, (x, y, z), gcp_id, name):
-            self.say(_tr("{0} added in {1} (col {2:.1f}, row {3:.1f}, Z {4:.2f} m).").format(
-                name, os.path.basename(path), col, row, z))
+            self.say(translate("PhotoDock", "{0} added in {1} (col {2:.1f}, row {3:.1f}, "
+                               "Z {4:.2f} m).").format(name, os.path.basename(path), col, row, z))
         else:
-            self.say(_tr("{0} cannot be edited.").format(self.layer.name()), "error")
+            self.say(translate("PhotoDock", "{0} cannot be edited.").format(self.layer.name()),
+                     "error")
 
     def cancel(self):
         """Forget the half-made point."""
@@ -216,7 +217,8 @@ class ControlFlow(QObject):
         """Shift+click: the selected point of this photo moves to (col, row)."""
         r = self._row(self.selected)
         if r is None or r.photo != os.path.basename(path):
-            self.say(_tr("Select a control point of this photo to move it."), "warning")
+            self.say(translate("PhotoDock", "Select a control point of this photo to move it."),
+                     "warning")
             return
         self.points.move(r.fid, col, row)
 

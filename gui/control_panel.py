@@ -20,11 +20,18 @@ from qgis.PyQt.QtWidgets import (
     QWidget,
 )
 
+from ..core.errors import QT_TRANSLATE_NOOP
 from .tool_button import tool_button
 
 CALIBRATE_ICON = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                               "icons", "calibrate.svg")
-COLUMNS = ("ID", "Name", "Photo", "col", "row", "X", "Y", "Z", "res m", "res px", "LOO m")
+COLUMNS = (QT_TRANSLATE_NOOP("ControlPanel", "ID"), QT_TRANSLATE_NOOP("ControlPanel", "Name"),
+           QT_TRANSLATE_NOOP("ControlPanel", "Photo"), QT_TRANSLATE_NOOP("ControlPanel", "col"),
+           QT_TRANSLATE_NOOP("ControlPanel", "row"), QT_TRANSLATE_NOOP("ControlPanel", "X"),
+           QT_TRANSLATE_NOOP("ControlPanel", "Y"), QT_TRANSLATE_NOOP("ControlPanel", "Z"),
+           QT_TRANSLATE_NOOP("ControlPanel", "res m"),
+           QT_TRANSLATE_NOOP("ControlPanel", "res px"),
+           QT_TRANSLATE_NOOP("ControlPanel", "LOO m"))
 
 
 class ControlPanel(QWidget):

@@ -10,10 +10,11 @@ import math
 import os
 
 from qgis.core import QgsPointXY, QgsProject
-from qgis.PyQt.QtCore import QCoreApplication, QObject, Qt
+from qgis.PyQt.QtCore import QObject, Qt
 from qgis.PyQt.QtGui import QKeySequence
 
 from ..adapter.compat import QShortcut
+from ..adapter.messages import translate
 from .calibrate_task import calibrate_parameters, calibration_path, run_calibrate
 from .control_flow import ControlFlow
 from .control_panel import ControlPanel
@@ -21,10 +22,6 @@ from .map_point import canvas_to_grid
 from .map_tools import SnapClickTool
 
 VECTOR_SCREEN_FRACTION = 0.1   # the largest residual vector drawn this long on screen
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 class ControlTab(QObject):
@@ -69,8 +66,8 @@ class ControlTab(QObject):
             self.dock.footprints.set_drawing(False)
             self.dock.canvas.setMapTool(self.tool)
             if self.flow.layer is None:
-                self.flow.say(_tr("Choose a control-point layer or make a new one first."),
-                              "warning")
+                self.flow.say(translate("PhotoDock", "Choose a control-point layer or make a "
+                                        "new one first."), "warning")
         else:
             self.flow.cancel()
             if self.dock.canvas.mapTool() is self.tool:
@@ -119,8 +116,8 @@ class ControlTab(QObject):
         residuals before and after."""
         layer, session = self.flow.layer, self.dock.session
         if layer is None:
-            self.flow.say(_tr("Choose a control-point layer or make a new one first."),
-                          "warning")
+            self.flow.say(translate("PhotoDock", "Choose a control-point layer or make a new "
+                                    "one first."), "warning")
             return None
         before = self.flow.rms()
         path = calibration_path(layer, session.folder)
@@ -139,7 +136,7 @@ class ControlTab(QObject):
         exaggeration = self._exaggeration()
         self.flow.show_vectors(exaggeration)
         doc = session.doc or {}
-        self.panel.show_summary(_tr(
+        self.panel.show_summary(translate("PhotoDock", 
             "{0}: RMS {1} → {2} on {3} points; leave-one-photo-out RMS {4}. Residual vectors "
             "× {5:g} on the map.").format(
             os.path.basename(path), _rms_text(before), _rms_text(after), after[2],
@@ -171,7 +168,7 @@ class ControlTab(QObject):
 
 def _rms_text(rms) -> str:
     m, px, n = rms
-    return _tr("{0:.2f} m ({1:.1f} px)").format(m, px) if n else "–"
+    return translate("PhotoDock", "{0:.2f} m ({1:.1f} px)").format(m, px) if n else "–"
 
 
 def _metres(value) -> str:

@@ -23,13 +23,13 @@ from qgis.core import (
     QgsProject,
 )
 from qgis.gui import QgsMapLayerComboBox, QgsRubberBand
-from qgis.PyQt.QtCore import QCoreApplication, QObject, Qt, pyqtSignal
+from qgis.PyQt.QtCore import QObject, Qt, pyqtSignal
 from qgis.PyQt.QtGui import QColor, QKeySequence
 from qgis.PyQt.QtWidgets import QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
 from ..adapter import compat
 from ..adapter.compat import QShortcut
-from ..adapter.messages import user_message
+from ..adapter.messages import translate, user_message
 from ..adapter.references import CORNER_NAMES
 from ..adapter.styles import style_footprints
 from ..core.errors import DirectGeoError
@@ -40,10 +40,6 @@ from .tool_button import tool_button
 
 FOOTPRINT_FIELDS = [("photo", "string"), ("corner_order", "string")]
 DRAWN_ORDER = ",".join(CORNER_NAMES)
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 def corner_pixel(name: str, width: float, height: float):
@@ -66,22 +62,25 @@ class FootprintPanel(QWidget):
         self.layer_combo = QgsMapLayerComboBox()
         self.layer_combo.setFilters(QgsMapLayerProxyModel.Filter.PolygonLayer)
         self.layer_combo.setAllowEmptyLayer(True)
-        self.layer_combo.setToolTip(_tr("The reference-footprint layer (fields photo, "
-                                        "corner_order)"))
+        self.layer_combo.setToolTip(translate("PhotoDock", "The reference-footprint layer "
+                                              "(fields photo, corner_order)"))
         self.layer_combo.layerChanged.connect(self.layer_chosen)
-        self.new_button = tool_button("mActionNewGeoPackageLayer.svg", _tr("New layer"),
-                                      _tr("a new reference-footprint GeoPackage beside the "
-                                          "photos"))
-        self.draw_button = tool_button("mActionCapturePolygon.svg", _tr("Draw footprints"), _tr(
-            "click the ground point of the marked photo corner on the map, four times; "
-            "Backspace takes the last one back"))
+        self.new_button = tool_button(
+            "mActionNewGeoPackageLayer.svg", translate("PhotoDock", "New layer"),
+            translate("PhotoDock", "a new reference-footprint GeoPackage beside the photos"))
+        self.draw_button = tool_button(
+            "mActionCapturePolygon.svg", translate("PhotoDock", "Draw footprints"),
+            translate("PhotoDock", "click the ground point of the marked photo corner on the "
+                      "map, four times; Backspace takes the last one back"))
         self.draw_button.setCheckable(True)
         self.method_combo = QComboBox()
-        self.method_combo.addItems([_tr("Rigorous"), _tr("Paper")])
-        self.method_combo.setToolTip(_tr("The calibration method"))
+        self.method_combo.addItems([translate("PhotoDock", "Rigorous"),
+                                    translate("PhotoDock", "Paper")])
+        self.method_combo.setToolTip(translate("PhotoDock", "The calibration method"))
         self.calibrate_button = tool_button(os.path.join(os.path.dirname(os.path.dirname(
-            os.path.abspath(__file__))), "icons", "calibrate.svg"), _tr("Calibrate"),
-            _tr("calibrate the camera from these footprints"))
+            os.path.abspath(__file__))), "icons", "calibrate.svg"),
+            translate("PhotoDock", "Calibrate"),
+            translate("PhotoDock", "calibrate the camera from these footprints"))
         row.addWidget(self.layer_combo, 1)
         for widget in (self.new_button, self.draw_button, self.method_combo,
                        self.calibrate_button):
@@ -124,19 +123,21 @@ class FootprintTab(QObject):
     def set_layer(self, layer):
         ok = layer is None or layer.fields().indexOf("photo") >= 0
         if not ok:
-            self.dock.status.say(_tr("{0} has no field 'photo'.").format(layer.name()), "error")
+            self.dock.status.say(translate("PhotoDock", "{0} has no field 'photo'.").format(
+                layer.name()), "error")
         self.layer = layer if ok else None
         self.restart()
 
     def new_layer(self):
         session = self.dock.session
         if session.folder is None or session.epsg is None:
-            self.dock.status.say(_tr("Open a folder of photos with GPS positions first."),
-                                 "warning")
+            self.dock.status.say(translate("PhotoDock", "Open a folder of photos with GPS "
+                                           "positions first."), "warning")
             return None
         path = new_layer_path(session.folder, "reference_footprints")
         try:
-            layer = create_layer(path, session.epsg, _tr("DirectGeo reference footprints"),
+            layer = create_layer(path, session.epsg,
+                                 translate("PhotoDock", "DirectGeo reference footprints"),
                                  FOOTPRINT_FIELDS, "Polygon", "reference_footprints",
                                  style_footprints)
         except DirectGeoError as err:
@@ -172,8 +173,8 @@ class FootprintTab(QObject):
 
     def map_click(self, map_point, _z=None):
         if self.layer is None or self.dock.current is None:
-            self.dock.status.say(_tr("Choose a footprint layer (or a new one) and a photo "
-                                     "first."), "warning")
+            self.dock.status.say(translate("PhotoDock", "Choose a footprint layer (or a new one) "
+                                           "and a photo first."), "warning")
             return
         xy = self.dock.map_target.to_grid(map_point)
         if xy is None:
@@ -200,9 +201,10 @@ class FootprintTab(QObject):
         ok = edit(self.layer, "DirectGeo: reference footprint", lambda: (
             self.layer.deleteFeatures(old) if old else True) and self.layer.addFeature(feature))
         self.corners = []
-        self.dock.status.say(_tr("Footprint of {0} drawn.").format(photo) if ok else
-                             _tr("{0} cannot be edited.").format(self.layer.name()),
-                             "info" if ok else "error")
+        self.dock.status.say(
+            translate("PhotoDock", "Footprint of {0} drawn.").format(photo) if ok else
+            translate("PhotoDock", "{0} cannot be edited.").format(self.layer.name()),
+            "info" if ok else "error")
 
     def _show(self):
         """The next corner marked in the photo, the corners so far on the map."""
@@ -211,9 +213,9 @@ class FootprintTab(QObject):
             width, height = view.image_size()
             name = CORNER_NAMES[len(self.corners)]
             view.set_control_marks([(*corner_pixel(name, width, height), name)], 0)
-            self.panel.summary.setText(_tr("Click the ground point of the photo's {0} corner "
-                                           "on the map ({1} of 4).").format(
-                name, len(self.corners) + 1))
+            self.panel.summary.setText(translate("PhotoDock", "Click the ground point of the "
+                                                 "photo's {0} corner on the map ({1} of 4).")
+                                       .format(name, len(self.corners) + 1))
         elif not self.dock.control.picking:
             self.dock.control.flow.draw()
         self.band.reset(compat.LINE_GEOMETRY)
@@ -225,7 +227,8 @@ class FootprintTab(QObject):
     def calibrate(self):
         """``calibrate`` on the footprints (the method chosen), loaded at once."""
         if self.layer is None:
-            self.dock.status.say(_tr("Choose a footprint layer first."), "warning")
+            self.dock.status.say(translate("PhotoDock", "Choose a footprint layer first."),
+                                 "warning")
             return None
         session = self.dock.session
         path = calibration_path(self.layer, session.folder)
@@ -241,10 +244,10 @@ class FootprintTab(QObject):
             self.panel.summary.setText(reason)
             return None
         self.dock.set_calibration_file(path)
-        self.panel.summary.setText(_tr("{0}: RMS footprint residual {1:.2f} m on {2} "
-                                       "photos.").format(os.path.basename(path),
-                                                         results["RMSE_M"],
-                                                         results["PHOTOS_USED"]))
+        self.panel.summary.setText(translate("PhotoDock", "{0}: RMS footprint residual {1:.2f} m "
+                                             "on {2} photos.").format(os.path.basename(path),
+                                                                      results["RMSE_M"],
+                                                                      results["PHOTOS_USED"]))
         return path
 
     def shutdown(self):

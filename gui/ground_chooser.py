@@ -6,19 +6,15 @@ from typing import Callable, Optional
 
 from qgis.core import QgsMapLayerProxyModel, QgsProject
 from qgis.gui import QgsMapLayerComboBox
-from qgis.PyQt.QtCore import QCoreApplication, pyqtSignal
+from qgis.PyQt.QtCore import pyqtSignal
 from qgis.PyQt.QtWidgets import QComboBox, QDoubleSpinBox, QHBoxLayout, QWidget
 
 from ..adapter import qgis_io
-from ..adapter.messages import user_message
+from ..adapter.messages import translate, user_message
 from ..core import mapping
 from ..core.codes import Ground
 from ..core.errors import DirectGeoError
 from .project_entries import GroundChoice
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 class GroundChooser(QWidget):
@@ -171,20 +167,21 @@ def resolve_ground(chooser: GroundChooser, reader: DemReader, epsg: Optional[int
     layer = chooser.layer()
     if layer is None:
         reader.forget()
-        return mapping.GroundSpec(), (_tr(
+        return mapping.GroundSpec(), (translate("PhotoDock", 
             "No DEM layer in the project: the ground is the metadata plane."), "warning")
     try:
         dem = reader.dem(layer, epsg)
     except DirectGeoError as err:
-        return mapping.GroundSpec(), (_tr("{0} The ground is the metadata plane.").format(
-            user_message(err)), "error")
+        return mapping.GroundSpec(), (translate(
+            "PhotoDock", "{0} The ground is the metadata plane.").format(user_message(err)),
+            "error")
     return ground_spec(choice, dem), None
 
 
 def ground_text(ground: mapping.GroundSpec, dem_layer) -> str:
     """How the info panel names the ground in use."""
     if ground.known == Ground.DEM:
-        return _tr("DEM {0}").format(dem_layer.name() if dem_layer else "")
+        return translate("PhotoDock", "DEM {0}").format(dem_layer.name() if dem_layer else "")
     if ground.known == Ground.Z:
-        return _tr("fixed Z = {0:.2f} m").format(ground.value)
-    return _tr("metadata plane")
+        return translate("PhotoDock", "fixed Z = {0:.2f} m").format(ground.value)
+    return translate("PhotoDock", "metadata plane")

@@ -4,13 +4,8 @@ open photo.  No widget: ``info_html`` is tested on its own."""
 
 import os
 
-from qgis.PyQt.QtCore import QCoreApplication
-
+from ..adapter.messages import translate
 from ..core.codes import PixelStatus
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 def info_html(measuring, ground_text: str, target=None, current=None, target_pixel=None) -> str:
@@ -24,38 +19,43 @@ def info_html(measuring, ground_text: str, target=None, current=None, target_pix
     if points:
         p = points[-1]
         parts.append("<br>".join([
-            _tr("<b>Point {0}</b> · {1} · col {2:.2f}, row {3:.2f}").format(
+            translate("PhotoDock", "<b>Point {0}</b> · {1} · col {2:.2f}, row {3:.2f}").format(
                 len(points), p.photo, p.col, p.row),
-            _tr("X {0:.3f}, Y {1:.3f}, Z {2:.3f} m · EPSG:{3}").format(p.x, p.y, p.z, p.epsg),
-            _tr("lat {0:.7f}°, lon {1:.7f}°").format(p.lat, p.lon),
-            _tr("range {0:.1f} m · {1} · {2}").format(p.range_m, p.method, ground_text)]))
+            translate("PhotoDock", "X {0:.3f}, Y {1:.3f}, Z {2:.3f} m · EPSG:{3}").format(
+                p.x, p.y, p.z, p.epsg),
+            translate("PhotoDock", "lat {0:.7f}°, lon {1:.7f}°").format(p.lat, p.lon),
+            translate("PhotoDock", "range {0:.1f} m · {1} · {2}").format(
+                p.range_m, p.method, ground_text)]))
     m = measuring.measure()
     if m is not None:
         n = len(points)
-        total = _tr("Perimeter") if m.closed else _tr("Total")
-        lines = [_tr("<b>{0}: {1:.2f} m</b> (grid {2:.2f} m)").format(
+        total = translate("PhotoDock", "Perimeter") if m.closed else translate("PhotoDock", "Total")
+        lines = [translate("PhotoDock", "<b>{0}: {1:.2f} m</b> (grid {2:.2f} m)").format(
             total, m.total_m, m.total_grid_m)]
         if m.area_m2 is not None:
-            lines.append(_tr("<b>Area: {0:.2f} m²</b> (grid {1:.2f} m²)").format(
+            lines.append(translate("PhotoDock", "<b>Area: {0:.2f} m²</b> (grid {1:.2f} m²)").format(
                 m.area_m2, m.area_grid_m2))
-        lines += [_tr("{0}→{1}: {2:.2f} m (grid {3:.2f} m)").format(i + 1, (i + 1) % n + 1, d, g)
-                  for i, (d, g) in enumerate(zip(m.segments_m, m.segments_grid_m))]
-        lines.append(_tr("<i>Horizontal, on the WGS 84 ellipsoid; grid: in the UTM plane.</i>"))
+        lines += [translate("PhotoDock", "{0}→{1}: {2:.2f} m (grid {3:.2f} m)").format(
+            i + 1, (i + 1) % n + 1, d, g)
+            for i, (d, g) in enumerate(zip(m.segments_m, m.segments_grid_m))]
+        lines.append(translate("PhotoDock", "<i>Horizontal, on the WGS 84 ellipsoid; grid: in "
+                               "the UTM plane.</i>"))
         parts.append("<br>".join(lines))
     if target is not None:
-        text = _tr("<b>Map point</b> X {0:.3f}, Y {1:.3f}").format(*target)
+        text = translate("PhotoDock", "<b>Map point</b> X {0:.3f}, Y {1:.3f}").format(*target)
         if current is not None and target_pixel is not None:
             col, row, status = target_pixel
             name = os.path.basename(current)
             if status == PixelStatus.INSIDE:
-                text += _tr(" → col {0:.2f}, row {1:.2f} of {2}").format(col, row, name)
+                text += translate("PhotoDock", " → col {0:.2f}, row {1:.2f} of {2}").format(
+                    col, row, name)
             else:
-                text += " → " + _tr("not on {0}").format(name)
+                text += " → " + translate("PhotoDock", "not on {0}").format(name)
         parts.append(text)
     if not parts:
-        return _tr("Click the photo: the ground point appears on the map. Click again to "
-                   "measure; click the first point again (or Close) for an area. The map → "
-                   "photo tool shows a map point in the photos.")
+        return translate("PhotoDock", "Click the photo: the ground point appears on the map. "
+                         "Click again to measure; click the first point again (or Close) for an "
+                         "area. The map → photo tool shows a map point in the photos.")
     return "<br><br>".join(parts)
 
 
@@ -66,20 +66,23 @@ def footprint_note(name: str, misses, clipped: bool, range_m: float):
     off, horizon = misses.off_dem, misses.horizon
     if misses.hit == 0:
         if off and not horizon:
-            text = _tr("{0} lies off the DEM: no footprint on this ground.")
+            text = translate("PhotoDock", "{0} lies off the DEM: no footprint on this ground.")
         elif off:
-            text = _tr("{0} lies off the DEM and sees the horizon: no footprint on this ground.")
+            text = translate("PhotoDock", "{0} lies off the DEM and sees the horizon: no "
+                             "footprint on this ground.")
         else:
-            text = _tr("{0}: no footprint on this ground: its rays miss it within {1:.0f} m.")
+            text = translate("PhotoDock", "{0}: no footprint on this ground: its rays miss it "
+                             "within {1:.0f} m.")
         return text.format(name, range_m), "warning"
     if off and horizon:
-        text = _tr("{0}: the footprint is partly off the DEM and sees the horizon; it is cut "
-                   "at {1:.0f} m.")
+        text = translate("PhotoDock", "{0}: the footprint is partly off the DEM and sees the "
+                         "horizon; it is cut at {1:.0f} m.")
     elif off:
-        text = _tr("{0}: the footprint is partly off the DEM; beyond the DEM it is drawn on a "
-                   "level plane.")
+        text = translate("PhotoDock", "{0}: the footprint is partly off the DEM; beyond the DEM "
+                         "it is drawn on a level plane.")
     elif horizon or clipped:
-        text = _tr("{0}: the footprint sees the horizon; it is cut at {1:.0f} m.")
+        text = translate("PhotoDock", "{0}: the footprint sees the horizon; it is cut at "
+                         "{1:.0f} m.")
     else:
         return None
     return text.format(name, range_m), "info"
@@ -94,6 +97,6 @@ def fixed_z_note(name: str, z: float, ground_z):
     from another site?), else None."""
     if ground_z is None or abs(z - ground_z) <= FIXED_Z_WARN_M:
         return None
-    return _tr("{0}: the fixed Z ({1:.2f} m) is {2:.0f} m from this photo's metadata ground "
-               "({3:.2f} m); is it this site's height?").format(
+    return translate("PhotoDock", "{0}: the fixed Z ({1:.2f} m) is {2:.0f} m from this photo's "
+                     "metadata ground ({3:.2f} m); is it this site's height?").format(
         name, z, abs(z - ground_z), ground_z), "warning"

@@ -15,13 +15,9 @@ from qgis.core import (
     QgsPointXY,
     QgsProject,
 )
-from qgis.PyQt.QtCore import QCoreApplication
 
+from ..adapter.messages import translate
 from ..core.geometry import geodesy
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 def canvas_to_grid(map_point, canvas_crs, epsg: Optional[int]
@@ -29,10 +25,11 @@ def canvas_to_grid(map_point, canvas_crs, epsg: Optional[int]
     """``(x, y)`` of ``map_point`` (in ``canvas_crs``) in the UTM grid
     ``epsg``, and "" — or ``(None, reason)`` when it has none there."""
     if epsg is None:
-        return None, _tr("Open a folder of photos with GPS positions first.")
+        return None, translate("PhotoDock", "Open a folder of photos with GPS positions first.")
     if not canvas_crs.isValid():
-        return None, _tr("The map has no coordinate reference system: set the project's CRS "
-                         "(Project › Properties › CRS) to use the map with the photos.")
+        return None, translate("PhotoDock", "The map has no coordinate reference system: set the "
+                               "project's CRS (Project › Properties › CRS) to use the map with "
+                               "the photos.")
     ct = QgsCoordinateTransform(canvas_crs, QgsCoordinateReferenceSystem("EPSG:%d" % epsg),
                                 QgsProject.instance().transformContext())
     try:
@@ -40,7 +37,8 @@ def canvas_to_grid(map_point, canvas_crs, epsg: Optional[int]
     except QgsCsException:
         p = None
     if p is None or not (math.isfinite(p.x()) and math.isfinite(p.y())):
-        return None, _tr("This map point has no coordinates in the photos' UTM zone.")
+        return None, translate("PhotoDock", "This map point has no coordinates in the photos' "
+                               "UTM zone.")
     return (p.x(), p.y()), ""
 
 

@@ -11,19 +11,14 @@ import math
 import os
 
 from qgis.core import QgsPointXY
-from qgis.PyQt.QtCore import QCoreApplication
 
-from ..adapter.messages import user_message
+from ..adapter.messages import translate, user_message
 from ..core.codes import PixelStatus
 from ..core.errors import DirectGeoError
 from .map_point import canvas_to_grid, regrid
 from .wait import wait_cursor
 
 PICK_TOLERANCE_PX = 10.0   # a map click this near a camera picks its photo
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 class MapTarget:
@@ -96,25 +91,28 @@ class MapTarget:
             self.view.set_crosshair((col, row))
             if not self.view.is_visible_pixel(col, row):
                 self.view.center_on(col, row)
-            self.say(_tr("The map point is at col {0:.1f}, row {1:.1f} of {2}.")
+            self.say(translate("PhotoDock", "The map point is at col {0:.1f}, row {1:.1f} of {2}.")
                      .format(col, row, name))
             return
         self.view.set_crosshair(None)
-        texts = {PixelStatus.OUTSIDE: _tr("The map point is outside {0} (col {1:.0f}, "
-                                          "row {2:.0f})."),
-                 PixelStatus.BEHIND: _tr("The map point is behind the camera of {0}."),
-                 PixelStatus.NO_GROUND: _tr("No ground height at the map point (off the DEM).")}
+        texts = {PixelStatus.OUTSIDE: translate("PhotoDock", "The map point is outside {0} (col "
+                                                "{1:.0f}, row {2:.0f})."),
+                 PixelStatus.BEHIND: translate("PhotoDock", "The map point is behind the camera "
+                                               "of {0}."),
+                 PixelStatus.NO_GROUND: translate("PhotoDock", "No ground height at the map point "
+                                                  "(off the DEM).")}
         if status in texts:
             self.say(texts[status].format(name, col, row), "warning")
         else:
-            self.say(_tr("{0} cannot be mapped: {1}").format(name, status), "error")
+            self.say(translate("PhotoDock", "{0} cannot be mapped: {1}").format(name, status),
+                     "error")
 
     def pick(self, map_point):
         """The photo the pick tool designates at ``map_point`` (canvas CRS): the
         one whose camera is there, else the nearest-camera photo whose
         footprint contains it; None (the reason said) when there is none."""
         if not self.session.paths:
-            self.say(_tr("Open a folder of photos first."), "warning")
+            self.say(translate("PhotoDock", "Open a folder of photos first."), "warning")
             return None
         xy = self.to_grid(map_point)
         if xy is None:
@@ -122,8 +120,8 @@ class MapTarget:
         with wait_cursor():
             path = self.session.pick(xy[0], xy[1], self._tolerance_m(map_point, xy))
         if path is None:
-            self.say(_tr("No photo of the folder here (click a camera or a footprint)."),
-                     "warning")
+            self.say(translate("PhotoDock", "No photo of the folder here (click a camera or a "
+                               "footprint)."), "warning")
         return path
 
     def _tolerance_m(self, map_point, xy) -> float:

@@ -9,19 +9,15 @@ map)."""
 import math
 import os
 
-from qgis.PyQt.QtCore import QCoreApplication, QObject, pyqtSignal
+from qgis.PyQt.QtCore import QObject, pyqtSignal
 from qgis.PyQt.QtWidgets import QFileDialog
 
-from ..adapter.messages import user_message
+from ..adapter.messages import translate, user_message
 from ..core.errors import DirectGeoError
 from ..core.measurement import MeasurementModel
 from .points_layer import PointsWriter
 
 CLOSE_TOLERANCE_PX = 8.0   # a click this near the first point closes the polygon
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 class MeasureFlow(QObject):
@@ -35,7 +31,7 @@ class MeasureFlow(QObject):
         self.session, self.view, self.overlay, self.entries = session, view, overlay, entries
         self.say = say
         self.model = MeasurementModel()   # of GroundPoint, in click order
-        self.writer = PointsWriter(_tr("DirectGeo points"))
+        self.writer = PointsWriter(translate("PhotoDock", "DirectGeo points"))
         self._saved = {}                  # destination (GeoPackage path or None) → points saved
         self.gpkg_path = None             # GeoPackage the points go to (None: a memory layer)
 
@@ -54,12 +50,13 @@ class MeasureFlow(QObject):
         try:
             point = self.session.pixel_point(path, col, row)
         except DirectGeoError as err:
-            self.say(_tr("{0} cannot be mapped: {1}").format(os.path.basename(path),
-                                                              user_message(err)), "error")
+            self.say(translate("PhotoDock", "{0} cannot be mapped: {1}").format(
+                os.path.basename(path), user_message(err)), "error")
             return
         if point is None:
-            self.say(_tr("No ground at col {0:.1f}, row {1:.1f}: the ray passes above the "
-                         "horizon, beyond the range or off the DEM.").format(col, row), "warning")
+            self.say(translate("PhotoDock", "No ground at col {0:.1f}, row {1:.1f}: the ray passes "
+                               "above the horizon, beyond the range or off the DEM.").format(
+                col, row), "warning")
             return
         self.model.add(point)
         self.say("")
@@ -75,7 +72,7 @@ class MeasureFlow(QObject):
 
     def close(self, path=None):
         if not self.model.close():
-            self.say(_tr("A polygon needs three points."), "warning")
+            self.say(translate("PhotoDock", "A polygon needs three points."), "warning")
             return
         self._show(path, centre=False)
 
@@ -119,8 +116,9 @@ class MeasureFlow(QObject):
     # -- saving ------------------------------------------------------------------
     def choose_gpkg_and_save(self, parent, start_folder: str):
         path, _ = QFileDialog.getSaveFileName(
-            parent, _tr("GeoPackage for the points"), self.gpkg_path or start_folder,
-            _tr("GeoPackage (*.gpkg)"),
+            parent, translate("PhotoDock", "GeoPackage for the points"),
+            self.gpkg_path or start_folder,
+            translate("PhotoDock", "GeoPackage (*.gpkg)"),
             options=QFileDialog.Option.DontConfirmOverwrite)  # points are appended
         if not path:
             return None
@@ -137,7 +135,7 @@ class MeasureFlow(QObject):
         saved = self._saved.setdefault(gpkg_path, set())
         new = [p for p in self.points if p not in saved]
         if not new:
-            self.say(_tr("These points are saved already."))
+            self.say(translate("PhotoDock", "These points are saved already."))
             return None
         try:
             layer = self.writer.append(new, gpkg_path)
@@ -148,5 +146,6 @@ class MeasureFlow(QObject):
             self.gpkg_path = gpkg_path
             self.entries.set_points_gpkg(gpkg_path)
         saved.update(new)
-        self.say(_tr("{0} point(s) appended to {1}.").format(len(new), layer.name()))
+        self.say(translate("PhotoDock", "{0} point(s) appended to {1}.").format(
+            len(new), layer.name()))
         return layer

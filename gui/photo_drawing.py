@@ -5,17 +5,11 @@ footprint is not whole on the ground (``info_text.footprint_note``)."""
 import os
 from dataclasses import replace
 
-from qgis.PyQt.QtCore import QCoreApplication
-
-from ..adapter.messages import user_message
+from ..adapter.messages import translate, user_message
 from ..core import mapping
 from ..core.errors import DirectGeoError
 from ..core.geometry import measure
 from .info_text import footprint_note
-
-
-def _tr(text: str) -> str:
-    return QCoreApplication.translate("PhotoDock", text)
 
 
 def draw_photo(session, overlay, path, centre: bool = False):
@@ -31,7 +25,8 @@ def draw_photo(session, overlay, path, centre: bool = False):
         misses = session.footprint_misses(path) if ring is None or clipped else None
     except DirectGeoError as err:
         overlay.clear_photo()
-        return _tr("{0} cannot be mapped: {1}").format(name, user_message(err)), "error"
+        return translate("PhotoDock", "{0} cannot be mapped: {1}").format(
+            name, user_message(err)), "error"
     note = None
     if misses is not None:
         if ring is None:

@@ -51,14 +51,22 @@ def test_a_template_without_arguments_is_not_formatted_and_a_bad_translation_fal
 
 
 def test_every_marked_message_has_the_core_context_and_a_literal_text():
+    """A literal context and text (what pylupdate5 reads); "core" for every
+    marker in core/ and every error template (messages.py translates those
+    under "core"); outside core, a class constant is marked under its class."""
     bad = []
     for path, text in sources(*CODE_FOLDERS):
-        for node in ast.walk(ast.parse(text, path)):
+        tree = ast.parse(text, path)
+        templates = {id(node.args[0]) for node in ast.walk(tree) if isinstance(node, ast.Call)
+                     and getattr(node.func, "id", "") in FAMILY and node.args}
+        in_core = os.path.relpath(path, ROOT).startswith("core" + os.sep)
+        for node in ast.walk(tree):
             if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "QT_TRANSLATE_NOOP":
                 args = node.args
                 if len(args) != 2 or not all(isinstance(a, ast.Constant)
                                              and isinstance(a.value, str) for a in args) \
-                        or args[0].value != errors.MESSAGE_CONTEXT:
+                        or ((in_core or id(node) in templates)
+                            and args[0].value != errors.MESSAGE_CONTEXT):
                     bad.append("%s:%d" % (os.path.relpath(path, ROOT), node.lineno))
     assert bad == []
 

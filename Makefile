@@ -1,4 +1,4 @@
-# DirectGeo — make setup | demo | test | test-qgis340 | test-qgis344 | zip | bench | fuzz
+# DirectGeo — make setup | demo | test | test-qgis340 | test-qgis344 | zip | ts | bench | fuzz
 SHELL := /bin/bash
 .ONESHELL:
 .SHELLFLAGS := -euo pipefail -c
@@ -6,7 +6,7 @@ PY := .venv/bin/python
 ENV := source tools/env.sh
 DEMO_OUT ?= demo_output
 
-.PHONY: setup demo test test-fast test-qgis340 test-qgis344 zip bench fuzz desktop-trial clean
+.PHONY: setup demo test test-fast test-qgis340 test-qgis344 zip ts bench fuzz desktop-trial clean
 
 setup:
 	@tools/setup.sh
@@ -27,8 +27,16 @@ test-qgis340:
 test-qgis344:
 	@tools/qgis_root.sh sid test PYTEST_ARGS="$(PYTEST_ARGS)"
 
+# The ZIP carries the translations compiled by lrelease (i18n/*.qm are built, not committed).
 zip: setup
 	@$(PY) tools/make_zip.py --output dist
+
+# Refresh i18n/*.ts from the sources (pylupdate5; existing translations kept,
+# vanished strings dropped; then translate what is unfinished, e.g. in Qt
+# Linguist) and compile them into i18n/*.qm for a plugin run from this tree.
+ts: setup
+	@$(PY) tools/translations.py update
+	@$(PY) tools/translations.py release i18n
 
 bench: setup .venv-bench/.done
 	@$(ENV); $(PY) bench/run_all.py

@@ -35,6 +35,7 @@ def test_zip_contents_and_bundled_exifread(tmp_path):
     assert "directgeo/core/io/metadata.py" in names
     assert "directgeo/adapter/messages.py" in names
     assert "directgeo/ext-libs/exifread/__init__.py" in names
+    assert "directgeo/i18n/directgeo_ru.qm" in names  # compiled from i18n/directgeo_ru.ts
     assert not [n for n in names
                 if n.startswith(("directgeo/tests", "directgeo/.", "directgeo/tools"))]
     assert not [n for n in names if "__pycache__" in n]

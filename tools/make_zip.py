@@ -1,14 +1,20 @@
 """Build the installable plugin ZIP: dist/directgeo-<version>.zip.
 
 Contains the plugin as QGIS installs it (a top-level ``directgeo/`` folder)
-without tests, tools or development files, and bundles exifread (pure
-Python) under ``directgeo/ext-libs`` for QGIS installations that lack it.
+without tests, tools or development files, the translations compiled from
+i18n/*.ts (``lrelease``) as ``directgeo/i18n/*.qm``, and bundles exifread
+(pure Python) under ``directgeo/ext-libs`` for QGIS installations that lack it.
 """
 
 import argparse
 import configparser
 import os
+import sys
+import tempfile
 import zipfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import translations  # noqa: E402  (tools/translations.py)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 INCLUDE = ("__init__.py", "plugin.py", "metadata.txt", "README.md", "LICENSE",
@@ -51,8 +57,11 @@ def build(output_dir: str) -> str:
     version = meta["general"]["version"]
     os.makedirs(output_dir, exist_ok=True)
     target = os.path.join(output_dir, "directgeo-%s.zip" % version)
-    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as zf:
-        for full, rel in list(plugin_files()) + list(exifread_files()):
+    with tempfile.TemporaryDirectory() as qm_dir, \
+            zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as zf:
+        qm_files = [(qm, os.path.join("i18n", os.path.basename(qm)))
+                    for qm in translations.release_all(qm_dir)]
+        for full, rel in list(plugin_files()) + qm_files + list(exifread_files()):
             zf.write(full, os.path.join("directgeo", rel))
     return target
 

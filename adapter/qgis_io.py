@@ -20,6 +20,7 @@ from ..core.errors import QT_TRANSLATE_NOOP, GroundError, ModelError
 from ..core.geometry import terrain
 from ..core.io.calibration_file import camera_mismatch, read_calibration
 from .fields import finite_geometry, number
+from .messages import translate
 
 
 def utm_crs(epsg: int) -> QgsCoordinateReferenceSystem:
@@ -82,7 +83,8 @@ def read_dem(layer, epsg: int, feedback=None) -> terrain.Dem:
     target = utm_crs(epsg)
     if layer.crs().authid() != target.authid():
         if feedback:
-            feedback.pushInfo("Warping the DEM to {0}".format(target.authid()))
+            feedback.pushInfo(translate("messages", "Warping the DEM to {0}").format(
+                target.authid()))
         dataset = gdal_call(gdal.Warp, "", dataset, format="MEM", dstSRS="EPSG:%d" % epsg,
                             resampleAlg="bilinear", dstNodata=float("nan"),
                             outputType=gdal.GDT_Float64)
@@ -118,8 +120,8 @@ def load_calibration(path, metas, feedback):
     for warning in mismatches[:5]:
         feedback.pushWarning(warning)
     if len(mismatches) > 5:
-        feedback.pushWarning("… and {0} more photos from another camera".format(
-            len(mismatches) - 5))
+        feedback.pushWarning(translate("messages", "… and {0} more photos from another camera")
+                             .format(len(mismatches) - 5))
     return doc
 
 
@@ -135,7 +137,8 @@ def input_points(source, epsg, context, feedback):
             return None
         geometry = feature.geometry()
         if geometry is None or geometry.isEmpty():
-            feedback.pushWarning("Feature {0} has no geometry; skipped".format(feature.id()))
+            feedback.pushWarning(translate("messages", "Feature {0} has no geometry; skipped")
+                                 .format(feature.id()))
             continue
         point = geometry.constGet()
         if geometry.isMultipart():

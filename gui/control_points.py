@@ -34,6 +34,7 @@ from qgis.core import (
 
 from ..adapter import compat
 from ..adapter.fields import make_fields
+from ..adapter.messages import translate
 from ..adapter.styles import style_control_points
 from ..core.errors import QT_TRANSLATE_NOOP, OutputError
 
@@ -182,19 +183,20 @@ class ControlPoints:
             index = self.layer.fields().indexOf(key)
             if index >= 0:
                 feature.setAttribute(index, value)
-        return edit(self.layer, "DirectGeo: add control point",
+        return edit(self.layer, translate("PhotoDock", "DirectGeo: add control point"),
                     lambda: self.layer.addFeature(feature))
 
     def move(self, fid: int, col: float, row: float) -> bool:
         """The row ``fid`` at the pixel (col, row)."""
         fields = self.layer.fields()
-        return edit(self.layer, "DirectGeo: move control point", lambda: all(
-            self.layer.changeAttributeValue(fid, fields.indexOf(key), float(value))
-            for key, value in (("col", col), ("row", row))))
+        return edit(self.layer, translate("PhotoDock", "DirectGeo: move control point"),
+                    lambda: all(self.layer.changeAttributeValue(fid, fields.indexOf(key),
+                                                                float(value))
+                                for key, value in (("col", col), ("row", row))))
 
     def delete(self, fids) -> bool:
-        return edit(self.layer, "DirectGeo: delete control point",
-                          lambda: self.layer.deleteFeatures(list(fids)))
+        return edit(self.layer, translate("PhotoDock", "DirectGeo: delete control point"),
+                    lambda: self.layer.deleteFeatures(list(fids)))
 
 def _value(feature, name):
     index = feature.fields().indexOf(name)

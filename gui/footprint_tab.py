@@ -198,7 +198,7 @@ class FootprintTab(QObject):
             feature.setAttribute(index, DRAWN_ORDER)
         old = [f.id() for f in self.layer.getFeatures()
                if str(f.attribute("photo") or "").lower() == photo.lower()]
-        ok = edit(self.layer, "DirectGeo: reference footprint", lambda: (
+        ok = edit(self.layer, translate("PhotoDock", "DirectGeo: reference footprint"), lambda: (
             self.layer.deleteFeatures(old) if old else True) and self.layer.addFeature(feature))
         self.corners = []
         self.dock.status.say(

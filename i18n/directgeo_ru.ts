@@ -1261,6 +1261,26 @@ Click the photo to see the ground point on the map; successive clicks measure.</
         <source>Drawing footprints: click the marked corner&apos;s ground point on the map.</source>
         <translation>Оцифровка контуров: щёлкните на карте точку местности отмеченного угла.</translation>
     </message>
+    <message>
+        <location filename="../gui/control_points.py" line="186"/>
+        <source>DirectGeo: add control point</source>
+        <translation>DirectGeo: добавление опорной точки</translation>
+    </message>
+    <message>
+        <location filename="../gui/control_points.py" line="192"/>
+        <source>DirectGeo: move control point</source>
+        <translation>DirectGeo: перемещение опорной точки</translation>
+    </message>
+    <message>
+        <location filename="../gui/control_points.py" line="198"/>
+        <source>DirectGeo: delete control point</source>
+        <translation>DirectGeo: удаление опорной точки</translation>
+    </message>
+    <message>
+        <location filename="../gui/footprint_tab.py" line="201"/>
+        <source>DirectGeo: reference footprint</source>
+        <translation>DirectGeo: эталонный полигон</translation>
+    </message>
 </context>
 <context>
     <name>PhotoMetadataAlgorithm</name>
@@ -1555,42 +1575,42 @@ Click the photo to see the ground point on the map; successive clicks measure.</
         <translation>{0} ({1}) совпадает с входными данными {2} ({3}): запись уничтожила бы их; выберите другой результат</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="34"/>
+        <location filename="../adapter/qgis_io.py" line="35"/>
         <source>None of the photos has a GPS position.</source>
         <translation>Ни у одного снимка нет GPS-координат.</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="69"/>
+        <location filename="../adapter/qgis_io.py" line="70"/>
         <source>GDAL cannot decode the image</source>
         <translation>GDAL не может декодировать изображение</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="77"/>
+        <location filename="../adapter/qgis_io.py" line="78"/>
         <source>No DEM layer given.</source>
         <translation>Не указан слой ЦМР.</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="81"/>
+        <location filename="../adapter/qgis_io.py" line="82"/>
         <source>Cannot open the DEM {0}.</source>
         <translation>Не удаётся открыть ЦМР {0}.</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="90"/>
+        <location filename="../adapter/qgis_io.py" line="92"/>
         <source>Cannot warp the DEM {0} to EPSG:{1}.</source>
         <translation>Не удаётся перепроецировать ЦМР {0} в EPSG:{1}.</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="94"/>
+        <location filename="../adapter/qgis_io.py" line="96"/>
         <source>The DEM {0} is not north-up.</source>
         <translation>ЦМР {0} не ориентирована на север.</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="98"/>
+        <location filename="../adapter/qgis_io.py" line="100"/>
         <source>Cannot read the DEM {0}.</source>
         <translation>Не удаётся прочитать ЦМР {0}.</translation>
     </message>
     <message>
-        <location filename="../adapter/qgis_io.py" line="105"/>
+        <location filename="../adapter/qgis_io.py" line="107"/>
         <source>The DEM {0} has no data.</source>
         <translation>В ЦМР {0} нет данных.</translation>
     </message>
@@ -2315,7 +2335,7 @@ Click the photo to see the ground point on the map; successive clicks measure.</
         <translation>в метаданных нет фокусного расстояния или размера изображения</translation>
     </message>
     <message>
-        <location filename="../gui/control_points.py" line="85"/>
+        <location filename="../gui/control_points.py" line="86"/>
         <source>{0} exists already: choose a new file.</source>
         <translation>{0} уже существует: выберите новый файл.</translation>
     </message>
@@ -2366,6 +2386,21 @@ Click the photo to see the ground point on the map; successive clicks measure.</
         <location filename="../adapter/references.py" line="235"/>
         <source>{0}: drawn as {1}, but its vertices fit the photo&apos;s metadata footprint better in another order; check the polygon.</source>
         <translation>{0}: оцифрован как {1}, но его вершины лучше соответствуют контуру снимка по метаданным в другом порядке; проверьте полигон.</translation>
+    </message>
+    <message>
+        <location filename="../adapter/qgis_io.py" line="86"/>
+        <source>Warping the DEM to {0}</source>
+        <translation>Перепроецирование ЦМР в {0}</translation>
+    </message>
+    <message>
+        <location filename="../adapter/qgis_io.py" line="123"/>
+        <source>… and {0} more photos from another camera</source>
+        <translation>… и ещё снимков с другой камеры: {0}</translation>
+    </message>
+    <message>
+        <location filename="../adapter/qgis_io.py" line="140"/>
+        <source>Feature {0} has no geometry; skipped</source>
+        <translation>У объекта {0} нет геометрии; пропущен</translation>
     </message>
 </context>
 </TS>

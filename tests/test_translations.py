@@ -115,6 +115,24 @@ def test_translations_keep_the_fields():
 
 
 @needs_tools
+def test_an_algorithm_speaks_russian(russian):
+    """Its constants, its own strings and those its base class writes
+    (context DirectGeoAlgorithm, found through the class's ancestry)."""
+    from directgeo.algorithms.calibrate import CalibrateAlgorithm
+
+    algorithm = CalibrateAlgorithm()
+    algorithm.initAlgorithm()
+    assert algorithm.displayName() == "Калибровка камеры по эталонным снимкам"
+    assert algorithm.group() == "Калибровка"
+    pattern = algorithm.parameterDefinition("PHOTO_PATTERN")
+    assert pattern.description() == russian[("DirectGeoAlgorithm", "Photo name or pattern")][0]
+    assert pattern.description() != "Photo name or pattern"
+    assert algorithm.parameterDefinition("METHOD").options()[1] == \
+        "По статье (Рихтер и Чуклин, 2024)"
+    assert "<b>Параметры</b>" in algorithm.shortHelpString()
+
+
+@needs_tools
 def test_dock_speaks_russian(russian, qgis_iface):
     from directgeo.gui.photo_dock import PhotoDock
 

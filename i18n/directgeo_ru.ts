@@ -1025,7 +1025,7 @@
     <message>
         <location filename="../gui/info_text.py" line="32"/>
         <source>Total</source>
-        <translation>Сумма</translation>
+        <translation>Длина</translation>
     </message>
     <message>
         <location filename="../gui/info_text.py" line="33"/>
@@ -1383,7 +1383,7 @@ Click the photo to see the ground point on the map; successive clicks measure.</
     <message>
         <location filename="../algorithms/pixelstoground.py" line="68"/>
         <source>Known ground</source>
-        <translation>Известная координата местности</translation>
+        <translation>Что известно о местности</translation>
     </message>
     <message>
         <location filename="../algorithms/pixelstoground.py" line="75"/>

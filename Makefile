@@ -37,6 +37,7 @@ zip: setup
 ts: setup
 	@$(PY) tools/translations.py update
 	@$(PY) tools/translations.py release i18n
+	@$(PY) tools/translations.py status
 
 bench: setup .venv-bench/.done
 	@$(ENV); $(PY) bench/run_all.py

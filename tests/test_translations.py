@@ -9,7 +9,6 @@ import collections
 import os
 import re
 import sys
-import xml.etree.ElementTree as ET
 
 import pytest
 from conftest import ROOT
@@ -35,16 +34,7 @@ needs_tools = pytest.mark.skipif(
     reason="pylupdate5/lrelease not installed (make setup installs them)")
 
 
-def read_ts(path):
-    """{(context, source): (translation, finished)} of a .ts file."""
-    messages = {}
-    for context in ET.parse(path).getroot().iter("context"):
-        name = context.findtext("name")
-        for message in context.iter("message"):
-            translation = message.find("translation")
-            finished = translation.get("type") not in ("unfinished", "obsolete", "vanished")
-            messages[(name, message.findtext("source"))] = (translation.text or "", finished)
-    return messages
+read_ts = translations.messages
 
 
 @pytest.fixture(scope="module")

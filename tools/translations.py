@@ -4,6 +4,7 @@ the .qm QGIS loads (``lrelease``, qttools5-dev-tools).
 
     python tools/translations.py update   # make ts: refresh i18n/*.ts, translations kept
     python tools/translations.py release OUT_DIR   # the .qm files into OUT_DIR
+    python tools/translations.py status   # per .ts: source strings now, translated
 
 Used by ``make ts``, ``tools/make_zip.py`` and tests/test_translations.py.
 """
@@ -13,6 +14,8 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
+import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 I18N_DIR = os.path.join(ROOT, "i18n")
@@ -68,6 +71,34 @@ def release_all(out_dir: str):
     return done
 
 
+def messages(ts_path: str):
+    """{(context, source): (translation, finished)} of a .ts file."""
+    found = {}
+    for context in ET.parse(ts_path).getroot().iter("context"):
+        name = context.findtext("name")
+        for message in context.iter("message"):
+            translation = message.find("translation")
+            finished = translation.get("type") not in ("unfinished", "obsolete", "vanished")
+            found[(name, message.findtext("source"))] = (translation.text or "", finished)
+    return found
+
+
+def status():
+    """Lines "<file>: N source strings, M translated": N what pylupdate5 finds
+    in the sources now, M those the file translates (finished, not empty)."""
+    with tempfile.TemporaryDirectory() as folder:
+        extracted = os.path.join(folder, "extracted.ts")
+        extract(extracted)
+        sources = set(messages(extracted))
+    lines = []
+    for ts in ts_files():
+        known = messages(ts)
+        done = [key for key in sources if known.get(key, ("", False))[1] and known[key][0]]
+        lines.append("%s: %d source strings (%d distinct texts), %d translated" % (
+            os.path.relpath(ts, ROOT), len(sources), len({s for _, s in sources}), len(done)))
+    return lines
+
+
 if __name__ == "__main__":
     if sys.argv[1:2] == ["update"]:
         for ts in ts_files():
@@ -75,5 +106,7 @@ if __name__ == "__main__":
             print(os.path.relpath(ts, ROOT))
     elif sys.argv[1:2] == ["release"] and len(sys.argv) == 3:
         print("\n".join(release_all(sys.argv[2])))
+    elif sys.argv[1:2] == ["status"]:
+        print("\n".join(status()))
     else:
         sys.exit(__doc__)

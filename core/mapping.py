@@ -23,7 +23,7 @@ from .codes import Ground, Method
 from .errors import QT_TRANSLATE_NOOP, CalibrationError, GroundError, ModelError
 from .geometry import camera, geodesy, terrain
 from .io.calibration_file import read_calibration
-from .rigorous import calibration, projection
+from .rigorous import calibration, projection, uncertainty
 from .rigorous.projection import Correction
 
 DEFAULT_FOOTPRINT_RANGE_M = 1000.0
@@ -148,6 +148,7 @@ class RigorousMapper:
                  takeoff_z: Optional[float] = None):
         self.meta = meta
         self.surface = surface
+        self.correction = correction  # for error propagation (core.rigorous.uncertainty)
         self.model = projection.photo_model(meta, correction, epsg=epsg, takeoff_z=takeoff_z)
         self.epsg = self.model.epsg
         self._gsd = None
@@ -416,3 +417,148 @@ def estimate_takeoff_z(metas, dem: Optional[terrain.Dem], epsg: int) -> Optional
     x, y = geodesy.lonlat_to_utm(first.lon, first.lat, epsg)
     z = float(dem.height(x, y))
     return z if np.isfinite(z) else None
+
+
+# -- error bars (core.rigorous.uncertainty; README "Error bars") ----------------
+@dataclass(frozen=True)
+class ErrorSettings:
+    """What the user says of the errors propagation cannot know: the σ of a
+    picked pixel and of the DEM's heights (the algorithms' PIXEL_SIGMA and
+    DEM_SIGMA)."""
+
+    pixel_sigma_px: float = uncertainty.DEFAULT_PIXEL_SIGMA_PX
+    dem_sigma_m: float = uncertainty.DEFAULT_DEM_SIGMA_M
+
+
+def error_model(mapper: "RigorousMapper", doc: Optional[dict], ground: GroundSpec,
+                settings: ErrorSettings = ErrorSettings()) -> uncertainty.ErrorModel:
+    """The errors a rigorous photo's ground points are propagated from: the
+    calibration's (``doc`` of version 3), else its metadata class's; the
+    ground's σ: DEM_SIGMA on a DEM, the relative altitude's on the metadata
+    plane (in the photo's vertical σ), none for a fixed Z, X or Y (given)."""
+    on_plane = ground.known == Ground.PLANE
+    ground_sigma = settings.dem_sigma_m if ground.known == Ground.DEM else 0.0
+    source = mapper.model.intrinsics.source
+    if doc is not None:
+        return uncertainty.calibration_error_model(mapper.meta, doc, source, on_plane,
+                                                   settings.pixel_sigma_px, ground_sigma)
+    return uncertainty.metadata_error_model(mapper.meta, source, on_plane,
+                                            settings.pixel_sigma_px, ground_sigma)
+
+
+def paper_radius_m(doc: dict) -> float:
+    """The one error bar the paper method can give: the 95 % radius of its
+    own reference residuals (the calibration's corner deviations, formula
+    (4)), as if they were a circular normal error — r95 = rms·√(ln 20).
+    The model has no parameters with a covariance to propagate; NaN
+    without residuals."""
+    residuals = np.array([v for p in doc.get("photos", []) for v in p.get("residuals_m", [])],
+                         dtype=float)
+    if not residuals.size:
+        return math.nan
+    return float(np.sqrt(np.mean(residuals ** 2)) * math.sqrt(math.log(1.0 / (1.0 - 0.95))))
+
+
+@dataclass
+class GroundErrors:
+    """Error bars of pixels' ground points (arrays (N,), NaN where there is
+    none; ``core.rigorous.uncertainty.ErrorSummary``'s meanings) and
+    ``flags`` (N,) why not (None where there is one)."""
+
+    h95_m: np.ndarray
+    major_m: np.ndarray
+    minor_m: np.ndarray
+    azimuth_deg: np.ndarray
+    z95_m: np.ndarray
+    flags: np.ndarray
+
+
+def ground_errors(mapper: Mapper, doc: Optional[dict], ground: GroundSpec, col, row,
+                  settings: ErrorSettings = ErrorSettings(),
+                  max_range_m: float = terrain.DEFAULT_MAX_RANGE_M) -> GroundErrors:
+    """The error bars of the ground points of pixels (col, row) of a photo:
+    the rigorous model's propagated (``core.rigorous.uncertainty``), the
+    paper method's radius of its residuals (``paper_radius_m``: h95 only).
+    ``z95_m`` only on a DEM."""
+    col = np.ravel(np.asarray(col, dtype=float))
+    n = len(col)
+    nan = np.full(n, np.nan)
+    if mapper.method == Method.PAPER:
+        _, ok, _ = mapper.pixel_to_ground(col, row, max_range_m)
+        flags = np.full(n, None, dtype=object)
+        return GroundErrors(np.where(ok, paper_radius_m(doc), np.nan), nan, nan.copy(),
+                            nan.copy(), nan.copy(), flags)
+    errors = error_model(mapper, doc, ground, settings)
+    prop = uncertainty.propagate(mapper.model, mapper.correction, mapper.meta, errors, col, row,
+                                 mapper.surface, max_range_m)
+    s = uncertainty.summarise(prop.cov)
+    z95 = s.z95_m if ground.known == Ground.DEM else nan
+    return GroundErrors(s.h95_m, s.major_m, s.minor_m, s.azimuth_deg, z95, prop.flags)
+
+
+@dataclass(frozen=True)
+class PointError:
+    """One pixel's error bar, for the photo dock: None where there is none
+    (``flag`` says why)."""
+
+    h95_m: Optional[float]
+    major_m: Optional[float]
+    minor_m: Optional[float]
+    azimuth_deg: Optional[float]
+    z95_m: Optional[float]
+    flag: Optional[str]
+
+
+def point_error(mapper: Mapper, doc: Optional[dict], ground: GroundSpec, col: float,
+                row: float, settings: ErrorSettings = ErrorSettings()) -> PointError:
+    """The error bar of one pixel (col, row) of a photo: the photo dock's
+    "± 1.3 m (95 %)" (``h95_m``) and its ellipse (semi-axes, azimuth of the
+    major axis clockwise from grid north)."""
+    e = ground_errors(mapper, doc, ground, [col], [row], settings)
+
+    def shown(values):
+        return float(values[0]) if np.isfinite(values[0]) else None
+
+    return PointError(shown(e.h95_m), shown(e.major_m), shown(e.minor_m),
+                      shown(e.azimuth_deg), shown(e.z95_m), e.flags[0])
+
+
+def footprint_error_max_m(mapper: Mapper, doc: Optional[dict], ground: GroundSpec,
+                          settings: ErrorSettings = ErrorSettings(), per_edge: int = 8,
+                          max_range_m: float = DEFAULT_FOOTPRINT_RANGE_M) -> float:
+    """The largest 95 % horizontal radius over a footprint's vertices (the
+    image border's pixels, ``projection.image_outline``); NaN when any
+    vertex has none (a ray that misses, grazes or sees the horizon: the
+    outline is then not an error-bounded one)."""
+    if mapper.method == Method.PAPER:
+        cols, rows = paper.corner_pixels(mapper.basis.s_x_px, mapper.basis.s_y_px)
+    else:
+        cols, rows = projection.image_outline(mapper.model.intrinsics, per_edge)
+    h95 = ground_errors(mapper, doc, ground, cols, rows, settings, max_range_m).h95_m
+    return float(np.max(h95)) if np.all(np.isfinite(h95)) else math.nan
+
+
+def pixel_errors_px95(mapper: Mapper, doc: Optional[dict], ground: GroundSpec, points,
+                      height_from_ground, settings: ErrorSettings = ErrorSettings()):
+    """The 95 % radius (px, (N,)) of where fixed ground points (N, 3) appear
+    in a photo, from the camera's errors and, where ``height_from_ground``
+    (N,) bool says the point's height came from the DEM, the DEM's height
+    σ (on the metadata plane the camera's height above it is already in
+    the photo's vertical σ).  NaN under the paper method (no
+    propagation) and where the point is not in front of the camera."""
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    n = len(points)
+    if mapper.method == Method.PAPER:
+        return np.full(n, np.nan)
+    col, row, in_front, _, _ = mapper.ground_to_pixel(points)
+    errors = error_model(mapper, doc, ground, settings)
+    height_sigma = np.where(np.asarray(height_from_ground, dtype=bool),
+                            errors.ground_sigma_m, 0.0)
+    cov = uncertainty.pixel_cov_of_ground_points(
+        mapper.model, mapper.correction, mapper.meta, errors, np.where(in_front, col, np.nan),
+        np.where(in_front, row, np.nan), points, height_sigma)
+    good = np.all(np.isfinite(cov.reshape(n, -1)), axis=1)
+    values, _ = np.linalg.eigh(np.where(good[:, None, None], cov, 0.0))
+    r = uncertainty.circular_quantile(np.clip(values[:, 1], 0, None),
+                                      np.clip(values[:, 0], 0, None))
+    return np.where(good, r, np.nan)

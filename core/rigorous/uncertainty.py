@@ -1,0 +1,537 @@
+"""Error bars of ground points: linear error propagation through the exact
+rigorous model.
+
+A pixel's ground point G is where the ray of the pixel, from the camera
+centre C, meets the ground.  It depends on
+
+- the shared parameters of a calibration (``adjustment.NAMES``: boresight,
+  focal scale, position offset, principal point, k1, level tilt, gimbal
+  follow, time offset), with the covariance the fit estimated — or, where a
+  parameter was not fitted, its a-priori σ;
+- the photo's own attitude and position errors (the adjustment's random
+  effects: a small rotation in the grid frame about east, north and up,
+  and a shift east, north, up), σ from the calibration or a-priori by
+  metadata class (``metadata_sigma``);
+- the pixel (col, row; σ ``pixel_sigma_px``);
+- the ground's height (σ ``ground_sigma_m``) along the surface's normal.
+
+With u = (x, y, 1) the undistorted normalised image point, w = R·u the ray
+(grid frame, not unit) and n the ground's normal (−∂z/∂x, −∂z/∂y, 1) at G
+(``(0, 0, 1)`` on a plane), G = C + t·w meets n·(G − G₀) = 0, and to first
+order
+
+    δG = (I − w·nᵀ / (n·w)) · (δC + t·δw) + w / (n·w) · δh,
+
+δw = R·δu for the interior (δu from the undistortion's Jacobian), [δφ]×·w
+for a small grid-frame rotation δφ on the left of R (level tilt, gimbal
+follow times the body lean β, the photo's own rotation) and R·[δω]×·u for
+the boresight on its right.  The projector is the slope term: as the ray
+grazes the ground, n·w → 0 and the error grows; below ``GRAZING_MIN_DEG``,
+or where the propagated error along the ray is no longer small against the
+range (``MAX_RELATIVE_RANGE_ERROR``: a linear bar would lie), there is no
+error bar (NaN, flagged).
+
+Summaries (``summarise``): the 95 % horizontal radius from the full 2 × 2
+covariance (the radius of the circle holding 95 % of the bivariate normal,
+not 2.45 σ of one axis), the 95 % ellipse's semi-axes and the azimuth of its
+major axis, and the 95 % vertical error (1.96 σ).
+"""
+
+import math
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from ..geometry import camera, terrain
+from . import adjustment, projection, statistics
+from .adjustment import NAMES
+
+# Columns of the Jacobian: the shared parameters (NAMES), the photo's own
+# errors, the pixel, the ground height.
+PHOTO_NAMES = ("photo_east_rad", "photo_north_rad", "photo_up_rad",
+               "photo_east_m", "photo_north_m", "photo_up_m")
+COLUMNS = NAMES + PHOTO_NAMES + ("col_px", "row_px", "ground_m")
+_P = len(NAMES)
+_E = _P + len(PHOTO_NAMES)
+_PIXEL = _E
+_GROUND = _E + 2
+
+DEFAULT_PIXEL_SIGMA_PX = 0.5  # a pixel picked by eye on a sharp image
+DEFAULT_DEM_SIGMA_M = 1.0     # see README "Error bars": set it to your DEM's accuracy
+
+# No error bar where the ray meets the ground at less than this angle, or
+# where its propagated range error exceeds this fraction of the range: a
+# linear bar there is not a bar (the intersection is too curved).
+GRAZING_MIN_DEG = 1.0
+MAX_RELATIVE_RANGE_ERROR = 0.2
+
+FLAG_GRAZING = "no error bar: the ray grazes the ground"
+FLAG_NONLINEAR = "no error bar: error too large for the linear model (near the horizon)"
+FLAG_SLOPE = "no error bar: the DEM's slope is unknown there"
+
+LEVEL = statistics.LEVEL
+CHI2_2_95 = statistics.CHI2_95[2]      # the 95 % ellipse: λ·χ²₂(0.95)
+Z_95 = 1.959964                       # two-sided 95 % of a normal
+
+# -- a-priori σ by metadata class ---------------------------------------------
+# Where each figure comes from is written beside it (README "Error bars"
+# repeats them).  None was fitted to DirectGeo's test data.
+DEG = math.radians(1.0)
+# The photo's own attitude (grid frame: tilt about east, about north,
+# heading): the class of MEMS attitude and heading reference systems a
+# drone carries — datasheets of VectorNav VN-100 and Xsens MTi-3 give
+# 0.5° roll/pitch (dynamic) and 1–2° magnetic heading; DJI's fuse GNSS
+# velocity into the heading, so the lower end, 1.0°.
+PHOTO_ATTITUDE_SIGMA_RAD = (0.5 * DEG, 0.5 * DEG, 1.0 * DEG)
+# The camera's misalignment to what the gimbal reports (boresight, per
+# camera axis): no manufacturer states one; assumed 0.3° (a factory-levelled
+# gimbal; the misalignments bundle adjustments report for DJI cameras are a
+# few tenths of a degree).  Judgement, not a specification.
+BORESIGHT_SIGMA_RAD = 0.3 * DEG
+# Positions.  RTK fixed: the standard deviations the drone writes
+# (RtkStdLon/Lat/Hgt), never below adjustment.RTK_MIN_SIGMA_M.  GNSS without
+# RTK: u-blox NEO-M8 datasheet, 2.5 m CEP horizontal → σ = 2.5 / 1.1774 =
+# 2.1 m per axis; vertical 1.7 times that (GPS SPS Performance Standard
+# 2008: 9 m horizontal, 15 m vertical at 95 %) → 3.6 m.
+GNSS_HORIZONTAL_SIGMA_M = 2.1
+GNSS_VERTICAL_SIGMA_M = 3.6
+# The camera's height above the take-off ground (the metadata plane's
+# Z = absolute − relative altitude: a bias of the absolute altitude moves
+# both and cancels): DJI's hovering accuracy, vertical ±0.5 m with GNSS
+# positioning (Phantom 4 Pro / Mavic 2 specifications), taken as 1 σ.
+RELATIVE_ALTITUDE_SIGMA_M = 0.5
+# Interior orientation by its source (core.geometry.camera.SOURCE_*):
+# (focal scale σ, principal point σ px, k1 σ).
+#  dewarp: DJI's factory calibration (DewarpData); assumed 0.3 % focal,
+#    5 px, 0.002 — the size of the refinements bundle adjustment software
+#    makes to factory-calibrated cameras (judgement);
+#  calibrated: CalibratedFocalLength / OpticalCenter without a lens: 0.5 %,
+#    10 px, and k1 0.01 (a lens whose distortion is corrected in camera
+#    leaves about that);
+#  focal_plane: EXIF focal × focal-plane resolution: the focal is written
+#    to 0.1 mm or rounded to the lens's nominal value: 1 %, 20 px, 0.01;
+#  focal35: FocalLengthIn35mmFormat is an integer (±0.5 mm on 24 mm: a
+#    uniform ±2.1 %, σ 1.2 %) and its frame convention (diagonal, crop) is
+#    the maker's: 2.5 %, 20 px, 0.01.  The principal point of a camera
+#    without calibration data is within about 0.5 % of the image
+#    diagonal of its centre (20 px on 4000 × 3000).
+INTERIOR_SIGMA = {
+    camera.SOURCE_DEWARP: (0.003, 5.0, 0.002),
+    camera.SOURCE_CALIBRATED: (0.005, 10.0, 0.01),
+    camera.SOURCE_FOCAL_PLANE: (0.01, 20.0, 0.01),
+    camera.SOURCE_FOCAL35: (0.025, 20.0, 0.01),
+}
+# The flight biases' priors are the adjustment's (PRIOR_SIGMA: the attitude
+# reference levelled to 0.5°, the gimbal following up to 5 % of the lean,
+# 0.1 s of latency).  Without a calibration the level tilt is part of the
+# photo's attitude σ above (an attitude reference's error), not added twice.
+
+
+@dataclass(frozen=True)
+class ErrorModel:
+    """The errors one photo's ground points are propagated from.
+
+    ``parameter_cov`` (len(NAMES), len(NAMES)) in the parameters' physical
+    units (rad, focal fraction, m, px, k1, fraction, s) — the shared
+    parameters' covariance; ``photo_sigma`` (6,) the σ of the photo's own
+    errors (rad about east, north, up; m east, north, up) and
+    ``photo_widening`` a factor on their variance (the few-degrees-of-freedom
+    widening of a σ estimated from few photos); ``pixel_sigma_px``;
+    ``ground_sigma_m`` the σ of the ground's height; ``source`` says where
+    the σ came from ("calibration" or "metadata")."""
+
+    parameter_cov: np.ndarray
+    photo_sigma: np.ndarray
+    photo_widening: float = 1.0
+    pixel_sigma_px: float = DEFAULT_PIXEL_SIGMA_PX
+    ground_sigma_m: float = 0.0
+    source: str = "metadata"
+
+    def input_cov(self) -> np.ndarray:
+        """The covariance of all Jacobian columns (COLUMNS), (K, K)."""
+        k = len(COLUMNS)
+        cov = np.zeros((k, k))
+        cov[:_P, :_P] = self.parameter_cov
+        cov[_P:_E, _P:_E] = np.diag(np.square(self.photo_sigma) * self.photo_widening)
+        cov[_PIXEL, _PIXEL] = cov[_PIXEL + 1, _PIXEL + 1] = self.pixel_sigma_px ** 2
+        cov[_GROUND, _GROUND] = self.ground_sigma_m ** 2
+        return cov
+
+
+def interior_sigma(source: str):
+    """(focal scale σ, principal point σ px, k1 σ) of an interior source."""
+    return INTERIOR_SIGMA.get(source, INTERIOR_SIGMA[camera.SOURCE_FOCAL35])
+
+
+def prior_parameter_sigma(meta, interior_source: str, on_metadata_plane: bool,
+                          level_tilt: bool) -> np.ndarray:
+    """The a-priori σ (len(NAMES),) of the shared parameters for a photo of
+    this metadata class: what a parameter no calibration determined may be
+    off by.  The position offset is the flight's common GNSS error; for an
+    RTK fix it is in the photo's own σ (``metadata_sigma``), so zero here;
+    on the metadata plane its vertical part cancels (the plane moves with
+    the camera)."""
+    focal, principal, k1 = interior_sigma(interior_source)
+    rtk = meta.rtk_flag == adjustment.RTK_FIXED
+    horizontal = 0.0 if rtk else GNSS_HORIZONTAL_SIGMA_M
+    vertical = 0.0 if rtk or on_metadata_plane else GNSS_VERTICAL_SIGMA_M
+    values = {"boresight_x_rad": BORESIGHT_SIGMA_RAD, "boresight_y_rad": BORESIGHT_SIGMA_RAD,
+              "boresight_z_rad": BORESIGHT_SIGMA_RAD, "focal_scale": focal,
+              "offset_east_m": horizontal, "offset_north_m": horizontal,
+              "offset_up_m": vertical, "principal_col_px": principal,
+              "principal_row_px": principal, "k1_delta": k1}
+    sigma = np.array([values.get(name, 0.0) for name in NAMES])
+    prior = np.where(np.isfinite(adjustment.PRIOR_SIGMA), adjustment.PRIOR_SIGMA, 0.0)
+    flight = np.isfinite(adjustment.PRIOR_SIGMA)
+    if not level_tilt:
+        prior[[NAMES.index("level_east_rad"), NAMES.index("level_north_rad")]] = 0.0
+    return np.where(flight, prior, sigma)
+
+
+def metadata_photo_sigma(meta, on_metadata_plane: bool) -> np.ndarray:
+    """The a-priori σ (6,) of a photo's own attitude and position errors
+    by its metadata class: an RTK fix's reported σ, else the GNSS's noise
+    (the flight's common GNSS error is the position offset's, so half the
+    variance each); on the metadata plane the vertical is the relative
+    altitude's."""
+    if meta.rtk_flag == adjustment.RTK_FIXED:
+        position = adjustment.position_prior([meta])[0]
+    else:
+        position = np.array([GNSS_HORIZONTAL_SIGMA_M] * 2 + [GNSS_VERTICAL_SIGMA_M])
+    if on_metadata_plane:
+        position = np.array([position[0], position[1], RELATIVE_ALTITUDE_SIGMA_M])
+    return np.concatenate([PHOTO_ATTITUDE_SIGMA_RAD, position])
+
+
+def metadata_error_model(meta, interior_source: str, on_metadata_plane: bool,
+                         pixel_sigma_px: float = DEFAULT_PIXEL_SIGMA_PX,
+                         ground_sigma_m: float = 0.0) -> ErrorModel:
+    """The error model of a photo mapped from its metadata alone."""
+    sigma = prior_parameter_sigma(meta, interior_source, on_metadata_plane, level_tilt=False)
+    photo = metadata_photo_sigma(meta, on_metadata_plane)
+    if meta.rtk_flag != adjustment.RTK_FIXED:
+        # GNSS errors are one error, split between the flight's common part
+        # (the offset) and the photo's own: half the variance each.
+        # (On the metadata plane the vertical is the relative altitude's,
+        # the photo's own alone.)
+        sigma[[NAMES.index(n) for n in adjustment.OFFSETS]] /= math.sqrt(2.0)
+        split = np.array([True, True, not on_metadata_plane])
+        photo[3:] = np.where(split, photo[3:] / math.sqrt(2.0), photo[3:])
+    return ErrorModel(np.diag(sigma ** 2), photo, 1.0, pixel_sigma_px, ground_sigma_m,
+                      "metadata")
+
+
+def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_plane: bool,
+                            pixel_sigma_px: float = DEFAULT_PIXEL_SIGMA_PX,
+                            ground_sigma_m: float = 0.0) -> ErrorModel:
+    """The error model of a photo under a rigorous calibration document
+    that carries its uncertainty (``uncertainty_doc``); a document without
+    it (written before version 3) gives ``metadata_error_model``.
+
+    Fitted parameters take the fit's covariance (correlations kept);
+    parameters held fixed take the σ the fit gave them before it held them
+    (``held_sigma``: a flight bias found not significant) or else their
+    a-priori σ.  The photo's own σ are the fit's estimates for a photo of
+    its kind (attitude σ; position σ of the photos whose GNSS was estimated,
+    an RTK fix's reported σ), their variance widened by
+    ``photo_widening``."""
+    unc = doc.get("uncertainty")
+    if not unc:
+        return metadata_error_model(meta, interior_source, on_metadata_plane, pixel_sigma_px,
+                                    ground_sigma_m)
+    sigma = prior_parameter_sigma(meta, interior_source, on_metadata_plane, level_tilt=True)
+    for name, value in unc.get("held_sigma", {}).items():
+        if name in NAMES:
+            sigma[NAMES.index(name)] = float(value)
+    cov = np.diag(sigma ** 2)
+    names = list(unc["covariance"]["names"])
+    idx = [NAMES.index(n) for n in names]
+    cov[np.ix_(idx, idx)] = np.asarray(unc["covariance"]["matrix"], dtype=float)
+    photo = unc["photo_sigma"]
+    attitude = np.asarray(photo["attitude_rad"], dtype=float)
+    if meta.rtk_flag == adjustment.RTK_FIXED or photo.get("position_m") is None:
+        position = metadata_photo_sigma(meta, False)[3:]
+        position_dof = math.inf
+    else:
+        position = np.asarray(photo["position_m"], dtype=float)
+        position_dof = _dof(photo.get("position_dof"))
+    if on_metadata_plane:
+        position = np.array([position[0], position[1], RELATIVE_ALTITUDE_SIGMA_M])
+    widening = max(widening_factor(_dof(photo.get("attitude_dof"))),
+                   widening_factor(position_dof))
+    return ErrorModel(cov, np.concatenate([attitude, position]), widening, pixel_sigma_px,
+                      ground_sigma_m, "calibration")
+
+
+def _dof(value) -> float:
+    return math.inf if value is None else float(value)
+
+
+def widening_factor(dof: float) -> float:
+    """The factor on the variance of errors whose σ was estimated with
+    ``dof`` degrees of freedom, so that a 95 % region holds 95 %: the ratio
+    of the F bound the calibration's tests use, 2·F(2, ν), to χ²₂ (1 for
+    a known σ; the bound is infinite below one degree of freedom, where the
+    factor is capped at that of one)."""
+    if math.isinf(dof):
+        return 1.0
+    return statistics.wald_bound(2, max(dof, 1.0)) / CHI2_2_95
+
+
+# -- the propagation -----------------------------------------------------------
+def ground_normals(surface, points) -> np.ndarray:
+    """The ground's upward normals (N, 3), (−∂z/∂x, −∂z/∂y, 1) on a height
+    surface (a DEM's from central differences over one cell), the plane's
+    axis on a vertical plane; NaN where a DEM's slope is unknown."""
+    points = np.atleast_2d(points)
+    n = np.zeros(points.shape)
+    if isinstance(surface, terrain.VerticalPlane):
+        n[:, surface.axis] = 1.0
+        return n
+    n[:, 2] = 1.0
+    if isinstance(surface, terrain.Dem):
+        x, y = points[:, 0], points[:, 1]
+        hx, hy = 0.5 * surface.dx, 0.5 * surface.dy
+        n[:, 0] = -(surface.height(x + hx, y) - surface.height(x - hx, y)) / (2 * hx)
+        n[:, 1] = -(surface.height(x, y + hy) - surface.height(x, y - hy)) / (2 * hy)
+    return n
+
+
+@dataclass
+class Propagation:
+    """Ground points of pixels with their Jacobians and covariances.
+
+    ``points`` (N, 3), ``ok`` (N,) the ray met the ground; ``jacobian`` (N,
+    3, len(COLUMNS)) ∂G/∂(COLUMNS); ``cov`` (N, 3, 3) NaN where there is no
+    error bar; ``flags`` (N,) object, None or the reason."""
+
+    points: np.ndarray
+    ok: np.ndarray
+    jacobian: np.ndarray
+    cov: np.ndarray
+    flags: np.ndarray
+
+
+def ground_jacobian(model: projection.PhotoModel, correction: projection.Correction, meta,
+                    col, row, surface, max_range_m=terrain.DEFAULT_MAX_RANGE_M,
+                    known_points=None):
+    """(points, ok, jacobian (N, 3, K), sin_incidence (N,), range_m (N,))
+    of pixels (col, row) of the photo ``model`` (made from ``meta`` and
+    ``correction``) on ``surface``; see the module docstring.  With
+    ``known_points`` (N, 3), the pixels' ground points already known (their
+    pixels projected from them), the ground is the level plane through each."""
+    col = np.ravel(np.asarray(col, dtype=float))
+    row = np.ravel(np.asarray(row, dtype=float))
+    intr = model.intrinsics
+    R = model.R_enu_from_cam
+    if known_points is None:
+        points, ok, rng = projection.pixel_to_ground(model, col, row, surface, max_range_m)
+    else:
+        points = np.atleast_2d(np.asarray(known_points, dtype=float))
+        ok = np.all(np.isfinite(points), axis=1) & np.isfinite(col) & np.isfinite(row)
+        rng = np.linalg.norm(points - model.position, axis=1)
+        surface = terrain.Plane(0.0)  # level: only its normal is used
+    n_pts = len(col)
+    xd = (col - intr.cx) / intr.fx
+    yd = (row - intr.cy) / intr.fy
+    x, y = camera.undistort(intr, xd, yd)
+    u = np.stack([x, y, np.ones_like(x)], axis=-1)
+    w = u @ R.T
+    normal = ground_normals(surface, np.where(ok[:, None], points, 0.0))
+    nw = np.einsum("ni,ni->n", normal, w)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.einsum("ni,ni->n", points - model.position, w) / np.einsum("ni,ni->n", w, w)
+        sin_incidence = np.abs(nw) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(w, axis=1))
+        projector = np.eye(3) - w[:, :, None] * normal[:, None, :] / nw[:, None, None]
+    # The undistortion's Jacobian: the inverse of the distortion's at (x, y).
+    r2 = x * x + y * y
+    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
+    radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+    dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
+    j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
+    j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
+    j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
+    det = j11 * j22 - j12 * j12
+    inv = np.stack([np.stack([j22, -j12], -1), np.stack([-j12, j11], -1)], -2) / det[:, None,
+                                                                                    None]
+    # dw/d(column) before the projector: (N, 3, K) as a camera shift (dC) and a ray change (dw).
+    k = len(COLUMNS)
+    dC = np.zeros((n_pts, 3, k))
+    dw = np.zeros((n_pts, 3, k))
+    c = {name: i for i, name in enumerate(COLUMNS)}
+
+    def interior(column, dxd, dyd):
+        dxy = np.einsum("nij,nj->ni", inv, np.stack([dxd, dyd], -1))
+        dw[:, :, column] = dxy @ R[:, :2].T
+
+    s1 = correction.focal_scale
+    ref = correction.reference_size
+    scale_col = intr.width / ref[0] if ref else 1.0
+    scale_row = intr.height / ref[1] if ref else 1.0
+    interior(c["focal_scale"], -xd / s1, -yd / s1)
+    interior(c["principal_col_px"], np.full(n_pts, -scale_col / intr.fx), np.zeros(n_pts))
+    interior(c["principal_row_px"], np.zeros(n_pts), np.full(n_pts, -scale_row / intr.fy))
+    interior(c["col_px"], np.full(n_pts, 1.0 / intr.fx), np.zeros(n_pts))
+    interior(c["row_px"], np.zeros(n_pts), np.full(n_pts, 1.0 / intr.fy))
+    dw[:, :, c["k1_delta"]] = np.einsum("nij,nj->ni", inv, -np.stack([x * r2, y * r2], -1)) \
+        @ R[:, :2].T
+    axes = np.eye(3)
+    for i, name in enumerate(("boresight_x_rad", "boresight_y_rad", "boresight_z_rad")):
+        dw[:, :, c[name]] = np.cross(axes[i], u) @ R.T
+    beta = projection.body_tilts([meta], [model.convergence_deg])[0]
+    velocity = projection.velocities([meta], [model.convergence_deg])[0]
+    for name, axis in (("level_east_rad", axes[0]), ("level_north_rad", axes[1]),
+                       ("gimbal_follow", beta), ("photo_east_rad", axes[0]),
+                       ("photo_north_rad", axes[1]), ("photo_up_rad", axes[2])):
+        dw[:, :, c[name]] = np.cross(axis, w)
+    for name, axis in (("offset_east_m", axes[0]), ("offset_north_m", axes[1]),
+                       ("offset_up_m", axes[2]), ("time_offset_s", velocity),
+                       ("photo_east_m", axes[0]), ("photo_north_m", axes[1]),
+                       ("photo_up_m", axes[2])):
+        dC[:, :, c[name]] = axis
+    with np.errstate(invalid="ignore"):
+        jac = np.einsum("nij,njk->nik", projector, dC + t[:, None, None] * dw)
+        jac[:, :, c["ground_m"]] = w / nw[:, None]
+    return points, ok, jac, sin_incidence, rng
+
+
+def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
+              max_range_m=terrain.DEFAULT_MAX_RANGE_M) -> Propagation:
+    """Ground points of pixels and their covariances under ``errors``;
+    where the ray misses, grazes the ground or the error is beyond the
+    linear model, the covariance is NaN and ``flags`` says why."""
+    points, ok, jac, sin_incidence, rng = ground_jacobian(model, correction, meta, col, row,
+                                                          surface, max_range_m)
+    cov_in = errors.input_cov()
+    jac = np.where(ok[:, None, None], jac, 0.0)
+    cov = np.einsum("nik,kl,njl->nij", jac, cov_in, jac)
+    flags = np.full(len(ok), None, dtype=object)
+    unit = np.zeros_like(points)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        unit[ok] = (points[ok] - model.position) / rng[ok, None]
+        range_sigma = np.sqrt(np.einsum("ni,nij,nj->n", unit, cov, unit))
+        slope_unknown = ok & ~np.isfinite(sin_incidence)
+        grazing = ok & ~slope_unknown & (sin_incidence < math.sin(math.radians(GRAZING_MIN_DEG)))
+        nonlinear = ok & ~slope_unknown & ~grazing & ~(
+            range_sigma <= MAX_RELATIVE_RANGE_ERROR * rng)
+    flags[slope_unknown] = FLAG_SLOPE
+    flags[grazing] = FLAG_GRAZING
+    flags[nonlinear] = FLAG_NONLINEAR
+    bad = ~ok | slope_unknown | grazing | nonlinear
+    cov[bad] = np.nan
+    return Propagation(points, ok, jac, cov, flags)
+
+
+# -- summaries -----------------------------------------------------------------
+@dataclass
+class ErrorSummary:
+    """95 % figures of ground covariances (N,), NaN where there is none:
+    ``h95_m`` the radius of the circle holding 95 % of the horizontal
+    error, ``major_m``/``minor_m`` the semi-axes of the 95 % error ellipse
+    (√(χ²₂(0.95)·λ)), ``azimuth_deg`` its major axis clockwise from grid
+    north in [0, 180), ``z95_m`` the 95 % vertical error (1.96 σ)."""
+
+    h95_m: np.ndarray
+    major_m: np.ndarray
+    minor_m: np.ndarray
+    azimuth_deg: np.ndarray
+    z95_m: np.ndarray
+
+
+def circular_quantile(var_major, var_minor, p: float = LEVEL, nodes: int = 48):
+    """The radius r with P(|X| ≤ r) = ``p`` for X ~ N(0, diag(var_major,
+    var_minor)) (arrays).  In polar form P = mean over θ of
+    1 − exp(−r² / (2·a(θ))), a(θ) = λ₁cos²θ + λ₂sin²θ (|X|²/a(θ) is χ²₂ along
+    a direction), averaged by the midpoint rule on a quarter turn (periodic
+    and smooth: exponentially accurate), solved for r by bisection between
+    the one-axis bound 1.96 √λ₁ and the circular 2.45 √λ₁."""
+    lam1 = np.asarray(var_major, dtype=float)
+    lam2 = np.asarray(var_minor, dtype=float)
+    theta = (np.arange(nodes) + 0.5) * (0.5 * math.pi / nodes)
+    a = lam1[..., None] * np.cos(theta) ** 2 + lam2[..., None] * np.sin(theta) ** 2
+    a = np.maximum(a, 1e-300)
+    lo = Z_95 * np.sqrt(lam1) * 0.999
+    hi = math.sqrt(CHI2_2_95) * np.sqrt(lam1) * 1.001
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        prob = np.mean(1.0 - np.exp(-(mid * mid)[..., None] / (2.0 * a)), axis=-1)
+        below = prob < p
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def summarise(cov) -> ErrorSummary:
+    """The 95 % figures of covariances (N, 3, 3) or horizontal (N, 2, 2)."""
+    cov = np.asarray(cov, dtype=float)
+    good = np.all(np.isfinite(cov.reshape(len(cov), -1)), axis=1)
+    h = np.where(good[:, None, None], cov[:, :2, :2], 0.0)
+    values, vectors = np.linalg.eigh(h)
+    lam2, lam1 = np.clip(values[:, 0], 0.0, None), np.clip(values[:, 1], 0.0, None)
+    major = vectors[:, :, 1]
+    azimuth = np.degrees(np.arctan2(major[:, 0], major[:, 1])) % 180.0
+    nan = np.where(good, 1.0, np.nan)
+    z95 = Z_95 * np.sqrt(np.clip(cov[:, 2, 2], 0.0, None)) if cov.shape[1] == 3 \
+        else np.full(len(cov), np.nan)
+    return ErrorSummary(h95_m=circular_quantile(lam1, lam2) * nan,
+                        major_m=np.sqrt(CHI2_2_95 * lam1) * nan,
+                        minor_m=np.sqrt(CHI2_2_95 * lam2) * nan,
+                        azimuth_deg=azimuth * nan, z95_m=z95 * nan)
+
+
+def pixel_cov_of_ground_points(model, correction, meta, errors: ErrorModel, col, row, points,
+                               height_sigma_m: Optional[np.ndarray] = None):
+    """Covariances (N, 2, 2; px²) of the pixels (col, row) where fixed
+    ground points are seen: a point's pixel moves with the camera's errors
+    so that its ray still meets the point, δpix = −A⁻¹·B·δθ with A the
+    ground's horizontal change by pixel and B by the other errors; the
+    point's own height error (σ ``height_sigma_m`` (N,), e.g. the DEM's
+    when its height came from it; None: exact) enters as the ground's.
+    NaN where the pixel's ray has no error bar."""
+    _, ok, jac, sin_incidence, _ = ground_jacobian(model, correction, meta, col, row, None,
+                                                   known_points=points)
+    cov_in = errors.input_cov()
+    cov_in[_PIXEL:, :] = 0.0  # the pixel is what is sought; the point's height is its own
+    cov_in[:, _PIXEL:] = 0.0
+    n = len(ok)
+    ground = np.zeros(n) if height_sigma_m is None else np.broadcast_to(
+        np.asarray(height_sigma_m, dtype=float), (n,))
+    a = jac[:, :2, _PIXEL:_PIXEL + 2]
+    b = jac[:, :2, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
+        a_inv = np.stack([np.stack([a[:, 1, 1], -a[:, 0, 1]], -1),
+                          np.stack([-a[:, 1, 0], a[:, 0, 0]], -1)], -2) / det[:, None, None]
+        m = -np.einsum("nij,njk->nik", a_inv, b)
+        cov = np.einsum("nik,kl,njl->nij", m, cov_in, m)
+        cov += (ground ** 2)[:, None, None] * m[:, :, _GROUND, None] * m[:, None, :, _GROUND]
+    bad = ~ok | ~(sin_incidence >= math.sin(math.radians(GRAZING_MIN_DEG))) \
+        | ~np.all(np.isfinite(cov.reshape(n, -1)), axis=1)
+    cov[bad] = np.nan
+    return cov
+
+
+def uncertainty_doc(solution_cov_phys: np.ndarray, free_names, held_sigma: dict,
+                    photo_sigma: np.ndarray, estimate_position: np.ndarray, used: np.ndarray,
+                    attitude_dof: float, position_dof: float) -> dict:
+    """What the calibration file stores for propagation (version 3):
+    ``covariance`` of the fitted parameters (``names`` as ``free``, matrix in
+    physical units), ``held_sigma`` (σ of held flight biases the fit
+    informed), ``photo_sigma`` (the photos' own attitude σ, rad; the
+    estimated GNSS position σ, m, or None when every photo had an RTK fix;
+    the degrees of freedom of each, None for known)."""
+    estimated = estimate_position & used
+    position = photo_sigma[estimated][0, 3:].tolist() if estimated.any() else None
+    attitude = photo_sigma[used][0, :3].tolist()
+    return {
+        "covariance": {"names": list(free_names),
+                       "matrix": (0.5 * (solution_cov_phys + solution_cov_phys.T)).tolist()},
+        "held_sigma": {k: float(v) for k, v in held_sigma.items()},
+        "photo_sigma": {
+            "attitude_rad": [float(v) for v in attitude],
+            "attitude_dof": None if math.isinf(attitude_dof) else float(attitude_dof),
+            "position_m": None if position is None else [float(v) for v in position],
+            "position_dof": None if position is None or math.isinf(position_dof)
+            else float(position_dof)},
+    }

@@ -1,0 +1,287 @@
+"""Error bars of ground points (core.rigorous.uncertainty): the Jacobians
+against finite differences of the exact model, the propagated spread
+against a Monte-Carlo of the exact model, the 95 % radius, the refusals
+near grazing and the horizon, and the error model's sources."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from photofactory import PhotoSpec, write_photo
+from virtualdrone import hilly_dem
+
+from directgeo.core import mapping
+from directgeo.core.codes import Ground
+from directgeo.core.geometry import geodesy, rotation, terrain
+from directgeo.core.io.metadata import read_photo
+from directgeo.core.rigorous import adjustment, projection, uncertainty
+from directgeo.core.rigorous.projection import Correction
+
+DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
+          -0.0331614)
+# A correction with every part in use, so that each Jacobian column is
+# checked where it is not trivially zero.
+CORRECTION = Correction(boresight_rad=(0.004, -0.006, 0.003), focal_scale=1.01,
+                        principal_offset_px=(3.0, -2.0), k1_delta=0.002,
+                        position_offset_m=(0.5, -0.3, 1.0), level_tilt_rad=(0.002, -0.001),
+                        gimbal_follow=0.03, time_offset_s=0.05, reference_size=(5472, 3648))
+
+
+def photo(tmp_path, **changes):
+    spec = dict(width=5472, height=3648, dewarp=DEWARP, yaw=30.0, pitch=-60.0, roll=0.0,
+                flight_pitch=-8.0, flight_roll=5.0, speed_ned=(6.0, 3.0, 0.5))
+    spec.update(changes)
+    return read_photo(write_photo(tmp_path / "p.jpg", PhotoSpec(**spec)))
+
+
+def perturbed_ground(meta, correction, col, row, surface, delta):
+    """The exact model's ground points with the inputs of
+    ``uncertainty.COLUMNS`` moved by ``delta`` (K,): a new Correction, the
+    photo's own rotation on the left and shift, the pixel, the ground's
+    height."""
+    p = dict(zip(adjustment.NAMES, delta[:len(adjustment.NAMES)]))
+    c = correction
+    moved = dataclasses.replace(
+        c, boresight_rad=tuple(np.add(c.boresight_rad, [p["boresight_x_rad"],
+                                                         p["boresight_y_rad"],
+                                                         p["boresight_z_rad"]])),
+        focal_scale=c.focal_scale + p["focal_scale"],
+        principal_offset_px=tuple(np.add(c.principal_offset_px, [p["principal_col_px"],
+                                                                 p["principal_row_px"]])),
+        k1_delta=c.k1_delta + p["k1_delta"],
+        position_offset_m=tuple(np.add(c.position_offset_m, [p["offset_east_m"],
+                                                             p["offset_north_m"],
+                                                             p["offset_up_m"]])),
+        level_tilt_rad=tuple(np.add(c.level_tilt_rad, [p["level_east_rad"],
+                                                       p["level_north_rad"]])),
+        gimbal_follow=c.gimbal_follow + p["gimbal_follow"],
+        time_offset_s=c.time_offset_s + p["time_offset_s"])
+    model = projection.photo_model(meta, moved)
+    k = len(adjustment.NAMES)
+    model = dataclasses.replace(
+        model, R_enu_from_cam=rotation.small_rotation(delta[k:k + 3]) @ model.R_enu_from_cam,
+        position=model.position + delta[k + 3:k + 6])
+    dh = delta[k + 8]
+    if isinstance(surface, terrain.Plane):
+        shifted = terrain.Plane(surface.z_m + dh)
+    else:
+        shifted = dataclasses.replace(surface, heights=surface.heights + dh)
+    points, ok, _ = projection.pixel_to_ground(model, np.asarray(col) + delta[k + 6],
+                                               np.asarray(row) + delta[k + 7], shifted)
+    return points, ok
+
+
+# Finite-difference steps per column: small against each input's size.
+STEPS = {"rad": 1e-6, "focal_scale": 1e-6, "_m": 1e-3, "_px": 1e-2, "k1_delta": 1e-6,
+         "gimbal_follow": 1e-5, "time_offset_s": 1e-4}
+
+
+def step_of(name):
+    for key, value in STEPS.items():
+        if key in name:
+            return value
+    return STEPS[name]
+
+
+def grounds(meta):
+    x, y = geodesy.lonlat_to_utm(meta.lon, meta.lat, meta.utm_epsg)
+    return {"plane": terrain.Plane(meta.ground_z),
+            "dem": hilly_dem((x, y + 80.0), base_z=meta.ground_z, relief_m=30.0)}
+
+
+@pytest.mark.parametrize("ground_kind", ["plane", "dem"])
+def test_jacobians_agree_with_finite_differences(tmp_path, ground_kind):
+    meta = photo(tmp_path)
+    surface = grounds(meta)[ground_kind]
+    model = projection.photo_model(meta, CORRECTION)
+    col = np.array([2736.0, 300.0, 5200.0, 2000.0])
+    row = np.array([1824.0, 200.0, 3500.0, 900.0])
+    points, ok, jac, _, _ = uncertainty.ground_jacobian(model, CORRECTION, meta, col, row,
+                                                        surface)
+    assert ok.all()
+    base, _ = perturbed_ground(meta, CORRECTION, col, row, surface,
+                               np.zeros(len(uncertainty.COLUMNS)))
+    np.testing.assert_allclose(points, base, atol=1e-6)
+    for k, name in enumerate(uncertainty.COLUMNS):
+        h = step_of(name)
+        delta = np.zeros(len(uncertainty.COLUMNS))
+        delta[k] = h
+        plus, ok_p = perturbed_ground(meta, CORRECTION, col, row, surface, delta)
+        minus, ok_m = perturbed_ground(meta, CORRECTION, col, row, surface, -delta)
+        assert ok_p.all() and ok_m.all()
+        numeric = (plus - minus) / (2 * h)
+        scale = max(np.abs(numeric).max(), 1e-3)
+        # The rotation vectors' exponential map differs from the left/right
+        # small rotations by O(|angle|) of the correction (a few mrad).
+        np.testing.assert_allclose(jac[:, :, k], numeric, atol=0.01 * scale,
+                                   err_msg="column %s on the %s" % (name, ground_kind))
+
+
+def monte_carlo_cov(meta, errors, col, row, surface, n, rng):
+    cov_in = errors.input_cov()
+    values, vectors = np.linalg.eigh(cov_in)
+    draws = rng.standard_normal((n, len(values))) * np.sqrt(np.clip(values, 0, None))
+    samples = []
+    for d in draws @ vectors.T:
+        points, ok = perturbed_ground(meta, CORRECTION, [col], [row], surface, d)
+        assert ok.all()
+        samples.append(points[0])
+    return np.cov(np.array(samples).T)
+
+
+@pytest.mark.parametrize("ground_kind, col, row, what", [
+    ("plane", 2736.0, 1824.0, "central"),
+    ("dem", 2736.0, 1824.0, "central"),
+    # Near the top of a −35° photo: rays meeting the plane at 3° (2 km
+    # away) and a hillside at 7°.
+    ("plane", 2736.0, 30.0, "grazing"),
+    ("dem", 500.0, 600.0, "grazing"),
+])
+def test_monte_carlo_agrees_with_the_propagated_spread(tmp_path, ground_kind, col, row, what):
+    meta = photo(tmp_path, pitch=-35.0 if what == "grazing" else -60.0)
+    surface = grounds(meta)[ground_kind]
+    model = projection.photo_model(meta, CORRECTION)
+    errors = uncertainty.metadata_error_model(meta, model.intrinsics.source, False, 0.5,
+                                              1.0 if ground_kind == "dem" else 0.0)
+    # A calibrated photo's size of errors (a fifth of the metadata's): with
+    # the metadata's own, rays at 7° to a curved hillside meet it at other
+    # hills, where no linear bar holds.
+    errors = dataclasses.replace(errors, parameter_cov=errors.parameter_cov * 0.04,
+                                 photo_sigma=errors.photo_sigma * 0.2, ground_sigma_m=0.2)
+    prop = uncertainty.propagate(model, CORRECTION, meta, errors, [col], [row], surface)
+    assert prop.flags[0] is None
+    _, _, _, sin_incidence, _ = uncertainty.ground_jacobian(model, CORRECTION, meta, [col],
+                                                            [row], surface)
+    if what == "grazing":
+        assert sin_incidence[0] < math.sin(math.radians(10.0))
+    mc = monte_carlo_cov(meta, errors, col, row, surface, 1200, np.random.default_rng(5))
+    predicted = prop.cov[0]
+    # The spread along the two horizontal principal axes and vertically.
+    values, vectors = np.linalg.eigh(predicted[:2, :2])
+    for v, axis in zip(values, vectors.T):
+        spread = axis @ mc[:2, :2] @ axis
+        assert abs(math.sqrt(spread / v) - 1.0) < 0.10, (what, ground_kind, spread, v)
+    if ground_kind == "dem":
+        assert abs(math.sqrt(mc[2, 2] / predicted[2, 2]) - 1.0) < 0.10
+
+
+def test_circular_quantile_is_the_bivariate_normal_s():
+    # Circular: r95 = σ·√(−2 ln 0.05) = 2.4477 σ; one axis only: 1.96 σ.
+    r = uncertainty.circular_quantile(np.array([1.0, 1.0, 4.0]), np.array([1.0, 0.0, 1.0]))
+    assert r[0] == pytest.approx(math.sqrt(-2.0 * math.log(0.05)), rel=1e-4)
+    assert r[1] == pytest.approx(1.959964, rel=1e-3)
+    rng = np.random.default_rng(2)
+    draws = rng.standard_normal((400000, 2)) * [2.0, 1.0]
+    assert np.mean(np.hypot(*draws.T) <= r[2]) == pytest.approx(0.95, abs=0.002)
+
+
+def test_summary_ellipse_axes_and_azimuth():
+    # Major axis along north-east (45°): variances 9 and 1.
+    a = np.array([1.0, 1.0]) / math.sqrt(2.0)
+    b = np.array([1.0, -1.0]) / math.sqrt(2.0)
+    cov = np.zeros((1, 3, 3))
+    cov[0, :2, :2] = 9.0 * np.outer(a, a) + np.outer(b, b)
+    cov[0, 2, 2] = 4.0
+    s = uncertainty.summarise(cov)
+    assert s.azimuth_deg[0] == pytest.approx(45.0)
+    assert s.major_m[0] == pytest.approx(3.0 * math.sqrt(5.991465), rel=1e-5)
+    assert s.minor_m[0] == pytest.approx(math.sqrt(5.991465), rel=1e-5)
+    assert s.z95_m[0] == pytest.approx(1.959964 * 2.0, rel=1e-5)
+    assert 1.96 * 3.0 < s.h95_m[0] < 2.45 * 3.0
+
+
+def test_no_error_bar_at_the_horizon_or_grazing(tmp_path):
+    meta = photo(tmp_path, pitch=-5.0)
+    model = projection.photo_model(meta, Correction())
+    errors = uncertainty.metadata_error_model(meta, model.intrinsics.source, True)
+    # Rows from the image's top (the sky) to its bottom (ground far away).
+    rows = np.linspace(10.0, 3640.0, 40)
+    prop = uncertainty.propagate(model, Correction(), meta, errors, np.full(40, 2736.0), rows,
+                                 terrain.Plane(meta.ground_z))
+    s = uncertainty.summarise(prop.cov)
+    assert (~prop.ok).any() and prop.ok.any()
+    no_bar = prop.ok & ~np.isfinite(s.h95_m)
+    assert no_bar.any(), "rays just below the horizon get no linear error bar"
+    assert {prop.flags[i] for i in np.nonzero(no_bar)[0]} <= {
+        uncertainty.FLAG_GRAZING, uncertainty.FLAG_NONLINEAR}
+    # Where there is a bar it grows toward the horizon.
+    bar = np.isfinite(s.h95_m)
+    assert np.all(np.diff(s.h95_m[bar][::-1]) > 0)
+
+
+def test_error_bar_grows_on_a_slope_facing_away(tmp_path):
+    meta = photo(tmp_path, pitch=-45.0, yaw=0.0)
+    model = projection.photo_model(meta, Correction())
+    errors = uncertainty.metadata_error_model(meta, model.intrinsics.source, False, 0.5, 1.0)
+    x, y = geodesy.lonlat_to_utm(meta.lon, meta.lat, meta.utm_epsg)
+    n = 200
+
+    def ramp(slope):  # rising toward the north (where the camera looks) by ``slope``
+        rows = np.arange(n)
+        z = meta.ground_z + slope * (500.0 - rows[:, None] * 5.0) * np.ones((1, n))
+        return terrain.Dem(z, x - 500.0, y + 500.0, 5.0, 5.0)
+
+    def h95(surface):
+        prop = uncertainty.propagate(model, Correction(), meta, errors, [2736.0], [1824.0],
+                                     surface)
+        return uncertainty.summarise(prop.cov).h95_m[0]
+
+    # Falling away from the camera the ray meets it at a lower angle.
+    assert h95(ramp(-0.5)) > h95(ramp(0.0)) > h95(ramp(0.5))
+
+
+def test_metadata_classes_give_their_sources(tmp_path):
+    rtk = photo(tmp_path, rtk_flag=50, rtk_std=(0.02, 0.03, 0.04))
+    gps = dataclasses.replace(rtk, rtk_flag=16)
+    on_dem = [uncertainty.metadata_error_model(m, "dewarp", False) for m in (rtk, gps)]
+    # RTK: the drone's σ (lon, lat, hgt), no common offset.
+    np.testing.assert_allclose(on_dem[0].photo_sigma[3:], [0.03, 0.02, 0.04])
+    assert on_dem[0].parameter_cov[adjustment.NAMES.index("offset_east_m")][
+        adjustment.NAMES.index("offset_east_m")] == 0.0
+    # GNSS: the datasheet's σ in total, half the variance common, half the photo's.
+    east = adjustment.NAMES.index("offset_east_m")
+    total = on_dem[1].parameter_cov[east, east] + on_dem[1].photo_sigma[3] ** 2
+    assert total == pytest.approx(uncertainty.GNSS_HORIZONTAL_SIGMA_M ** 2)
+    focal = adjustment.NAMES.index("focal_scale")
+    assert on_dem[0].parameter_cov[focal, focal] == pytest.approx(0.003 ** 2)
+    f35 = uncertainty.metadata_error_model(gps, "focal35", True)
+    assert f35.parameter_cov[focal, focal] == pytest.approx(0.025 ** 2)
+    assert f35.photo_sigma[5] == uncertainty.RELATIVE_ALTITUDE_SIGMA_M
+
+
+def test_widening_is_one_for_a_known_sigma_and_large_for_few_photos():
+    assert uncertainty.widening_factor(math.inf) == 1.0
+    assert uncertainty.widening_factor(1000.0) == pytest.approx(1.0, abs=0.01)
+    assert uncertainty.widening_factor(6.0) > 1.5 > uncertainty.widening_factor(30.0) > 1.0
+
+
+def test_point_error_for_the_dock(tmp_path):
+    meta = photo(tmp_path, pitch=-90.0)
+    ground = mapping.GroundSpec(Ground.PLANE)
+    mapper = mapping.mapper_for(meta, None, ground, meta.utm_epsg)
+    e = mapping.point_error(mapper, None, ground, 2736.0, 1824.0)
+    assert e.flag is None and e.z95_m is None
+    assert 0.5 < e.h95_m < 20.0
+    assert e.minor_m <= e.major_m and 0.0 <= e.azimuth_deg < 180.0
+    sky = mapping.point_error(mapping.mapper_for(photo(tmp_path, pitch=0.0), None, ground,
+                                                 meta.utm_epsg), None, ground, 2736.0, 10.0)
+    assert sky.h95_m is None
+
+
+def test_ground_to_pixel_error_matches_pixel_to_ground(tmp_path):
+    """A ground point's pixel error, mapped back through the pixel's
+    ground Jacobian, is the ground error of the camera's errors (the
+    pixel's own σ left out)."""
+    meta = photo(tmp_path, pitch=-70.0)
+    ground = mapping.GroundSpec(Ground.PLANE)
+    mapper = mapping.mapper_for(meta, None, ground, meta.utm_epsg)
+    points, ok, _ = mapper.pixel_to_ground([1000.0, 2736.0], [800.0, 1824.0])
+    px95 = mapping.pixel_errors_px95(mapper, None, ground, points, [False, False])
+    settings = mapping.ErrorSettings(pixel_sigma_px=0.0)
+    h95 = mapping.ground_errors(mapper, None, ground, [1000.0, 2736.0], [800.0, 1824.0],
+                                settings).h95_m
+    gsd = mapper.gsd_m()
+    assert np.all(np.isfinite(px95))
+    # The same error in pixels and in metres, a GSD apart (to the GSD's change over the image).
+    np.testing.assert_allclose(px95[1] * gsd, h95[1], rtol=0.1)

@@ -50,6 +50,14 @@ GROUND_POINT_FIELDS = (
     ("y", "double"), ("z", "double"), ("lat", "double"), ("lon", "double"),
     ("range_m", "double"), ("method", "string"), ("flags", "string"))
 
+# Error bars (README "Error bars"), after the fields above in the outputs
+# of pixelstoground, footprints and groundtopixel.
+GROUND_POINT_ERROR_FIELDS = (
+    ("err_h95_m", "double"), ("err_major_m", "double"), ("err_minor_m", "double"),
+    ("err_azimuth_deg", "double"), ("err_z95_m", "double"))
+FOOTPRINT_ERROR_FIELDS = (("err_h95_max_m", "double"),)
+PIXEL_ERROR_FIELDS = (("err_px95", "double"),)
+
 # groundtopixel: one row per ground point and photo.
 PIXEL_FIELDS = (("photo", "string"), ("col", "double"), ("row", "double"),
                 ("range_m", "double"), ("visible", "bool"))

@@ -374,6 +374,8 @@ class MappingAlgorithm(DirectGeoAlgorithm):
     TAKEOFF_Z = "TAKEOFF_Z"
     FLYING_HEIGHT = "FLYING_HEIGHT"
     YAW_SOURCE = "YAW_SOURCE"
+    PIXEL_SIGMA = "PIXEL_SIGMA"
+    DEM_SIGMA = "DEM_SIGMA"
 
     ALTITUDE_OPTIONS = ("Absolute altitude (as recorded)", "Take-off height + relative altitude")
     YAW_OPTIONS = ("The calibration's (else gimbal yaw)", "Gimbal yaw", "Flight (aircraft) yaw")
@@ -432,6 +434,33 @@ class MappingAlgorithm(DirectGeoAlgorithm):
             "Which yaw the rigorous model uses: the calibration's choice (the gimbal's "
             "without a calibration), the gimbal's "
             "(GimbalYawDegree) or the aircraft's (FlightYawDegree).", advanced=True)
+
+    def add_error_parameters(self, pixel: bool = True):
+        """The advanced PIXEL_SIGMA and DEM_SIGMA of the error bars
+        (README "Error bars"; ``mapping.ErrorSettings``)."""
+        if pixel:
+            self.add(QgsProcessingParameterNumber(
+                self.PIXEL_SIGMA, self.tr("Pixel σ for error bars (px)"),
+                type=QgsProcessingParameterNumber.Type.Double, minValue=0.0,
+                defaultValue=mapping.ErrorSettings().pixel_sigma_px),
+                "How far a given pixel may be from the one meant (1 σ, pixels); default 0.5 "
+                "px, a point picked by eye on a sharp photo.", advanced=True)
+        self.add(QgsProcessingParameterNumber(
+            self.DEM_SIGMA, self.tr("DEM height σ for error bars (m)"),
+            type=QgsProcessingParameterNumber.Type.Double, minValue=0.0,
+            defaultValue=mapping.ErrorSettings().dem_sigma_m),
+            "The DEM's height error (1 σ, metres) in the error bars; default 1 m. Use your "
+            "DEM's stated accuracy (σ ≈ LE90 / 1.645): a drone survey's DSM 0.05–0.2 m, "
+            "Copernicus GLO-30 about 2.4 m, SRTM about 5–10 m.", advanced=True)
+
+    def error_settings(self, parameters, context) -> mapping.ErrorSettings:
+        """The run's PIXEL_SIGMA and DEM_SIGMA (the defaults where absent)."""
+        default = mapping.ErrorSettings()
+        pixel = self.parameterAsDouble(parameters, self.PIXEL_SIGMA, context) \
+            if parameters.get(self.PIXEL_SIGMA) not in (None, "") else default.pixel_sigma_px
+        dem = self.parameterAsDouble(parameters, self.DEM_SIGMA, context) \
+            if parameters.get(self.DEM_SIGMA) not in (None, "") else default.dem_sigma_m
+        return mapping.ErrorSettings(pixel_sigma_px=pixel, dem_sigma_m=dem)
 
     def add_max_range(self, default_m: float, help_text: str):
         """The advanced MAX_RANGE parameter (metres)."""

@@ -15,6 +15,7 @@ from qgis.core import (
 
 from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import (
+    FOOTPRINT_ERROR_FIELDS,
     FOOTPRINT_FIELDS,
     PAPER_BASIS_FIELDS,
     finite_or_none,
@@ -43,14 +44,17 @@ class FootprintsAlgorithm(MappingAlgorithm):
             "Ground sample distance at the image centre and area are in the output; an "
             "edge whose rays leave the DEM (or meet no-data) goes on at the height where it "
             "left it, an oblique photo's edge that sees the horizon is cut at the maximum "
-            "range; both are flagged 'clipped'. Photos whose metadata cannot give a camera "
-            "model are named in the log and skipped.")
+            "range; both are flagged 'clipped'. err_h95_max_m is the largest 95 % horizontal "
+            "error radius over the outline's vertices (README 'Error bars'; empty when a "
+            "vertex has none: clipped, grazing or at the horizon). Photos whose metadata "
+            "cannot give a camera model are named in the log and skipped.")
 
     def initAlgorithm(self, config=None):
         self.add_photo_parameters()
         self.add_max_range(mapping.DEFAULT_FOOTPRINT_RANGE_M,
                            "Footprint edges whose rays reach farther (or above the horizon) "
                            "are cut at this horizontal distance from the camera.")
+        self.add_error_parameters()
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Footprints"), QgsProcessing.SourceType.TypeVectorPolygon),
             "Polygon layer, one feature per photo.")
@@ -61,7 +65,9 @@ class FootprintsAlgorithm(MappingAlgorithm):
         setup = self.mapping_setup(parameters, context, feedback)
         max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
         paper = setup.method == Method.PAPER
-        fields = make_fields(FOOTPRINT_FIELDS + (PAPER_BASIS_FIELDS if paper else ()))
+        settings = self.error_settings(parameters, context)
+        fields = make_fields(FOOTPRINT_FIELDS + FOOTPRINT_ERROR_FIELDS
+                             + (PAPER_BASIS_FIELDS if paper else ()))
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
                                          compat.WkbType.Polygon, setup.target_crs)
         to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
@@ -85,7 +91,9 @@ class FootprintsAlgorithm(MappingAlgorithm):
                       gsd * 100.0 if math.isfinite(gsd) else None, area,
                       meta.abs_alt, meta.rel_alt, meta.yaw, meta.pitch, meta.roll,
                       "clipped" if clipped else None, float(cam[0]), float(cam[1]),
-                      float(cam[2]), meta.path]
+                      float(cam[2]), meta.path,
+                      mapping.footprint_error_max_m(mapper, setup.doc, setup.ground, settings,
+                                                    max_range_m=max_range)]
             if paper:
                 basis = mapper.attributes()
                 values += [basis.get(name) for name, _ in PAPER_BASIS_FIELDS]

@@ -14,7 +14,7 @@ from qgis.core import (
 )
 
 from ..adapter import qgis_io, styles
-from ..adapter.fields import PIXEL_FIELDS, finite_or_none, make_fields
+from ..adapter.fields import PIXEL_ERROR_FIELDS, PIXEL_FIELDS, finite_or_none, make_fields
 from ..core import mapping
 from ..core.io.photos import photo_key
 from .base import MappingAlgorithm
@@ -39,7 +39,11 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             "comes from a 'z' field, else the geometry's Z, else the DEM, else each photo's "
             "metadata ground plane. Without PHOTO_FIELD every photo that sees a point gets a "
             "row (a point no photo sees gets one row with an empty photo); with it, the "
-            "named photo only. The exact inverse of 'Pixels to ground', lens included.")
+            "named photo only. The exact inverse of 'Pixels to ground', lens included. "
+            "err_px95 is the radius (pixels) holding 95 % of where the point may really "
+            "appear, from the calibration's uncertainty (or the metadata's class) and, for "
+            "a height taken from the DEM, DEM_SIGMA (README 'Error bars'); empty under the "
+            "paper method and where it cannot be computed.")
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFeatureSource(
@@ -51,10 +55,12 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             self.PHOTO_FIELD, self.tr("Photo field"), parentLayerParameterName=self.INPUT,
             optional=True),
             "Optional field naming, per point, the one photo to look in.")
+        self.add_error_parameters(pixel=False)
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Pixels"), QgsProcessing.SourceType.TypeVectorPoint),
-            "The input's fields with photo, col, row, range_m and visible (same-named input "
-            "fields are replaced), one feature per point and photo, the input's geometry.")
+            "The input's fields with photo, col, row, range_m, visible and err_px95 "
+            "(same-named input fields are replaced), one feature per point and photo, the "
+            "input's geometry.")
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Features written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 
@@ -71,7 +77,8 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             raise QgsProcessingException(self.tr("Cancelled."))
         features, xy, given_z = found
 
-        own = make_fields(PIXEL_FIELDS)
+        settings = self.error_settings(parameters, context)
+        own = make_fields(PIXEL_FIELDS + PIXEL_ERROR_FIELDS)
         names = {f.name().lower() for f in own}
         kept = [i for i, f in enumerate(source.fields()) if f.name().lower() not in names]
         fields = QgsFields()
@@ -86,7 +93,7 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
                 raise QgsProcessingException(self.tr("No field '{0}'.").format(photo_field))
             wanted = [photo_key(str(f.attributes()[index] or "")) for f in features]
 
-        # rows[i] = list of (photo, col, row, range, visible) for feature i
+        # rows[i] = list of (photo, col, row, range, visible, err_px95) for feature i
         rows = [[] for _ in features]
 
         def locate(meta, mapper):
@@ -94,9 +101,16 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
                 [i for i, key in enumerate(wanted) if key == photo_key(meta.photo)], dtype=int)
             points = mapping.ground_points(xy[idx], given_z[idx], mapper.surface)
             col, row, _, _, visible, rng = mapper.sees(points)
+            shown = visible if wanted is None else np.isfinite(col)
+            px95 = np.full(len(idx), np.nan)
+            if shown.any():
+                px95[shown] = mapping.pixel_errors_px95(
+                    mapper, setup.doc, setup.ground, points[shown],
+                    ~np.isfinite(given_z[idx][shown]), settings)
             for j, i in enumerate(idx):
                 if wanted is not None or visible[j]:
-                    rows[i].append((meta.photo, col[j], row[j], rng[j], bool(visible[j])))
+                    rows[i].append((meta.photo, col[j], row[j], rng[j], bool(visible[j]),
+                                    px95[j]))
 
         # A photo no point asks for is not mapped (nor skipped for its metadata).
         metas = setup.metas if wanted is None else [
@@ -112,12 +126,14 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
         for feature, found in zip(features, rows):
             attrs = feature.attributes()
             base = [attrs[i] for i in kept]
-            for photo, col, row, rng, visible in found or [(None, None, None, None, False)]:
+            for photo, col, row, rng, visible, px95 in found or [
+                    (None, None, None, None, False, None)]:
                 out = QgsFeature(fields)
                 out.setGeometry(feature.geometry())
                 numbers = [None if v is None else finite_or_none(float(v))
                            for v in (col, row, rng)]
-                out.setAttributes(base + [photo] + numbers + [visible])
+                error = None if px95 is None else finite_or_none(float(px95))
+                out.setAttributes(base + [photo] + numbers + [visible, error])
                 sink.addFeature(out, QgsFeatureSink.Flag.FastInsert)
                 count += 1
         styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)

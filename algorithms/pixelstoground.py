@@ -21,12 +21,14 @@ from qgis.core import (
 
 from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import (
+    GROUND_POINT_ERROR_FIELDS,
     GROUND_POINT_FIELDS,
     find_field,
     finite_or_none,
     make_fields,
     number,
 )
+from ..core import mapping
 from ..core.codes import Ground
 from ..core.geometry import geodesy, terrain
 from ..core.io.photos import index_by_key, photo_key
@@ -57,7 +59,12 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             "X and Y in the photos' UTM zone). A pixel outside the image or whose ray misses "
             "the ground (above the horizon, off the DEM) is kept with an empty geometry and a "
             "'flags' text; rows naming a photo that is not in the folder are skipped and "
-            "counted.")
+            "counted. Every point gets an error bar (README 'Error bars'): err_h95_m, the "
+            "radius holding 95 % of its horizontal error, the 95 % ellipse (err_major_m, "
+            "err_minor_m, err_azimuth_deg clockwise from the UTM grid's north) and on a DEM "
+            "err_z95_m, propagated from the calibration's uncertainty (or the metadata's "
+            "class without one), the pixel's σ (PIXEL_SIGMA) and the DEM's (DEM_SIGMA); "
+            "empty, with a flag, where the ray grazes the ground or nears the horizon.")
 
     def initAlgorithm(self, config=None):
         self.add_photo_parameters(dem=False)
@@ -83,10 +90,12 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         self.add_max_range(terrain.DEFAULT_MAX_RANGE_M,
                            "Rays that do not meet the ground within this distance are "
                            "flagged.")
+        self.add_error_parameters()
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Ground points"), QgsProcessing.SourceType.TypeVectorPoint),
-            "Point layer: photo, col, row, x, y, z, lat, lon, range_m, method, flags and the "
-            "input's other fields.")
+            "Point layer: photo, col, row, x, y, z, lat, lon, range_m, method, flags, "
+            "err_h95_m, err_major_m, err_minor_m, err_azimuth_deg, err_z95_m and the input's "
+            "other fields.")
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Points written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Rows skipped")))
 
@@ -107,8 +116,9 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
                                          .format(", ".join(missing)))
         setup = self.mapping_setup(parameters, context, feedback, known=known, value=value)
         max_range = self.parameterAsDouble(parameters, self.MAX_RANGE, context)
+        settings = self.error_settings(parameters, context)
 
-        own = make_fields(GROUND_POINT_FIELDS)
+        own = make_fields(GROUND_POINT_FIELDS + GROUND_POINT_ERROR_FIELDS)
         own_names = {f.name().lower() for f in own}
         kept = [i for i, f in enumerate(in_fields) if f.name().lower() not in own_names]
         fields = QgsFields(own)
@@ -159,7 +169,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         def write(meta, mapper):
             written.append(self._write_photo_points(sink, fields, mapper, meta,
                                                     rows_of[meta.path], setup, max_range,
-                                                    to_target))
+                                                    to_target, settings))
 
         def skip_text(meta, reason):
             nonlocal skipped
@@ -175,7 +185,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: skipped}
 
     def _write_photo_points(self, sink, fields, mapper, meta, rows, setup, max_range,
-                            to_target):
+                            to_target, settings):
         cols = np.array([r[1] if r[1] is not None else np.nan for r in rows], dtype=float)
         rws = np.array([r[2] if r[2] is not None else np.nan for r in rows], dtype=float)
         numeric = np.isfinite(cols) & np.isfinite(rws)
@@ -187,6 +197,14 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         if on_image.any():
             p, o, r = mapper.pixel_to_ground(cols[on_image], rws[on_image], max_range)
             points[on_image], ok[on_image], rng[on_image] = p, o, r
+        bars = np.full((len(rows), len(GROUND_POINT_ERROR_FIELDS)), np.nan)
+        bar_flags = np.full(len(rows), None, dtype=object)
+        if ok.any():
+            e = mapping.ground_errors(mapper, setup.doc, setup.ground, cols[ok], rws[ok],
+                                      settings, max_range)
+            bars[ok] = np.column_stack([e.h95_m, e.major_m, e.minor_m, e.azimuth_deg,
+                                        e.z95_m])
+            bar_flags[ok] = e.flags
         lon = np.full(len(rows), np.nan)
         lat = np.full(len(rows), np.nan)
         if ok.any():
@@ -203,7 +221,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
                 feature.setGeometry(geometry)
                 at = geometry.constGet()
                 xyz = [at.x(), at.y(), float(points[i, 2])]
-                flag = None
+                flag = bar_flags[i]
             elif ok[i]:
                 flag = "no finite coordinates in the output CRS"
             elif not numeric[i]:
@@ -214,7 +232,8 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
                 flag = "no ground (above the horizon, beyond the range or off the DEM)"
             values = [meta.photo, col, row] + xyz + [
                 float(lat[i]) if placed else None, float(lon[i]) if placed else None,
-                float(rng[i]) if placed else None, mapper.method, flag] + extra
+                float(rng[i]) if placed else None, mapper.method, flag] + [
+                float(v) if placed else None for v in bars[i]] + extra
             feature.setAttributes([finite_or_none(v) for v in values])
             sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
             written += 1

@@ -39,7 +39,7 @@ def test_a_failed_write_keeps_the_old_file(tmp_path):
     ("{\"rmse_m\": NaN}", "not a valid calibration file"),
     ("[1, 2]", "not a DirectGeo calibration file"),
     (json.dumps({"format": "other"}), "not a DirectGeo calibration file"),
-    (json.dumps(dict(GOOD, format="directgeo-calibration", version=3)), "newer DirectGeo"),
+    (json.dumps(dict(GOOD, format="directgeo-calibration", version=4)), "newer DirectGeo"),
     (json.dumps(dict(GOOD, format="directgeo-calibration", version="1")), "invalid version"),
     (json.dumps(dict(GOOD, format="directgeo-calibration", version=1, method="magic")),
      "unknown method"),
@@ -266,6 +266,62 @@ def test_a_bad_field_is_refused_naming_the_file_and_the_field(tmp_path, base, wh
                                                               field):
     path = tmp_path / "bad.json"
     path.write_text(with_text(fixture(base), where, text))
+    refused(path, field)
+
+
+def version_3(cov=None, **photo):
+    """The version 2 fixture with an uncertainty block (version 3) for its
+    fitted parameters: a diagonal covariance unless ``cov`` is given."""
+    doc = fixture(RIGOROUS)
+    n = len(doc["free"])
+    sigma = {"attitude_rad": [0.003, 0.004, 0.006], "attitude_dof": 9.0,
+             "position_m": None, "position_dof": None}
+    sigma.update(photo)
+    return dict(doc, version=3, uncertainty={
+        "covariance": {"names": list(doc["free"]),
+                       "matrix": cov if cov is not None else
+                       [[1e-6 if i == j else 0.0 for j in range(n)] for i in range(n)]},
+        "held_sigma": {"level_east_rad": 0.001}, "photo_sigma": sigma})
+
+
+def test_a_version_3_file_with_its_uncertainty_is_read(tmp_path):
+    path = str(tmp_path / "v3.json")
+    cf.write_calibration(path, version_3())
+    doc = cf.read_calibration(path)
+    assert doc["version"] == 3 and doc["uncertainty"]["covariance"]["names"] == doc["free"]
+    assert cf.PARAMETER_NAMES == __import__(
+        "directgeo.core.rigorous.adjustment", fromlist=["NAMES"]).NAMES
+
+
+@pytest.mark.parametrize("change, field", [
+    (lambda d: d["uncertainty"]["covariance"]["matrix"][0].__setitem__(1, 1e-3),
+     "symmetric"),
+    (lambda d: d["uncertainty"]["covariance"]["matrix"][0].__setitem__(0, -1e-6),
+     "positive semi-definite"),
+    (lambda d: d["uncertainty"]["covariance"]["matrix"].pop(), "one per fitted parameter"),
+    (lambda d: d["uncertainty"]["covariance"]["names"].reverse(), "fitted parameters"),
+    (lambda d: d["uncertainty"]["covariance"]["names"].__setitem__(0, "magic"),
+     "uncertainty.covariance.names"),
+    (lambda d: d["uncertainty"]["held_sigma"].__setitem__("level_east_rad", -1.0),
+     "uncertainty.held_sigma.level_east_rad"),
+    (lambda d: d["uncertainty"]["held_sigma"].__setitem__("nothing", 1.0),
+     "uncertainty.held_sigma"),
+    (lambda d: d["uncertainty"]["photo_sigma"].__setitem__("attitude_rad", [0.1, 0.1]),
+     "uncertainty.photo_sigma.attitude_rad"),
+    (lambda d: d["uncertainty"]["photo_sigma"].__setitem__("position_m", [1.0, -1.0, 1.0]),
+     "uncertainty.photo_sigma.position_m[1]"),
+    (lambda d: d["uncertainty"]["photo_sigma"].__setitem__("attitude_dof", -2),
+     "uncertainty.photo_sigma.attitude_dof"),
+    (lambda d: d["uncertainty"].__setitem__("covariance", [1]), "uncertainty.covariance"),
+    (lambda d: d.__setitem__("uncertainty", "none"), "uncertainty"),
+])
+def test_a_bad_uncertainty_is_refused_naming_its_field(tmp_path, change, field):
+    doc = version_3()
+    n = len(doc["free"])
+    assert n >= 2
+    change(doc)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(doc))
     refused(path, field)
 
 

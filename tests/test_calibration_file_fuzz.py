@@ -3,7 +3,9 @@ tests/test_fuzz.py fuzzes the photo parsers: a calibration file may come
 from anyone.
 
 Inputs are valid documents — the fixture files of tests/fixtures (both
-methods, versions 1 and 2) and small generated ones — mutated structurally
+methods, versions 1 and 2) and small generated ones (version 3 with the
+fit's uncertainty: a covariance of the fitted parameters, the photos' σ) —
+mutated structurally
 (a value at a random place replaced by a random JSON value: huge, tiny or
 negative numbers, numbers beyond a float, NaN and infinities, strings,
 lists, objects, null, booleans, deep nesting; keys deleted; keys added) and
@@ -15,7 +17,8 @@ CalibrationFileError naming the file, in bounded time; a document it
 returns is usable — ``mapping.check_calibration`` passes or raises
 CalibrationError, and then the photo's mapper (a real photo from
 ``photofactory``) maps pixels and its footprint to finite numbers, a miss
-flagged as such, raising nothing but a DirectGeoError and warning nothing.
+flagged as such, its error bars finite or NaN (never infinite), raising
+nothing but a DirectGeoError and warning nothing.
 
 Deterministic (``derandomize``); ``DIRECTGEO_FUZZ_EXAMPLES`` inputs per test
 (300 by default, ``make fuzz`` runs 20 000).
@@ -34,7 +37,9 @@ from hypothesis import strategies as st
 from photofactory import PhotoSpec, write_photo
 
 from directgeo.core import mapping
+from directgeo.core.codes import Ground
 from directgeo.core.errors import CalibrationError, CalibrationFileError, DirectGeoError
+from directgeo.core.geometry import terrain
 from directgeo.core.io import calibration_file as cf
 from directgeo.core.io.metadata import read_photo
 
@@ -57,6 +62,8 @@ def _fixture(name):
 
 FIXTURES = {name: _fixture(name) for name in FIXTURE_NAMES}
 CAMERA = {"make": "DJI", "model": "FC6310R", "width": 400, "height": 300}
+# A DEM of the photo's metadata plane (PhotoSpec: 186.57 − 99.96 m) under it.
+FLAT_DEM = terrain.Dem(np.full((50, 50), 86.61), 292200.0, 2731600.0, 20.0, 20.0)
 
 # -- small valid documents ----------------------------------------------------
 finite = st.floats(allow_nan=False, allow_infinity=False)
@@ -85,10 +92,35 @@ def rigorous_docs(draw):
     size = (p["reference_size"] if "reference_size" in keep else None) or (
         CAMERA["width"], CAMERA["height"])
     p["principal_offset_px"] = [draw(within(side / 2.0)) for side in size]
-    return {"format": cf.FORMAT, "version": draw(st.sampled_from((1, 2))),
-            "method": "rigorous", "camera": CAMERA,
-            "parameters": {k: v for k, v in p.items() if k in keep},
-            "rmse_m": draw(st.none() | finite), "photos": []}
+    doc = {"format": cf.FORMAT, "version": draw(st.sampled_from((1, 2, 3))),
+           "method": "rigorous", "camera": CAMERA,
+           "parameters": {k: v for k, v in p.items() if k in keep},
+           "rmse_m": draw(st.none() | finite), "photos": []}
+    if doc["version"] == 3:
+        doc.update(draw(uncertainties()))
+    return doc
+
+
+@st.composite
+def uncertainties(draw):
+    """``free`` and a version 3 ``uncertainty`` within the file's bounds:
+    any fitted parameters, a covariance B·Bᵀ (positive semi-definite, of
+    any rank), the photos' σ and degrees of freedom."""
+    names = draw(st.lists(st.sampled_from(cf.PARAMETER_NAMES), unique=True, max_size=6))
+    n = len(names)
+    b = np.array(draw(st.lists(st.floats(-0.1, 0.1), min_size=n * n, max_size=n * n)))
+    b = b.reshape(n, n) * draw(st.sampled_from((1e-6, 1e-3, 1.0, 30.0)))
+    sigma = st.floats(0.0, 0.5)
+    dof = st.none() | st.floats(0.0, 1e6)
+    return {"free": names, "uncertainty": {
+        "covariance": {"names": names, "matrix": (b @ b.T).tolist()},
+        "held_sigma": draw(st.dictionaries(st.sampled_from(cf.PARAMETER_NAMES),
+                                           st.floats(0.0, 1.0), max_size=3)),
+        "photo_sigma": {"attitude_rad": draw(st.lists(sigma, min_size=3, max_size=3)),
+                        "attitude_dof": draw(dof),
+                        "position_m": draw(st.none() | st.lists(st.floats(0.0, 1e4),
+                                                                min_size=3, max_size=3)),
+                        "position_dof": draw(dof)}}}
 
 
 @st.composite
@@ -136,7 +168,9 @@ KEYS = ("format", "version", "method", "camera", "width", "height", "make", "mod
         "parameters", "mounting", "yaw_source", "boresight_rad", "focal_scale",
         "principal_offset_px", "k1_delta", "position_offset_m", "level_tilt_rad",
         "gimbal_follow", "time_offset_s", "reference_size", "view", "d", "s", "c", "tx_rad",
-        "ty_rad", "photos", "rmse_m", "sigma", "notes", "", "\u0000", "k" * 300)
+        "ty_rad", "photos", "rmse_m", "sigma", "notes", "uncertainty", "covariance", "names",
+        "matrix", "held_sigma", "photo_sigma", "attitude_rad", "position_m", "attitude_dof",
+        "position_dof", "free", "", "\u0000", "k" * 300)
 
 
 def places(node, trail=()):
@@ -278,6 +312,13 @@ def read_and_map(data: bytes, scratch) -> str:
         assert not np.isinf(vertices).any(), vertices
         assert clipped or np.all(np.isfinite(vertices)), vertices
         assert isinstance(mapper.attributes(), dict)
+        for known in (Ground.PLANE, Ground.DEM):
+            ground = mapping.GroundSpec(known, dem=FLAT_DEM)
+            errors = timed(mapping.ground_errors, mapper, doc, ground, col, row)
+            for values in (errors.h95_m, errors.major_m, errors.minor_m, errors.azimuth_deg,
+                           errors.z95_m):
+                assert not np.isinf(values).any(), values
+            assert np.all(np.isnan(errors.h95_m[~ok])), errors.h95_m
     return "mapped"
 
 

@@ -223,7 +223,7 @@ def test_flight_biases_are_learnt_and_applied_through_qgis_process(tmp_path):
     qgis_process_json("run", "directgeo:calibrate", "--", "PHOTOS=%s" % folder,
                       "REFERENCE=%s" % gcps, "OUTPUT=%s" % cal)
     doc = json.load(open(cal))
-    assert doc["version"] == 2
+    assert doc["version"] == 3  # flight biases (2) and the fit's uncertainty (3)
     assert {"level_east_rad", "level_north_rad", "gimbal_follow",
             "time_offset_s"} <= set(doc["free"])
     assert doc["parameters"]["time_offset_s"] == pytest.approx(0.08, abs=0.03)
@@ -258,7 +258,7 @@ def test_real_p4rtk_frames_through_qgis_process(tmp_path):
     qgis_process_json("run", "directgeo:calibrate", "--", "PHOTOS=%s" % folder,
                       "REFERENCE=%s" % gcps, "DEM=%s" % dsm, "OUTPUT=%s" % cal)
     doc = json.load(open(cal))
-    assert doc["version"] == 2 and "time_offset_s" in doc["free"]
+    assert doc["version"] == 3 and "time_offset_s" in doc["free"]
     pixels = tmp_path / "pixels.csv"
     pixels.write_text("photo,col,row\n" + "".join(
         "%s.JPG,%.2f,%.2f\n" % (held, c, r) for c, r in zip(*truth.evaluation_pixels())))

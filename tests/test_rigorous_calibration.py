@@ -1,6 +1,7 @@
 """The rigorous calibration against a virtual drone whose truth is known, and
 against the real Phantom 4 RTK frames with their SfM reconstruction."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -211,12 +212,14 @@ def test_level_tilt_gimbal_follow_and_time_offset_are_learnt_when_present(tmp_pa
         assert abs(result.values[name] - value) < 4 * result.sigma[name], name
     assert math.degrees(result.values["boresight_x_rad"]) == pytest.approx(0.3, abs=0.15)
     assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])
-    # Older readers know no attitude biases: such a file is version 2.
+    # Older readers know no attitude biases: such a file is version 2 —
+    # 3 with the fit's uncertainty (error bars), which every new file has.
     path = str(tmp_path / "cal.json")
     camera = {"make": "DJI", "model": "FC-VIRTUAL", "width": 4000, "height": 3000}
     calibration_file.write_calibration(path, dict(result.to_doc(), camera=camera))
     doc = calibration_file.read_calibration(path)
-    assert doc["version"] == 2
+    assert doc["version"] == 3
+    assert dataclasses.replace(result, uncertainty=None).to_doc()["version"] == 2
     assert calibration.correction_from_doc(doc) == result.correction
 
 
@@ -244,7 +247,7 @@ def test_flight_biases_stay_out_when_the_flight_has_none(tmp_path):
     assert result.correction.gimbal_follow == 0.0
     assert result.correction.time_offset_s == 0.0
     assert any("not significant, held at zero" in n for n in result.notes)
-    assert result.to_doc()["version"] == 1
+    assert dataclasses.replace(result, uncertainty=None).to_doc()["version"] == 1
     assert np.median(errors["calibrated"]) < 0.25 * np.median(errors["metadata"])
 
 

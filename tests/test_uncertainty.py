@@ -5,6 +5,7 @@ near grazing and the horizon, and the error model's sources."""
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ from directgeo.core import mapping
 from directgeo.core.codes import Ground
 from directgeo.core.geometry import geodesy, rotation, terrain
 from directgeo.core.io.metadata import read_photo
-from directgeo.core.rigorous import adjustment, projection, uncertainty
+from directgeo.core.rigorous import adjustment, calibration, projection, uncertainty
 from directgeo.core.rigorous.projection import Correction
 
 DEWARP = (3657.02, 3650.62, -4.03, 23.1, -0.267098, 0.111977, 0.000924881, 0.0000882056,
@@ -285,3 +286,38 @@ def test_ground_to_pixel_error_matches_pixel_to_ground(tmp_path):
     assert np.all(np.isfinite(px95))
     # The same error in pixels and in metres, a GSD apart (to the GSD's change over the image).
     np.testing.assert_allclose(px95[1] * gsd, h95[1], rtol=0.1)
+
+
+def test_a_calibration_stores_its_uncertainty_and_old_files_propagate_metadata_sigma(tmp_path):
+    import calibration_fixtures as fx
+    import scenarios
+
+    from directgeo.core.io import calibration_file as cf
+    drone = fx.rigorous_flights()["rigorous_v1"][0]
+    metas = fx.read_flight(drone, tmp_path / "photos")
+    ref = [0, 5, 9, 14]
+    obs = scenarios.gcp_observations(drone, ref, np.random.default_rng(3))
+    result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg)
+    path = str(tmp_path / "cal.json")
+    cf.write_calibration(path, dict(result.to_doc(), camera=cf.camera_of(metas[0])))
+    doc = cf.read_calibration(path)
+    assert doc["version"] == 3
+    unc = doc["uncertainty"]
+    assert unc["covariance"]["names"] == result.free
+    # The σ in the file are those the calibration reports.
+    sigma = np.sqrt(np.diag(np.array(unc["covariance"]["matrix"])))
+    np.testing.assert_allclose(sigma, [result.sigma[n] for n in result.free], rtol=1e-9)
+    ground = mapping.GroundSpec(Ground.PLANE)
+    mapper = mapping.mapper_for(metas[2], doc, ground, drone.epsg)
+    calibrated = mapping.error_model(mapper, doc, ground)
+    assert calibrated.source == "calibration" and calibrated.photo_widening > 1.0
+    old = cf.read_calibration(os.path.join(os.path.dirname(__file__), "fixtures",
+                                           fx.FIXTURES["rigorous_v2"]))
+    assert mapping.error_model(mapping.mapper_for(metas[2], old, ground, drone.epsg), old,
+                               ground).source == "metadata"
+    # Calibrated error bars are tighter than the metadata's.
+    col, row = [2000.0], [1500.0]
+    with_cal = mapping.ground_errors(mapper, doc, ground, col, row).h95_m[0]
+    without = mapping.ground_errors(mapping.mapper_for(metas[2], None, ground, drone.epsg),
+                                    None, ground, col, row).h95_m[0]
+    assert 0.0 < with_cal < without

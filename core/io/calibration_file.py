@@ -2,7 +2,7 @@
 
 Top level::
 
-    {"format": "directgeo-calibration", "version": 1 | 2,
+    {"format": "directgeo-calibration", "version": 1 | 2 | 3,
      "method": "rigorous" | "paper",
      "software": "DirectGeo x.y.z", "created": "<UTC ISO 8601>",
      "camera": {"make": ..., "model": ..., "width": px, "height": px},
@@ -12,7 +12,11 @@ Top level::
 
 Version 2 adds the rigorous method's flight biases
 (``parameters.level_tilt_rad``, ``parameters.gimbal_follow``,
-``parameters.time_offset_s``).  A file is
+``parameters.time_offset_s``).  Version 3 adds what error propagation
+needs (``uncertainty``: the fitted parameters' covariance, the σ of held
+flight biases, the photos' own σ and their degrees of freedom; see
+``core.rigorous.uncertainty``); a file without it (versions 1 and 2) maps
+as before and gets error bars from its photos' metadata class.  A file is
 written at the lowest version that can hold it, so an older DirectGeo reads
 every file it can apply correctly and refuses, with a message, those it
 cannot.
@@ -42,7 +46,7 @@ from .files import write_texts
 from .metadata import MAX_IMAGE_SIDE_PX
 
 FORMAT = "directgeo-calibration"
-VERSION = 2  # the newest this version reads
+VERSION = 3  # the newest this version reads
 METHODS = tuple(m.value for m in Method)
 
 # Keys each method must carry, checked on reading.
@@ -54,6 +58,21 @@ _REQUIRED = {
 # Mirrors core.rigorous.projection.YAW_SOURCES (io may not import rigorous;
 # tests/test_calibration_file.py checks that they agree).
 YAW_SOURCES = ("gimbal", "flight")
+# Mirrors core.rigorous.adjustment.NAMES, the parameters a covariance may
+# name (checked to agree in tests/test_calibration_file.py).
+PARAMETER_NAMES = ("boresight_x_rad", "boresight_y_rad", "boresight_z_rad", "focal_scale",
+                   "offset_up_m", "offset_east_m", "offset_north_m", "principal_col_px",
+                   "principal_row_px", "k1_delta", "level_east_rad", "level_north_rad",
+                   "gimbal_follow", "time_offset_s")
+# Bounds of the uncertainty's σ (a fit's are far inside): attitude σ (rad),
+# position σ (m), any held parameter's σ, and degrees of freedom.
+_MAX_ATTITUDE_SIGMA_RAD = 0.5
+_MAX_POSITION_SIGMA_M = 1e4
+_MAX_SIGMA = 1e4
+_MAX_DOF = 1e6
+# A covariance is symmetric and positive semi-definite to rounding: this
+# fraction of its largest eigenvalue.
+_PSD_TOLERANCE = 1e-9
 
 # A calibration file is a few hundred kilobytes and five levels deep; far
 # beyond these it is not one, and reading on would only cost memory and time
@@ -277,6 +296,8 @@ class _Check:
             self.paper(doc)
         else:
             self.rigorous(doc["parameters"], doc["camera"])
+            if "uncertainty" in doc:
+                self.uncertainty(doc["uncertainty"], doc.get("free"))
         self.informative(doc, _INFORMATIVE, "")
         photos = doc.get("photos", [])
         if not isinstance(photos, list) or not all(isinstance(p, dict) for p in photos):
@@ -373,6 +394,67 @@ class _Check:
                         [side / 2.0 for side in size or (cam["width"], cam["height"])])
         self.informative(p, _PARAMETERS_INFORMATIVE, "parameters.")
 
+    def uncertainty(self, unc, free) -> None:
+        """The rigorous fit's uncertainty (version 3): ``covariance`` of
+        the fitted parameters (``names``: the parameters ``free`` lists, in
+        its order; ``matrix``: as many rows of as many finite numbers,
+        symmetric and positive semi-definite), ``held_sigma`` (σ ≥ 0 of
+        known parameters), ``photo_sigma`` (attitude σ of three axes,
+        position σ of three or null, degrees of freedom ≥ 0 or null)."""
+        if not isinstance(unc, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object"), "uncertainty")
+        cov = unc.get("covariance")
+        if not isinstance(cov, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object"),
+                      "uncertainty.covariance")
+        names = cov.get("names")
+        if not isinstance(names, list) or not all(n in PARAMETER_NAMES for n in names) \
+                or len(set(names)) != len(names):
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must be a list of distinct parameter names"),
+                "uncertainty.covariance.names")
+        if isinstance(free, list) and names != free:
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must name the fitted parameters (free) in their order"),
+                "uncertainty.covariance.names")
+        matrix = cov.get("matrix")
+        n = len(names)
+        if not isinstance(matrix, list) or len(matrix) != n or not all(
+                isinstance(r, list) and len(r) == n and all(_is_number(x) for x in r)
+                for r in matrix):
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must be {2:d} rows of {2:d} numbers (one per fitted "
+                        "parameter)"), "uncertainty.covariance.matrix", n)
+        if n:
+            a = np.array(matrix, dtype=float)
+            largest = float(np.max(np.abs(a)))
+            if not np.all(np.isfinite(a)) or np.any(np.abs(a - a.T) > _PSD_TOLERANCE * largest):
+                self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be symmetric"),
+                          "uncertainty.covariance.matrix")
+            values = np.linalg.eigvalsh(a)
+            if values[0] < -_PSD_TOLERANCE * max(float(values[-1]), 0.0) or values[-1] < 0:
+                self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be positive semi-definite "
+                                                    "(a covariance)"),
+                          "uncertainty.covariance.matrix")
+        held = unc.get("held_sigma", {})
+        if not isinstance(held, dict) or not all(k in PARAMETER_NAMES for k in held):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object of parameter "
+                                                "names"), "uncertainty.held_sigma")
+        for name, value in held.items():
+            self.number(value, "uncertainty.held_sigma." + name, 0.0, _MAX_SIGMA)
+        photo = unc.get("photo_sigma")
+        if not isinstance(photo, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object"),
+                      "uncertainty.photo_sigma")
+        self.vector(photo.get("attitude_rad"), "uncertainty.photo_sigma.attitude_rad",
+                    [_MAX_ATTITUDE_SIGMA_RAD] * 3, lowest=0.0)
+        if photo.get("position_m") is not None:
+            self.vector(photo["position_m"], "uncertainty.photo_sigma.position_m",
+                        [_MAX_POSITION_SIGMA_M] * 3, lowest=0.0)
+        for key in ("attitude_dof", "position_dof"):
+            if photo.get(key) is not None:
+                self.number(photo[key], "uncertainty.photo_sigma." + key, 0.0, _MAX_DOF)
+
     def number(self, value, field: str, lowest: float = -math.inf,
                highest: float = math.inf) -> float:
         if not _is_number(value) or not _finite(value):
@@ -384,14 +466,14 @@ class _Check:
                 field, lowest, highest, _shown(value))
         return value
 
-    def vector(self, value, field: str, largest) -> None:
+    def vector(self, value, field: str, largest, lowest: Optional[float] = None) -> None:
         """``value`` is a list of numbers, as many as ``largest`` holds
-        their largest magnitudes."""
+        their largest magnitudes (and none below ``lowest`` when given)."""
         if not isinstance(value, (list, tuple)) or len(value) != len(largest):
             self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be a list of {2:d} numbers"),
                       field, len(largest))
         for i, (v, bound) in enumerate(zip(value, largest)):
-            self.number(v, "%s[%d]" % (field, i), -bound, bound)
+            self.number(v, "%s[%d]" % (field, i), -bound if lowest is None else lowest, bound)
 
     def informative(self, values: dict, kinds: dict, prefix: str) -> None:
         """The fields of ``values`` named in ``kinds`` (name → kind) are of

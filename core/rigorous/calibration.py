@@ -60,11 +60,13 @@ import numpy as np
 from ..codes import Method, ObservationKind
 from ..errors import QT_TRANSLATE_NOOP, CalibrationError
 from ..geometry import rotation, terrain
-from . import projection
+from . import projection, uncertainty
 from .adjustment import (
+    ATTITUDE_PARAMETERS,
     ATTITUDE_PRIOR_RAD,
     FLIGHT_BIASES,
     NAMES,
+    POSITION_PARAMETERS,
     RTK_FIXED,
     SCALE,
     Problem,
@@ -145,6 +147,8 @@ class RigorousCalibration:
     # A mounting or yaw source other than DJI's standard chosen: the RMS (px,
     # a boresight fitted) of the chosen and of the standard (None: not tried).
     search_rms_px: Optional[tuple] = None
+    # What error propagation needs (core.rigorous.uncertainty.uncertainty_doc).
+    uncertainty: Optional[dict] = None
 
     @property
     def determines_nothing(self) -> bool:
@@ -156,9 +160,11 @@ class RigorousCalibration:
         """The method's part of the calibration file (core.calibration_file);
         the caller adds camera and software."""
         c = self.correction
-        return {
-            # Version 1 readers know no attitude biases: files with them are 2.
-            "version": 2 if any(c.level_tilt_rad) or c.gimbal_follow or c.time_offset_s else 1,
+        biases = any(c.level_tilt_rad) or c.gimbal_follow or c.time_offset_s
+        doc = {
+            # Version 1 readers know no attitude biases: files with them are
+            # 2; files with the fit's uncertainty (error bars) are 3.
+            "version": 3 if self.uncertainty else 2 if biases else 1,
             "method": Method.RIGOROUS.value,
             "parameters": {
                 "mounting": c.mounting,
@@ -190,6 +196,9 @@ class RigorousCalibration:
                         "corner_order": p.corner_order, "left_out": p.left_out}
                        for p in self.photos],
         }
+        if self.uncertainty:
+            doc["uncertainty"] = self.uncertainty
+        return doc
 
 
 def _finite_or_none(value):
@@ -396,7 +405,8 @@ def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sour
     kept = list(observations)
     left_out: List[int] = []
     while True:
-        solution, free, fit_notes = _fit(metas, models, kept, mounting, motion, feedback)
+        solution, free, fit_notes, held_sigma = _fit(metas, models, kept, mounting, motion,
+                                                     feedback)
         outlier = _outlier(metas, Problem(models, kept, mounting, *motion), solution,
                            prior_sigma, len(used), len(left_out))
         if outlier is None:
@@ -406,6 +416,8 @@ def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sour
     notes += fit_notes
     p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
+    error_bars = _uncertainty(metas, Problem(models, kept, mounting, *motion), solution, free,
+                              held_sigma)
     _progress(feedback, 0.6, "parameters fitted")
 
     sig_all = np.full(len(NAMES), np.nan)
@@ -490,7 +502,26 @@ def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sour
         loo_rmse_m=_rms(loo_m) if loo_m.size else math.nan,
         loo_median_m=float(np.median(loo_m)) if loo_m.size else math.nan,
         notes=warnings + notes, observations=list(observations), warnings=warnings,
-        search_rms_px=search_rms_px if chosen else None)
+        search_rms_px=search_rms_px if chosen else None, uncertainty=error_bars)
+
+
+def _uncertainty(metas, problem, solution, free, held_sigma) -> Optional[dict]:
+    """What propagation needs of the fit (``uncertainty.uncertainty_doc``):
+    the fitted parameters' covariance in physical units, the held flight
+    biases' σ, the photos' own σ and the degrees of freedom they were
+    estimated with (``adjustment.scale_dof``: the F bound's).  None when
+    the covariance is not finite (a parameter left undetermined)."""
+    cov = solution.cov * np.outer(SCALE[free], SCALE[free])
+    if not np.all(np.isfinite(cov)):
+        return None
+    estimate_position = np.array([m.rtk_flag != RTK_FIXED for m in metas])
+    attitude = np.isin(NAMES, ATTITUDE_PARAMETERS)
+    position = np.isin(NAMES, POSITION_PARAMETERS)
+    return uncertainty.uncertainty_doc(
+        cov, [n for n, f in zip(NAMES, free) if f], held_sigma, solution.photo_sigma,
+        estimate_position, problem.observed,
+        scale_dof(problem, free, attitude, estimate_position),
+        scale_dof(problem, free, position, estimate_position))
 
 
 def _nothing_learnt_reason(misfit) -> str:
@@ -764,7 +795,8 @@ def _search(base, observations, mountings):
 
 def _fit(metas, models, observations, mounting, motion, feedback):
     """The parameters the ``observations`` could hold, then those they
-    determine (``_select_parameters``): ``(Solution, free mask, notes)``."""
+    determine (``_select_parameters``): ``(Solution, free mask, notes,
+    held σ)``."""
     notes: List[str] = []
     used = sorted({o.photo_index for o in observations})
     n_obs = sum(len(o.col) for o in observations)
@@ -792,9 +824,9 @@ def _fit(metas, models, observations, mounting, motion, feedback):
         drop = np.nonzero(allowed)[0][-1]
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
-    solution, free = _select_parameters(models, observations, mounting, allowed, metas, motion,
-                                        notes, feedback)
-    return solution, free, notes
+    solution, free, held_sigma = _select_parameters(models, observations, mounting, allowed,
+                                                    metas, motion, notes, feedback)
+    return solution, free, notes, held_sigma
 
 
 def _model_error(meta, epsg, takeoff_z) -> bool:
@@ -817,7 +849,10 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     bias could have taken its part (a boresight against a level tilt) is
     determined without it.  ``motion``
     is (body lean, velocity) per photo; the tests' outcomes go to ``notes``.
-    Returns the final Solution and its free mask."""
+    Returns the final Solution, its free mask and the σ (physical units) the
+    fit with them gave the flight biases then held at zero (their error
+    bars, ``core.rigorous.uncertainty``: the data bound them tighter than
+    their priors)."""
     problem = Problem(models, observations, mounting, *motion)
     photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
                              position_prior(metas)])
@@ -827,6 +862,8 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     sol = _fit_determined(problem, free, np.zeros(len(NAMES)), photo_sigma, None, 3,
                           estimate_position, significance, feedback)
     drop = np.zeros(len(NAMES), dtype=bool)
+    tested_sigma = np.full(len(NAMES), np.nan)
+    tested_sigma[free] = np.sqrt(np.clip(np.diag(sol.cov), 0.0, None)) * SCALE[free]
     for group in FLIGHT_BIASES:
         biases = np.isin(NAMES, group) & free
         if not biases.any():
@@ -845,7 +882,9 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
         free = allowed & ~drop
         sol = _fit_determined(problem, free, np.where(drop, 0.0, sol.p), sol.photo_sigma,
                               sol.e, 1, estimate_position, significance, feedback)
-    return sol, free
+    held = {NAMES[k]: float(tested_sigma[k]) for k in np.nonzero(drop)[0]
+            if np.isfinite(tested_sigma[k])}
+    return sol, free, held
 
 
 def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,

@@ -320,7 +320,15 @@ def ground_jacobian(model: projection.PhotoModel, correction: projection.Correct
     of pixels (col, row) of the photo ``model`` (made from ``meta`` and
     ``correction``) on ``surface``; see the module docstring.  With
     ``known_points`` (N, 3), the pixels' ground points already known (their
-    pixels projected from them), the ground is the level plane through each."""
+    pixels projected from them), the ground is the level plane through each.
+    Rays that miss, pixels beyond the lens model and rays along the ground
+    give NaN or infinite columns, quietly: the callers flag them."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return _ground_jacobian(model, correction, meta, col, row, surface, max_range_m,
+                                known_points)
+
+
+def _ground_jacobian(model, correction, meta, col, row, surface, max_range_m, known_points):
     col = np.ravel(np.asarray(col, dtype=float))
     row = np.ravel(np.asarray(row, dtype=float))
     intr = model.intrinsics
@@ -340,10 +348,9 @@ def ground_jacobian(model: projection.PhotoModel, correction: projection.Correct
     w = u @ R.T
     normal = ground_normals(surface, np.where(ok[:, None], points, 0.0))
     nw = np.einsum("ni,ni->n", normal, w)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.einsum("ni,ni->n", points - model.position, w) / np.einsum("ni,ni->n", w, w)
-        sin_incidence = np.abs(nw) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(w, axis=1))
-        projector = np.eye(3) - w[:, :, None] * normal[:, None, :] / nw[:, None, None]
+    t = np.einsum("ni,ni->n", points - model.position, w) / np.einsum("ni,ni->n", w, w)
+    sin_incidence = np.abs(nw) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(w, axis=1))
+    projector = np.eye(3) - w[:, :, None] * normal[:, None, :] / nw[:, None, None]
     # The undistortion's Jacobian: the inverse of the distortion's at (x, y).
     r2 = x * x + y * y
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
@@ -390,9 +397,8 @@ def ground_jacobian(model: projection.PhotoModel, correction: projection.Correct
                        ("photo_east_m", axes[0]), ("photo_north_m", axes[1]),
                        ("photo_up_m", axes[2])):
         dC[:, :, c[name]] = axis
-    with np.errstate(invalid="ignore"):
-        jac = np.einsum("nij,njk->nik", projector, dC + t[:, None, None] * dw)
-        jac[:, :, c["ground_m"]] = w / nw[:, None]
+    jac = np.einsum("nij,njk->nik", projector, dC + t[:, None, None] * dw)
+    jac[:, :, c["ground_m"]] = w / nw[:, None]
     return points, ok, jac, sin_incidence, rng
 
 
@@ -404,11 +410,12 @@ def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
     points, ok, jac, sin_incidence, rng = ground_jacobian(model, correction, meta, col, row,
                                                           surface, max_range_m)
     cov_in = errors.input_cov()
-    jac = np.where(ok[:, None, None], jac, 0.0)
-    cov = np.einsum("nik,kl,njl->nij", jac, cov_in, jac)
+    jac = np.where(ok[:, None, None] & np.isfinite(jac), jac, 0.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        cov = np.einsum("nik,kl,njl->nij", jac, cov_in, jac)
     flags = np.full(len(ok), None, dtype=object)
     unit = np.zeros_like(points)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         unit[ok] = (points[ok] - model.position) / rng[ok, None]
         range_sigma = np.sqrt(np.einsum("ni,nij,nj->n", unit, cov, unit))
         slope_unknown = ok & ~np.isfinite(sin_incidence)
@@ -418,7 +425,9 @@ def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
     flags[slope_unknown] = FLAG_SLOPE
     flags[grazing] = FLAG_GRAZING
     flags[nonlinear] = FLAG_NONLINEAR
-    bad = ~ok | slope_unknown | grazing | nonlinear
+    overflow = ok & ~np.all(np.isfinite(cov.reshape(len(ok), -1)), axis=1)
+    flags[overflow & (flags == None)] = FLAG_NONLINEAR  # noqa: E711  (elementwise)
+    bad = ~ok | slope_unknown | grazing | nonlinear | overflow
     cov[bad] = np.nan
     return Propagation(points, ok, jac, cov, flags)
 
@@ -499,7 +508,7 @@ def pixel_cov_of_ground_points(model, correction, meta, errors: ErrorModel, col,
         np.asarray(height_sigma_m, dtype=float), (n,))
     a = jac[:, :2, _PIXEL:_PIXEL + 2]
     b = jac[:, :2, :]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
         a_inv = np.stack([np.stack([a[:, 1, 1], -a[:, 0, 1]], -1),
                           np.stack([-a[:, 1, 0], a[:, 0, 0]], -1)], -2) / det[:, None, None]

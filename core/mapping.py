@@ -490,7 +490,7 @@ def ground_errors(mapper: Mapper, doc: Optional[dict], ground: GroundSpec, col, 
                             nan.copy(), nan.copy(), flags)
     errors = error_model(mapper, doc, ground, settings)
     prop = uncertainty.propagate(mapper.model, mapper.correction, mapper.meta, errors, col, row,
-                                 mapper.surface, max_range_m)
+                                 mapper.surface, max_range_m, keep_jacobian=False)
     s = uncertainty.summarise(prop.cov)
     z95 = s.z95_m if ground.known == Ground.DEM else nan
     return GroundErrors(s.h95_m, s.major_m, s.minor_m, s.azimuth_deg, z95, prop.flags)

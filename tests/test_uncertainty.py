@@ -172,6 +172,10 @@ def test_circular_quantile_is_the_bivariate_normal_s():
     r = uncertainty.circular_quantile(np.array([1.0, 1.0, 4.0]), np.array([1.0, 0.0, 1.0]))
     assert r[0] == pytest.approx(math.sqrt(-2.0 * math.log(0.05)), rel=1e-4)
     assert r[1] == pytest.approx(1.959964, rel=1e-3)
+    ratio = np.random.default_rng(1).uniform(0.0, 1.0, 500)
+    np.testing.assert_allclose(uncertainty.circular_quantile(np.full(500, 2.0), 2.0 * ratio),
+                               uncertainty.exact_circular_quantile(np.full(500, 2.0),
+                                                                   2.0 * ratio), rtol=1e-6)
     rng = np.random.default_rng(2)
     draws = rng.standard_normal((400000, 2)) * [2.0, 1.0]
     assert np.mean(np.hypot(*draws.T) <= r[2]) == pytest.approx(0.95, abs=0.002)

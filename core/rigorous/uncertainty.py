@@ -39,6 +39,7 @@ major axis, and the 95 % vertical error (1.96 σ).
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Optional
 
 import numpy as np
@@ -350,7 +351,6 @@ def _ground_jacobian(model, correction, meta, col, row, surface, max_range_m, kn
     nw = np.einsum("ni,ni->n", normal, w)
     t = np.einsum("ni,ni->n", points - model.position, w) / np.einsum("ni,ni->n", w, w)
     sin_incidence = np.abs(nw) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(w, axis=1))
-    projector = np.eye(3) - w[:, :, None] * normal[:, None, :] / nw[:, None, None]
     # The undistortion's Jacobian: the inverse of the distortion's at (x, y).
     r2 = x * x + y * y
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
@@ -397,27 +397,43 @@ def _ground_jacobian(model, correction, meta, col, row, surface, max_range_m, kn
                        ("photo_east_m", axes[0]), ("photo_north_m", axes[1]),
                        ("photo_up_m", axes[2])):
         dC[:, :, c[name]] = axis
-    jac = np.einsum("nij,njk->nik", projector, dC + t[:, None, None] * dw)
+    # (I − w·nᵀ/(n·w))·v for every column v of dC + t·dw.
+    jac = dC + t[:, None, None] * dw
+    jac -= (w / nw[:, None])[:, :, None] * np.einsum("ni,nik->nk", normal, jac)[:, None, :]
     jac[:, :, c["ground_m"]] = w / nw[:, None]
     return points, ok, jac, sin_incidence, rng
 
 
+# Pixels propagated at once: the Jacobians of a chunk (K columns of 3 × 8
+# bytes each) stay within a few tens of megabytes.
+CHUNK = 16384
+
+
 def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
-              max_range_m=terrain.DEFAULT_MAX_RANGE_M) -> Propagation:
+              max_range_m=terrain.DEFAULT_MAX_RANGE_M, keep_jacobian: bool = True) -> Propagation:
     """Ground points of pixels and their covariances under ``errors``;
     where the ray misses, grazes the ground or the error is beyond the
-    linear model, the covariance is NaN and ``flags`` says why."""
-    points, ok, jac, sin_incidence, rng = ground_jacobian(model, correction, meta, col, row,
-                                                          surface, max_range_m)
+    linear model, the covariance is NaN and ``flags`` says why.  The
+    Jacobians are kept only with ``keep_jacobian`` (they are large)."""
+    col = np.ravel(np.asarray(col, dtype=float))
+    row = np.ravel(np.asarray(row, dtype=float))
     cov_in = errors.input_cov()
-    jac = np.where(ok[:, None, None] & np.isfinite(jac), jac, 0.0)
-    with np.errstate(over="ignore", invalid="ignore"):
-        cov = np.einsum("nik,kl,njl->nij", jac, cov_in, jac)
+    parts = []
+    for start in range(0, max(len(col), 1), CHUNK):
+        part = slice(start, start + CHUNK)
+        points, ok, jac, sin_incidence, rng = ground_jacobian(
+            model, correction, meta, col[part], row[part], surface, max_range_m)
+        jac = np.where(ok[:, None, None] & np.isfinite(jac), jac, 0.0)
+        with np.errstate(over="ignore", invalid="ignore"):
+            cov = (jac @ cov_in) @ np.swapaxes(jac, 1, 2)
+        parts.append((points, ok, jac if keep_jacobian else None, sin_incidence, rng, cov))
+    points, ok, jac, sin_incidence, rng, cov = (
+        None if p[0] is None else np.concatenate(p) for p in zip(*parts))
     flags = np.full(len(ok), None, dtype=object)
     unit = np.zeros_like(points)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         unit[ok] = (points[ok] - model.position) / rng[ok, None]
-        range_sigma = np.sqrt(np.einsum("ni,nij,nj->n", unit, cov, unit))
+        range_sigma = np.sqrt(np.einsum("ni,nij,nj->n", unit, np.nan_to_num(cov), unit))
         slope_unknown = ok & ~np.isfinite(sin_incidence)
         grazing = ok & ~slope_unknown & (sin_incidence < math.sin(math.radians(GRAZING_MIN_DEG)))
         nonlinear = ok & ~slope_unknown & ~grazing & ~(
@@ -448,7 +464,27 @@ class ErrorSummary:
     z95_m: np.ndarray
 
 
-def circular_quantile(var_major, var_minor, p: float = LEVEL, nodes: int = 48):
+def circular_quantile(var_major, var_minor):
+    """The radius r with P(|X| ≤ r) = 95 % for X ~ N(0, diag(var_major,
+    var_minor)) (arrays, var_major ≥ var_minor ≥ 0): √var_major times a
+    function of the ratio var_minor/var_major, interpolated in a table of
+    ``exact_circular_quantile`` (to 1e-6 relative)."""
+    lam1 = np.clip(np.asarray(var_major, dtype=float), 0.0, None)
+    lam2 = np.clip(np.asarray(var_minor, dtype=float), 0.0, None)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.clip(np.where(lam1 > 0, lam2 / lam1, 1.0), 0.0, 1.0)
+    nodes, values = _quantile_table()
+    return np.sqrt(lam1) * np.interp(np.sqrt(ratio), nodes, values)
+
+
+@lru_cache(maxsize=1)
+def _quantile_table(count: int = 1025):
+    """r95 / √λ₁ at √(λ₂/λ₁) = 0 … 1 (a smooth function of it)."""
+    nodes = np.linspace(0.0, 1.0, count)
+    return nodes, exact_circular_quantile(np.ones(count), nodes ** 2)
+
+
+def exact_circular_quantile(var_major, var_minor, p: float = LEVEL, nodes: int = 48):
     """The radius r with P(|X| ≤ r) = ``p`` for X ~ N(0, diag(var_major,
     var_minor)) (arrays).  In polar form P = mean over θ of
     1 − exp(−r² / (2·a(θ))), a(θ) = λ₁cos²θ + λ₂sin²θ (|X|²/a(θ) is χ²₂ along

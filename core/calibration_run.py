@@ -17,11 +17,11 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 from . import paper, report
-from .codes import Method, ObservationKind
+from .codes import Ground, Method, ObservationKind
 from .errors import QT_TRANSLATE_NOOP, GroundError, PaperError
 from .geometry import terrain
 from .io.calibration_file import camera_of
-from .mapping import RigorousMapper, view_to_doc
+from .mapping import GroundSpec, RigorousMapper, ground_errors, view_to_doc
 from .rigorous import calibration
 
 # The algorithm's CORNER_ORDER values (calibration.CORNER_ORDER_*) in the
@@ -31,7 +31,7 @@ PAPER_CORNER_ORDERS = {calibration.CORNER_ORDER_AUTO: paper.CORNERS_AUTO,
                        calibration.CORNER_ORDER_TL_TR_BR_BL: paper.CORNERS_TL_TR_BR_BL}
 
 REPORT_COLUMNS = ("photo", "kind", "calibrated (ground)", "calibrated (image)", "uncalibrated",
-                  "leave-one-out")
+                  "leave-one-out", "predicted 95 % (leave-one-out inside)")
 
 
 @dataclass
@@ -96,7 +96,7 @@ def paper_run(metas: Sequence, polygons: Sequence, epsg: int, corner_order: int,
         pictures.append(report.PhotoPicture(meta.photo, reference, predicted,
                                             reference_closed=True, outline=predicted,
                                             labels=["TL", "BL", "BR", "TR"]))
-        rows.append([meta.photo, "footprint", report.stats_text(dev), "—", "—", "—"])
+        rows.append([meta.photo, "footprint", report.stats_text(dev), "—", "—", "—", "—"])
     doc = {"method": Method.PAPER.value, "view": view_to_doc(result.view),
            "view_text": str(result.view), "tx_rad": result.t_x_rad,
            "ty_rad": result.t_y_rad, "fov_source": result.fov_source,
@@ -125,23 +125,29 @@ def rigorous_run(metas: Sequence, observations: Sequence[calibration.Observation
         if comparison:
             warnings.append(comparison)
     notes = warnings + [n for n in result.notes if n not in result.warnings]
-    pictures, rows = [], []
+    doc = dict(result.to_doc(), notes=notes, warnings=warnings)
+    pictures, rows, predicted = [], [], {}
     for obs in result.observations:
         meta = metas[obs.photo_index]
         ground = dem if dem is not None else terrain.Plane(float(np.mean(obs.ground[:, 2])))
         mapper = RigorousMapper(meta, ground, result.correction, epsg)
-        predicted, ok, _ = mapper.pixel_to_ground(obs.col, obs.row)
+        mapped, ok, _ = mapper.pixel_to_ground(obs.col, obs.row)
+        spec = GroundSpec(Ground.DEM, dem=dem) if dem is not None else GroundSpec(
+            Ground.Z, value=ground.z_m)
+        predicted.setdefault(meta.photo, []).extend(
+            ground_errors(mapper, doc, spec, obs.col[ok], obs.row[ok]).h95_m)
         corner = obs.kind == ObservationKind.CORNER
         outline = mapper.footprint()[0][:, :2] if corner else None
         pictures.append(report.PhotoPicture(
-            meta.photo, obs.ground[ok, :2], predicted[ok, :2], reference_closed=corner,
+            meta.photo, obs.ground[ok, :2], mapped[ok, :2], reference_closed=corner,
             outline=outline, labels=["TL", "TR", "BR", "BL"] if corner else []))
     for p in result.photos:
         px = np.asarray(p.residuals_px)
         kind = p.kind + (" (left out of the fit)" if p.left_out else "")
         rows.append([p.photo, kind, report.stats_text(p.residuals_m),
                      "rms %.2f px, max %.2f px" % (np.sqrt(np.mean(px ** 2)), px.max()),
-                     report.stats_text(p.uncalibrated_m), report.stats_text(p.loo_m)])
+                     report.stats_text(p.uncalibrated_m), report.stats_text(p.loo_m),
+                     predicted_text(predicted.get(p.photo, []), p.loo_m)])
     parameters = []
     for name in calibration.NAMES:
         if name in result.free:
@@ -164,8 +170,25 @@ def rigorous_run(metas: Sequence, observations: Sequence[calibration.Observation
         "{0}{1}: {2}; held fixed: {3}".format(chosen, "fitted" if chosen else "Fitted",
                                               ", ".join(result.free) or "-",
                                               ", ".join(result.fixed) or "-")]
-    doc = dict(result.to_doc(), notes=notes, warnings=warnings)
     return CalibrationRun(doc, parameters, rows, pictures, notes, log, warnings)
+
+
+def predicted_text(radii, loo_m) -> str:
+    """A reference photo's predicted 95 % radii (its reference points' error
+    bars under the calibration, ``mapping.ground_errors``) against its
+    leave-one-out errors: the median radius and how many of the errors lie
+    inside their own point's radius (the lists align point by point, both
+    the rays that reach the ground).  The calibration's σ include the photo
+    itself, so this is the bar a new photo gets, not a held-out test."""
+    radii = np.asarray(radii, dtype=float)
+    loo = np.asarray(loo_m, dtype=float)
+    if not radii.size or not np.isfinite(radii).any():
+        return "—"
+    text = "median %.2f m" % float(np.nanmedian(radii))
+    if loo.size == radii.size:
+        good = np.isfinite(radii)
+        text += ", %d of %d inside" % (int(np.sum(loo[good] <= radii[good])), int(good.sum()))
+    return text
 
 
 # The paper method is compared with a rigorous calibration that learnt

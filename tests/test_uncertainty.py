@@ -325,3 +325,22 @@ def test_a_calibration_stores_its_uncertainty_and_old_files_propagate_metadata_s
     without = mapping.ground_errors(mapping.mapper_for(metas[2], None, ground, drone.epsg),
                                     None, ground, col, row).h95_m[0]
     assert 0.0 < with_cal < without
+
+
+def test_the_paper_method_offers_the_radius_of_its_residuals():
+    import calibration_fixtures as fx
+
+    from directgeo.core.io import calibration_file as cf
+    doc = cf.read_calibration(os.path.join(os.path.dirname(__file__), "fixtures",
+                                           fx.FIXTURES["paper_v1"]))
+    residuals = np.concatenate([p["residuals_m"] for p in doc["photos"]])
+    radius = mapping.paper_radius_m(doc)
+    # r95 of a circular normal with the residuals' rms: rms·√(ln 20).
+    assert radius == pytest.approx(np.sqrt(np.mean(residuals ** 2)) * math.sqrt(math.log(20)))
+    meta = fx.paper_photos()[0]
+    ground = mapping.GroundSpec(Ground.PLANE)
+    mapper = mapping.mapper_for(meta, doc, ground, meta.utm_epsg)
+    e = mapping.ground_errors(mapper, doc, ground, [100.0, 200.0], [100.0, 150.0])
+    np.testing.assert_allclose(e.h95_m, radius)
+    assert np.isnan(e.major_m).all() and np.isnan(e.z95_m).all()
+    assert np.isnan(mapping.pixel_errors_px95(mapper, doc, ground, [[0.0, 0.0, 0.0]], [True]))

@@ -57,6 +57,43 @@ _P = len(NAMES)
 _E = _P + len(PHOTO_NAMES)
 _PIXEL = _E
 _GROUND = _E + 2
+_INDEX = {name: i for i, name in enumerate(COLUMNS)}
+# Columns by how the ray or the camera moves (see ``ground_jacobian``).
+_INTERIOR = [_INDEX[n] for n in ("focal_scale", "principal_col_px", "principal_row_px",
+                                 "col_px", "row_px", "k1_delta")]
+_BORESIGHT = [_INDEX[n] for n in ("boresight_x_rad", "boresight_y_rad", "boresight_z_rad")]
+_GRID = [_INDEX[n] for n in ("level_east_rad", "level_north_rad", "gimbal_follow",
+                             "photo_east_rad", "photo_north_rad", "photo_up_rad")]
+_SHIFT = [_INDEX[n] for n in ("offset_east_m", "offset_north_m", "offset_up_m",
+                              "time_offset_s", "photo_east_m", "photo_north_m", "photo_up_m")]
+
+
+@lru_cache(maxsize=256)
+def _motion(flight_yaw, flight_pitch, flight_roll, speed_ned, convergence_deg):
+    """(body lean β, velocity) of a photo in the grid frame
+    (``projection.body_tilts``, ``projection.velocities``), by its metadata
+    values: a photo's footprint and its pixels ask for them again and again."""
+    meta = _Motion(flight_yaw, flight_pitch, flight_roll, speed_ned)
+    return (projection.body_tilts([meta], [convergence_deg])[0],
+            projection.velocities([meta], [convergence_deg])[0])
+
+
+@dataclass(frozen=True)
+class _Motion:
+    """The metadata ``_motion`` reads."""
+
+    flight_yaw: Optional[float]
+    flight_pitch: Optional[float]
+    flight_roll: Optional[float]
+    speed_ned: Optional[tuple]
+
+
+def _skew(a) -> np.ndarray:
+    """[a]×, the matrix of the cross product a × ·."""
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+_SKEW_AXES = np.stack([_skew(axis) for axis in np.eye(3)])
 
 DEFAULT_PIXEL_SIGMA_PX = 0.5  # a pixel picked by eye on a sharp image
 DEFAULT_DEM_SIGMA_M = 1.0     # see README "Error bars": set it to your DEM's accuracy
@@ -304,7 +341,7 @@ class Propagation:
     """Ground points of pixels with their Jacobians and covariances.
 
     ``points`` (N, 3), ``ok`` (N,) the ray met the ground; ``jacobian`` (N,
-    3, len(COLUMNS)) ∂G/∂(COLUMNS); ``cov`` (N, 3, 3) NaN where there is no
+    3, len(COLUMNS)) ∂G/∂(COLUMNS) (None unless asked for); ``cov`` (N, 3, 3) NaN where there is no
     error bar; ``flags`` (N,) object, None or the reason."""
 
     points: np.ndarray
@@ -345,7 +382,8 @@ def _ground_jacobian(model, correction, meta, col, row, surface, max_range_m, kn
     xd = (col - intr.cx) / intr.fx
     yd = (row - intr.cy) / intr.fy
     x, y = camera.undistort(intr, xd, yd)
-    u = np.stack([x, y, np.ones_like(x)], axis=-1)
+    u = np.empty((n_pts, 3))
+    u[:, 0], u[:, 1], u[:, 2] = x, y, 1.0
     w = u @ R.T
     normal = ground_normals(surface, np.where(ok[:, None], points, 0.0))
     nw = np.einsum("ni,ni->n", normal, w)
@@ -360,47 +398,40 @@ def _ground_jacobian(model, correction, meta, col, row, surface, max_range_m, kn
     j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
     j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
     det = j11 * j22 - j12 * j12
-    inv = np.stack([np.stack([j22, -j12], -1), np.stack([-j12, j11], -1)], -2) / det[:, None,
-                                                                                    None]
-    # dw/d(column) before the projector: (N, 3, K) as a camera shift (dC) and a ray change (dw).
-    k = len(COLUMNS)
-    dC = np.zeros((n_pts, 3, k))
-    dw = np.zeros((n_pts, 3, k))
-    c = {name: i for i, name in enumerate(COLUMNS)}
-
-    def interior(column, dxd, dyd):
-        dxy = np.einsum("nij,nj->ni", inv, np.stack([dxd, dyd], -1))
-        dw[:, :, column] = dxy @ R[:, :2].T
-
+    inv = np.empty((n_pts, 2, 2))
+    inv[:, 0, 0], inv[:, 0, 1], inv[:, 1, 0], inv[:, 1, 1] = j22, -j12, -j12, j11
+    inv /= det[:, None, None]
+    # dw/d(column) before the projector: (N, 3, K) as a camera shift (dC,
+    # the same for every pixel) and a ray change (dw).
     s1 = correction.focal_scale
     ref = correction.reference_size
     scale_col = intr.width / ref[0] if ref else 1.0
     scale_row = intr.height / ref[1] if ref else 1.0
-    interior(c["focal_scale"], -xd / s1, -yd / s1)
-    interior(c["principal_col_px"], np.full(n_pts, -scale_col / intr.fx), np.zeros(n_pts))
-    interior(c["principal_row_px"], np.zeros(n_pts), np.full(n_pts, -scale_row / intr.fy))
-    interior(c["col_px"], np.full(n_pts, 1.0 / intr.fx), np.zeros(n_pts))
-    interior(c["row_px"], np.zeros(n_pts), np.full(n_pts, 1.0 / intr.fy))
-    dw[:, :, c["k1_delta"]] = np.einsum("nij,nj->ni", inv, -np.stack([x * r2, y * r2], -1)) \
-        @ R[:, :2].T
-    axes = np.eye(3)
-    for i, name in enumerate(("boresight_x_rad", "boresight_y_rad", "boresight_z_rad")):
-        dw[:, :, c[name]] = np.cross(axes[i], u) @ R.T
-    beta = projection.body_tilts([meta], [model.convergence_deg])[0]
-    velocity = projection.velocities([meta], [model.convergence_deg])[0]
-    for name, axis in (("level_east_rad", axes[0]), ("level_north_rad", axes[1]),
-                       ("gimbal_follow", beta), ("photo_east_rad", axes[0]),
-                       ("photo_north_rad", axes[1]), ("photo_up_rad", axes[2])):
-        dw[:, :, c[name]] = np.cross(axis, w)
-    for name, axis in (("offset_east_m", axes[0]), ("offset_north_m", axes[1]),
-                       ("offset_up_m", axes[2]), ("time_offset_s", velocity),
-                       ("photo_east_m", axes[0]), ("photo_north_m", axes[1]),
-                       ("photo_up_m", axes[2])):
-        dC[:, :, c[name]] = axis
+    # d(xd, yd) by focal scale, principal col, principal row, col, row,
+    # and −(x, y)·r² by k1 (at fixed xd, yd); then d(x, y) = J⁻¹·d(xd, yd).
+    dd = np.zeros((n_pts, 2, 6))
+    dd[:, 0, 0], dd[:, 1, 0] = -xd / s1, -yd / s1
+    dd[:, 0, 1] = -scale_col / intr.fx
+    dd[:, 1, 2] = -scale_row / intr.fy
+    dd[:, 0, 3] = 1.0 / intr.fx
+    dd[:, 1, 4] = 1.0 / intr.fy
+    dd[:, 0, 5], dd[:, 1, 5] = -x * r2, -y * r2
+    dw = np.zeros((n_pts, 3, len(COLUMNS)))
+    dw[:, :, _INTERIOR] = np.einsum("ij,njk->nik", R[:, :2], inv @ dd)
+    # The boresight (camera frame, right of R): R·[e_i]×·u; the grid-frame
+    # rotations (left of R): [a]×·w with a an axis or the body lean β.
+    beta, velocity = _motion(meta.flight_yaw, meta.flight_pitch, meta.flight_roll,
+                             meta.speed_ned, model.convergence_deg)
+    dw[:, :, _BORESIGHT] = np.einsum("kij,nj->nik", R @ _SKEW_AXES, u)
+    grid = np.concatenate([_SKEW_AXES[:2], _skew(beta)[None], _SKEW_AXES])
+    dw[:, :, _GRID] = np.einsum("kij,nj->nik", grid, w)
+    shift = np.zeros((3, len(COLUMNS)))
+    shift[:, _SHIFT] = np.column_stack([np.eye(3), velocity, np.eye(3)])
+    dC = shift[None]
     # (I − w·nᵀ/(n·w))·v for every column v of dC + t·dw.
     jac = dC + t[:, None, None] * dw
     jac -= (w / nw[:, None])[:, :, None] * np.einsum("ni,nik->nk", normal, jac)[:, None, :]
-    jac[:, :, c["ground_m"]] = w / nw[:, None]
+    jac[:, :, _GROUND] = w / nw[:, None]
     return points, ok, jac, sin_incidence, rng
 
 

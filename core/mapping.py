@@ -557,8 +557,4 @@ def pixel_errors_px95(mapper: Mapper, doc: Optional[dict], ground: GroundSpec, p
     cov = uncertainty.pixel_cov_of_ground_points(
         mapper.model, mapper.correction, mapper.meta, errors, np.where(in_front, col, np.nan),
         np.where(in_front, row, np.nan), points, height_sigma)
-    good = np.all(np.isfinite(cov.reshape(n, -1)), axis=1)
-    values, _ = np.linalg.eigh(np.where(good[:, None, None], cov, 0.0))
-    r = uncertainty.circular_quantile(np.clip(values[:, 1], 0, None),
-                                      np.clip(values[:, 0], 0, None))
-    return np.where(good, r, np.nan)
+    return uncertainty.summarise(cov).h95_m

@@ -281,7 +281,9 @@ def version_3(cov=None, **photo):
         "covariance": {"names": list(doc["free"]),
                        "matrix": cov if cov is not None else
                        [[1e-6 if i == j else 0.0 for j in range(n)] for i in range(n)]},
-        "held_sigma": {"level_east_rad": 0.001}, "photo_sigma": sigma})
+        "held_sigma": {"level_east_rad": 0.001}, "photo_sigma": sigma,
+        "held_sensitivity": {"names": ["focal_scale", "k1_delta"],
+                             "matrix": [[0.1, -0.2] for _ in range(n)]}})
 
 
 def test_a_version_3_file_with_its_uncertainty_is_read(tmp_path):
@@ -314,6 +316,12 @@ def test_a_version_3_file_with_its_uncertainty_is_read(tmp_path):
      "uncertainty.photo_sigma.attitude_dof"),
     (lambda d: d["uncertainty"].__setitem__("covariance", [1]), "uncertainty.covariance"),
     (lambda d: d.__setitem__("uncertainty", "none"), "uncertainty"),
+    (lambda d: d["uncertainty"]["held_sensitivity"]["names"].__setitem__(0, "boresight_x_rad"),
+     "uncertainty.held_sensitivity.names"),
+    (lambda d: d["uncertainty"]["held_sensitivity"]["matrix"][0].pop(),
+     "uncertainty.held_sensitivity.matrix"),
+    (lambda d: d["uncertainty"]["held_sensitivity"]["matrix"][1].__setitem__(0, 1e300),
+     "uncertainty.held_sensitivity.matrix[1][0]"),
 ])
 def test_a_bad_uncertainty_is_refused_naming_its_field(tmp_path, change, field):
     doc = version_3()

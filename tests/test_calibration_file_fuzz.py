@@ -112,8 +112,12 @@ def uncertainties(draw):
     b = b.reshape(n, n) * draw(st.sampled_from((1e-6, 1e-3, 1.0, 30.0)))
     sigma = st.floats(0.0, 0.5)
     dof = st.none() | st.floats(0.0, 1e6)
+    held = [n for n in cf.PARAMETER_NAMES if n not in names]
+    k = draw(st.lists(st.floats(-1e3, 1e3), min_size=n * len(held), max_size=n * len(held)))
     return {"free": names, "uncertainty": {
         "covariance": {"names": names, "matrix": (b @ b.T).tolist()},
+        "held_sensitivity": {"names": held, "matrix": np.reshape(
+            np.array(k, dtype=float), (n, len(held))).tolist()},
         "held_sigma": draw(st.dictionaries(st.sampled_from(cf.PARAMETER_NAMES),
                                            st.floats(0.0, 1.0), max_size=3)),
         "photo_sigma": {"attitude_rad": draw(st.lists(sigma, min_size=3, max_size=3)),

@@ -14,7 +14,8 @@ Version 2 adds the rigorous method's flight biases
 (``parameters.level_tilt_rad``, ``parameters.gimbal_follow``,
 ``parameters.time_offset_s``).  Version 3 adds what error propagation
 needs (``uncertainty``: the fitted parameters' covariance, the σ of held
-flight biases, the photos' own σ and their degrees of freedom; see
+flight biases, how the fitted parameters move with the held ones, the
+photos' own σ and their degrees of freedom; see
 ``core.rigorous.uncertainty``); a file without it (versions 1 and 2) maps
 as before and gets error bars from its photos' metadata class.  A file is
 written at the lowest version that can hold it, so an older DirectGeo reads
@@ -70,6 +71,9 @@ _MAX_ATTITUDE_SIGMA_RAD = 0.5
 _MAX_POSITION_SIGMA_M = 1e4
 _MAX_SIGMA = 1e4
 _MAX_DOF = 1e6
+# How far a fitted parameter moves per unit of a held one (physical units:
+# a boresight of rad per principal-point px is 1e-4, metres per rad 1e2 …).
+_MAX_SENSITIVITY = 1e6
 # A covariance is symmetric and positive semi-definite to rounding: this
 # fraction of its largest eigenvalue.
 _PSD_TOLERANCE = 1e-9
@@ -436,6 +440,8 @@ class _Check:
                 self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be positive semi-definite "
                                                     "(a covariance)"),
                           "uncertainty.covariance.matrix")
+        if "held_sensitivity" in unc:
+            self.sensitivity(unc["held_sensitivity"], names)
         held = unc.get("held_sigma", {})
         if not isinstance(held, dict) or not all(k in PARAMETER_NAMES for k in held):
             self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object of parameter "
@@ -454,6 +460,31 @@ class _Check:
         for key in ("attitude_dof", "position_dof"):
             if photo.get(key) is not None:
                 self.number(photo[key], "uncertainty.photo_sigma." + key, 0.0, _MAX_DOF)
+
+    def sensitivity(self, sens, fitted) -> None:
+        """``held_sensitivity``: ``names`` distinct parameters not among the
+        ``fitted``, ``matrix`` one row per fitted parameter of one finite
+        number per held one, each within ±_MAX_SENSITIVITY."""
+        field = "uncertainty.held_sensitivity"
+        if not isinstance(sens, dict):
+            self.fail(QT_TRANSLATE_NOOP("core", "{0}: {1} must be an object"), field)
+        names = sens.get("names")
+        if not isinstance(names, list) or not all(n in PARAMETER_NAMES for n in names) \
+                or len(set(names)) != len(names) or set(names) & set(fitted):
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must be a list of distinct parameter names, none fitted"),
+                field + ".names")
+        matrix = sens.get("matrix")
+        if not isinstance(matrix, list) or len(matrix) != len(fitted) or not all(
+                isinstance(r, list) and len(r) == len(names) for r in matrix):
+            self.fail(QT_TRANSLATE_NOOP(
+                "core", "{0}: {1} must be {2:d} rows (one per fitted parameter) of {3:d} "
+                        "numbers (one per held parameter)"),
+                field + ".matrix", len(fitted), len(names))
+        for i, r in enumerate(matrix):
+            for j, v in enumerate(r):
+                self.number(v, "%s.matrix[%d][%d]" % (field, i, j), -_MAX_SENSITIVITY,
+                            _MAX_SENSITIVITY)
 
     def number(self, value, field: str, lowest: float = -math.inf,
                highest: float = math.inf) -> float:

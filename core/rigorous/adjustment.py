@@ -669,6 +669,30 @@ def _marginals(a_pp, a_pe, a_ee):
     return _with_infinite(inverse, undetermined), var
 
 
+def held_sensitivity(problem: Problem, solution: Solution, free) -> np.ndarray:
+    """How the fitted parameters move with the held ones (len(free) true,
+    held; physical units): had a held parameter been off by h, the fit —
+    which holds it at zero — would have put the free ones off by K·h, K =
+    S_ff⁻¹·S_fh from the reduced normal equations (the photos' own errors
+    eliminated, weights and priors as in the fit).  Error propagation uses
+    it: a held parameter's error is partly absorbed by those fitted (a
+    principal point by a boresight), and adding its σ alone would count
+    what they already absorb."""
+    everything = np.ones(len(NAMES), dtype=bool)
+    random_effects = solution.photo_sigma.any()
+    sigma = solution.photo_sigma if random_effects else None
+    a_pp, a_pe, a_ee, _, _ = _normal_blocks(problem, solution.p,
+                                            solution.e if random_effects else None,
+                                            everything, sigma)
+    if a_ee is not None:
+        t = np.einsum("mnk,nkl->mnl", a_pe, np.linalg.inv(a_ee))
+        a_pp = a_pp - np.einsum("mnl,qnl->mq", t, a_pe)
+    f = np.asarray(free, dtype=bool)
+    k = symmetric_inverse(a_pp[np.ix_(f, f)] + 1e-9 * np.eye(int(f.sum())))[0] \
+        @ a_pp[np.ix_(f, ~f)]
+    return k * SCALE[f][:, None] / SCALE[~f][None, :]
+
+
 def _with_infinite(inverse, undetermined):
     cov = inverse.copy()
     cov[undetermined, undetermined] = np.inf

@@ -72,6 +72,7 @@ from .adjustment import (
     Problem,
     bias_test,
     free_resection,
+    held_sensitivity,
     leave_one_photo_out,
     mounting_swap,
     photo_misfit,
@@ -517,11 +518,15 @@ def _uncertainty(metas, problem, solution, free, held_sigma) -> Optional[dict]:
     estimate_position = np.array([m.rtk_flag != RTK_FIXED for m in metas])
     attitude = np.isin(NAMES, ATTITUDE_PARAMETERS)
     position = np.isin(NAMES, POSITION_PARAMETERS)
+    sensitivity = held_sensitivity(problem, solution, free)
+    if not np.all(np.isfinite(sensitivity)):
+        return None
     return uncertainty.uncertainty_doc(
         cov, [n for n, f in zip(NAMES, free) if f], held_sigma, solution.photo_sigma,
         estimate_position, problem.observed,
         scale_dof(problem, free, attitude, estimate_position),
-        scale_dof(problem, free, position, estimate_position))
+        scale_dof(problem, free, position, estimate_position),
+        [n for n, f in zip(NAMES, free) if not f], sensitivity)
 
 
 def _nothing_learnt_reason(misfit) -> str:

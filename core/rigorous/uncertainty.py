@@ -282,10 +282,22 @@ def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_p
     for name, value in unc.get("held_sigma", {}).items():
         if name in NAMES:
             sigma[NAMES.index(name)] = float(value)
-    cov = np.diag(sigma ** 2)
     names = list(unc["covariance"]["names"])
     idx = [NAMES.index(n) for n in names]
-    cov[np.ix_(idx, idx)] = np.asarray(unc["covariance"]["matrix"], dtype=float)
+    # A held parameter off by h leaves the fitted ones off by K·h (the fit
+    # absorbed part of it: adjustment.held_sensitivity): its error is the
+    # combination T·h, T = 1 on itself and −K on the fitted ones.
+    transfer = np.diag(np.ones(len(NAMES)))
+    held = unc.get("held_sensitivity")
+    if held and held["names"] and idx:
+        h_idx = [NAMES.index(n) for n in held["names"]]
+        transfer[np.ix_(idx, h_idx)] = -np.asarray(held["matrix"], dtype=float).reshape(
+            len(idx), len(h_idx))
+    fitted = np.zeros(len(NAMES), dtype=bool)
+    fitted[idx] = True
+    sigma = np.where(fitted, 0.0, sigma)
+    cov = transfer @ np.diag(sigma ** 2) @ transfer.T
+    cov[np.ix_(idx, idx)] += np.asarray(unc["covariance"]["matrix"], dtype=float)
     photo = unc["photo_sigma"]
     attitude = np.asarray(photo["attitude_rad"], dtype=float)
     if meta.rtk_flag == adjustment.RTK_FIXED or photo.get("position_m") is None:
@@ -458,7 +470,7 @@ def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
         with np.errstate(over="ignore", invalid="ignore"):
             cov = (jac @ cov_in) @ np.swapaxes(jac, 1, 2)
         parts.append((points, ok, jac if keep_jacobian else None, sin_incidence, rng, cov))
-    points, ok, jac, sin_incidence, rng, cov = (
+    points, ok, jac, sin_incidence, rng, cov = parts[0] if len(parts) == 1 else (
         None if p[0] is None else np.concatenate(p) for p in zip(*parts))
     flags = np.full(len(ok), None, dtype=object)
     unit = np.zeros_like(points)
@@ -500,10 +512,10 @@ def circular_quantile(var_major, var_minor):
     var_minor)) (arrays, var_major ≥ var_minor ≥ 0): √var_major times a
     function of the ratio var_minor/var_major, interpolated in a table of
     ``exact_circular_quantile`` (to 1e-6 relative)."""
-    lam1 = np.clip(np.asarray(var_major, dtype=float), 0.0, None)
-    lam2 = np.clip(np.asarray(var_minor, dtype=float), 0.0, None)
+    lam1 = np.maximum(np.asarray(var_major, dtype=float), 0.0)
+    lam2 = np.maximum(np.asarray(var_minor, dtype=float), 0.0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.clip(np.where(lam1 > 0, lam2 / lam1, 1.0), 0.0, 1.0)
+        ratio = np.minimum(np.where(lam1 > 0, lam2 / lam1, 1.0), 1.0)
     nodes, values = _quantile_table()
     return np.sqrt(lam1) * np.interp(np.sqrt(ratio), nodes, values)
 
@@ -542,14 +554,18 @@ def summarise(cov) -> ErrorSummary:
     """The 95 % figures of covariances (N, 3, 3) or horizontal (N, 2, 2)."""
     cov = np.asarray(cov, dtype=float)
     good = np.all(np.isfinite(cov.reshape(len(cov), -1)), axis=1)
-    h = np.where(good[:, None, None], cov[:, :2, :2], 0.0)
-    values, vectors = np.linalg.eigh(h)
-    lam2, lam1 = np.clip(values[:, 0], 0.0, None), np.clip(values[:, 1], 0.0, None)
-    major = vectors[:, :, 1]
-    azimuth = np.degrees(np.arctan2(major[:, 0], major[:, 1])) % 180.0
+    # The 2 × 2 eigenvalues in closed form; the major axis at
+    # φ = ½·atan2(2·c_en, c_ee − c_nn) from east, so at 90° − φ from north.
+    a = np.where(good, cov[:, 0, 0], 0.0)
+    b = np.where(good, cov[:, 0, 1], 0.0)
+    c = np.where(good, cov[:, 1, 1], 0.0)
+    mean = 0.5 * (a + c)
+    half = np.hypot(0.5 * (a - c), b)
+    lam1, lam2 = np.maximum(mean + half, 0.0), np.maximum(mean - half, 0.0)
+    azimuth = (90.0 - 0.5 * np.degrees(np.arctan2(2.0 * b, a - c))) % 180.0
     nan = np.where(good, 1.0, np.nan)
-    z95 = Z_95 * np.sqrt(np.clip(cov[:, 2, 2], 0.0, None)) if cov.shape[1] == 3 \
-        else np.full(len(cov), np.nan)
+    z95 = Z_95 * np.sqrt(np.maximum(np.where(good, cov[:, 2, 2], 0.0), 0.0)) \
+        if cov.shape[1] == 3 else np.full(len(cov), np.nan)
     return ErrorSummary(h95_m=circular_quantile(lam1, lam2) * nan,
                         major_m=np.sqrt(CHI2_2_95 * lam1) * nan,
                         minor_m=np.sqrt(CHI2_2_95 * lam2) * nan,
@@ -590,20 +606,44 @@ def pixel_cov_of_ground_points(model, correction, meta, errors: ErrorModel, col,
 
 def uncertainty_doc(solution_cov_phys: np.ndarray, free_names, held_sigma: dict,
                     photo_sigma: np.ndarray, estimate_position: np.ndarray, used: np.ndarray,
-                    attitude_dof: float, position_dof: float) -> dict:
+                    attitude_dof: float, position_dof: float, held_names=(),
+                    sensitivity: Optional[np.ndarray] = None) -> dict:
     """What the calibration file stores for propagation (version 3):
     ``covariance`` of the fitted parameters (``names`` as ``free``, matrix in
     physical units), ``held_sigma`` (σ of held flight biases the fit
-    informed), ``photo_sigma`` (the photos' own attitude σ, rad; the
-    estimated GNSS position σ, m, or None when every photo had an RTK fix;
-    the degrees of freedom of each, None for known)."""
+    informed), ``held_sensitivity`` (``adjustment.held_sensitivity``: rows
+    the fitted parameters, columns ``names`` the held ones), ``photo_sigma``
+    (the photos' own attitude σ, rad; the estimated GNSS position σ, m, or
+    None when every photo had an RTK fix; the degrees of freedom of each,
+    None for known).
+
+    The photos' σ are the calibration's REML estimates with the a-priori σ
+    counted as adjustment.PRIOR_DOF photos — the adjustment's own a-priori
+    (0.3°, 0.3°, 0.5°; 1 m), which keep its tests' power; for the error bars
+    that one photo's worth is this module's sourced a-priori instead
+    (PHOTO_ATTITUDE_SIGMA_RAD, the GNSS's own part): σ² + ν₀·(σ₁² − σ₀²) /
+    (ν₀ + n), n the photos (components) the estimate came from."""
     estimated = estimate_position & used
-    position = photo_sigma[estimated][0, 3:].tolist() if estimated.any() else None
-    attitude = photo_sigma[used][0, :3].tolist()
+    n_used = int(used.sum())
+    attitude = photo_sigma[used][0, :3] ** 2 + adjustment.PRIOR_DOF * (
+        np.square(PHOTO_ATTITUDE_SIGMA_RAD) - np.square(adjustment.ATTITUDE_PRIOR_RAD)) \
+        / (adjustment.PRIOR_DOF + n_used)
+    position = None
+    if estimated.any():
+        own = np.mean(np.square([GNSS_HORIZONTAL_SIGMA_M, GNSS_HORIZONTAL_SIGMA_M,
+                                 GNSS_VERTICAL_SIGMA_M])) / 2.0
+        prior = 3 * adjustment.PRIOR_DOF
+        position = photo_sigma[estimated][0, 3:] ** 2 + prior * (
+            own - adjustment.GPS_PRIOR_M ** 2) / (prior + 3 * int(estimated.sum()))
+        position = np.sqrt(np.maximum(position, adjustment.GPS_BOUNDS_M[0] ** 2))
+    attitude = np.sqrt(np.maximum(attitude, adjustment.ATTITUDE_BOUNDS_RAD[0] ** 2))
+    held_names = list(held_names)
+    k = np.zeros((len(free_names), len(held_names))) if sensitivity is None else sensitivity
     return {
         "covariance": {"names": list(free_names),
                        "matrix": (0.5 * (solution_cov_phys + solution_cov_phys.T)).tolist()},
         "held_sigma": {k: float(v) for k, v in held_sigma.items()},
+        "held_sensitivity": {"names": held_names, "matrix": np.asarray(k).tolist()},
         "photo_sigma": {
             "attitude_rad": [float(v) for v in attitude],
             "attitude_dof": None if math.isinf(attitude_dof) else float(attitude_dof),

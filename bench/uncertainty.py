@@ -27,8 +27,9 @@ its predicted 95 % radius.
 
 - *Coverage*: the fraction of errors inside their radius, with a 95 %
   Wilson interval (the photos of one flight share its errors, so the
-  samples are nearly, not quite, independent).  Target: the interval holds
-  95 % and lies within [90 %, 98 %].
+  samples are nearly, not quite, independent: the interval with whole
+  flights resampled is printed beside it).  Target: the Wilson interval
+  holds 95 % and lies within [90 %, 98 %].
 - *Sharpness*: per pixel, the median predicted radius over the flights
   against the 95th percentile of its errors over the flights; the median
   of that ratio over the pixels.  Target [0.8, 1.5].
@@ -125,8 +126,8 @@ REFERENCES = {"nadir": [1, 8, 15, 22], "hills": [0, 5, 9, 14, 20]}
 
 
 def one_flight(args):
-    """(photo index, predicted metadata r95, its error, predicted calibrated
-    r95, its error) rows of one flight."""
+    """(flight, photo index, predicted metadata r95, its error, predicted
+    calibrated r95, its error) rows of one flight."""
     case, seed, folder = args
     drone, rng = draw_flight(case, seed)
     metas = scenarios.read_photos(drone, Path(folder) / ("%s-%d" % (case, seed)))
@@ -158,7 +159,7 @@ def one_flight(args):
             continue
         truth, ok_t, _ = drone.true_ground_points(drone.shots[i], [col[i]], [row[i]])
         asked = (col[i] + rng.normal(0.0, PIXEL_SIGMA_PX), row[i] + rng.normal(0.0, PIXEL_SIGMA_PX))
-        row_out = [i]
+        row_out = [seed, i]
         for d in (None, doc):
             mapper = mapping.mapper_for(meta, d, ground, drone.epsg)
             point, ok, _ = mapper.pixel_to_ground([asked[0]], [asked[1]])
@@ -178,13 +179,28 @@ def wilson(k, n, z=Z95):
     return centre - half, centre + half
 
 
-def figures(name, photo, predicted, error):
+def flight_interval(flight, inside, draws=2000):
+    """The 95 % interval of the coverage when whole flights are resampled
+    (bootstrap): the photos of a flight share its errors, which the
+    binomial interval does not know."""
+    ids, index = np.unique(flight, return_inverse=True)
+    hits = np.bincount(index, weights=inside.astype(float))
+    counts = np.bincount(index)
+    rng = np.random.default_rng(0)
+    pick = rng.integers(0, len(ids), (draws, len(ids)))
+    rates = hits[pick].sum(axis=1) / counts[pick].sum(axis=1)
+    return np.percentile(rates, 2.5), np.percentile(rates, 97.5)
+
+
+def figures(name, flight, photo, predicted, error):
     """Coverage, its interval and sharpness of one case; (text, met)."""
     good = np.isfinite(predicted) & np.isfinite(error)
-    photo, predicted, error = photo[good], predicted[good], error[good]
+    flight, photo, predicted = flight[good], photo[good], predicted[good]
+    error = error[good]
     inside = int(np.sum(error <= predicted))
     n = len(error)
     lo, hi = wilson(inside, n)
+    flo, fhi = flight_interval(flight, error <= predicted)
     ratios = []
     for i in np.unique(photo):
         sel = photo == i
@@ -192,10 +208,11 @@ def figures(name, photo, predicted, error):
             ratios.append(np.median(predicted[sel]) / np.percentile(error[sel], 95))
     sharp = float(np.median(ratios))
     met = lo <= 0.95 <= hi and lo >= 0.90 and hi <= 0.98 and 0.8 <= sharp <= 1.5
-    text = ("%-28s coverage %.1f %% (95 %% CI %.1f–%.1f %%, %d pixels, %d without a bar) | "
-            "sharpness: median predicted / empirical r95 %.2f over %d pixels | median r95 "
-            "%.2f m, median error %.2f m | %s"
-            % (name, 100.0 * inside / n, 100 * lo, 100 * hi, n, int((~good).sum()), sharp,
+    text = ("%-28s coverage %.1f %% (95 %% CI %.1f–%.1f %%, %d pixels, %d without a bar; "
+            "flights resampled %.1f–%.1f %%) | sharpness: median predicted / empirical r95 "
+            "%.2f over %d pixels | median r95 %.2f m, median error %.2f m | %s"
+            % (name, 100.0 * inside / n, 100 * lo, 100 * hi, n, int((~good).sum()),
+               100 * flo, 100 * fhi, sharp,
                len(ratios), np.median(predicted), np.median(error),
                "targets met" if met else "TARGETS MISSED"))
     return text, met
@@ -210,9 +227,9 @@ def virtual(flights, workers):
                 rows = [r for flight in pool.map(one_flight, jobs, chunksize=4) for r in flight]
             a = np.array(rows, dtype=float)
             label = {"nadir": "RTK nadir, 4 footprints", "hills": "GNSS oblique hills, 5 GCP"}
-            for column, kind in ((1, "metadata only"), (3, "calibrated")):
-                text, met = figures("%s, %s" % (label[case], kind), a[:, 0], a[:, column],
-                                    a[:, column + 1])
+            for column, kind in ((2, "metadata only"), (4, "calibrated")):
+                text, met = figures("%s, %s" % (label[case], kind), a[:, 0], a[:, 1],
+                                    a[:, column], a[:, column + 1])
                 lines.append(text)
                 all_met &= met
     return lines, all_met

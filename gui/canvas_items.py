@@ -5,6 +5,7 @@ kept there; it is re-projected to the canvas CRS — the project CRS, whatever
 it is — when drawn and again whenever the canvas CRS changes.
 """
 
+import numpy as np
 from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsCoordinateTransform,
@@ -39,6 +40,7 @@ class CanvasOverlay:
         self._points = []        # ground points [(x, y)]
         self._closed = False
         self._target = None      # map → photo point (x, y)
+        self._ellipse = None     # the last point's 95 % ellipse (x, y, major, minor, azimuth)
         self.removed = False
 
         self.footprint = QgsRubberBand(canvas, compat.POLYGON_GEOMETRY)
@@ -63,6 +65,10 @@ class CanvasOverlay:
         self.points.setColor(POINT_COLOR)
         self.points.setFillColor(POINT_COLOR)
         self.last_point = self._marker(QgsVertexMarker.IconType.ICON_CROSS, POINT_COLOR, 18)
+        self.ellipse = QgsRubberBand(canvas, compat.POLYGON_GEOMETRY)
+        self.ellipse.setStrokeColor(POINT_COLOR)
+        self.ellipse.setFillColor(QColor(217, 65, 59, 30))
+        self.ellipse.setWidth(1)
         self.target = self._marker(QgsVertexMarker.IconType.ICON_X, TARGET_COLOR, 16)
         canvas.destinationCrsChanged.connect(self.redraw)
 
@@ -79,12 +85,12 @@ class CanvasOverlay:
         polygon, line = (compat.POLYGON_GEOMETRY,
                          compat.LINE_GEOMETRY)
         return ((self.footprint, polygon), (self.heading, line), (self.measure_line, line),
-                (self.measure_area, polygon),
+                (self.measure_area, polygon), (self.ellipse, polygon),
                 (self.points, compat.POINT_GEOMETRY))
 
     def items(self):
         return [self.footprint, self.heading, self.camera, self.measure_line,
-                self.measure_area, self.points, self.last_point, self.target]
+                self.measure_area, self.ellipse, self.points, self.last_point, self.target]
 
     # -- content --------------------------------------------------------------
     def set_epsg(self, epsg: int):
@@ -92,7 +98,7 @@ class CanvasOverlay:
         grid is cleared."""
         if epsg != self._epsg:
             self._epsg = epsg
-            self._photo, self._points, self._target = None, [], None
+            self._photo, self._points, self._target, self._ellipse = None, [], None, None
             self.redraw()
 
     def set_photo(self, footprint_xy, camera_xy, heading):
@@ -111,13 +117,20 @@ class CanvasOverlay:
         self._closed = closed
         self.redraw()
 
+    def set_ellipse(self, ellipse):
+        """The last point's 95 % error ellipse ``(x, y, major_m, minor_m,
+        azimuth_deg)`` — azimuth of the major axis clockwise from grid north —
+        or None."""
+        self._ellipse = ellipse
+        self.redraw()
+
     def set_target(self, xy):
         """The map point of the map → photo tool, or None."""
         self._target = None if xy is None else (float(xy[0]), float(xy[1]))
         self.redraw()
 
     def clear(self):
-        self._photo, self._points, self._target = None, [], None
+        self._photo, self._points, self._target, self._ellipse = None, [], None, None
         self.redraw()
 
     def remove(self):
@@ -129,6 +142,7 @@ class CanvasOverlay:
             scene.removeItem(item)
         self.footprint = self.heading = self.camera = self.measure_line = None
         self.measure_area = self.points = self.last_point = self.target = None
+        self.ellipse = None
         self.removed = True
 
     # -- drawing --------------------------------------------------------------
@@ -173,6 +187,7 @@ class CanvasOverlay:
         try:
             self._draw_photo(ct)
             self._draw_points(ct)
+            self._draw_ellipse(ct)
             if self._target is not None:
                 self._show_marker(self.target, ct, self._target)
         except QgsCsException:
@@ -207,6 +222,20 @@ class CanvasOverlay:
             self.measure_line.setToGeometry(QgsGeometry.fromPolylineXY(mapped))
         self.last_point.setCenter(mapped[-1])
         self.last_point.show()
+
+    def _draw_ellipse(self, ct):
+        if self._ellipse is None:
+            return
+        x, y, major, minor, azimuth_deg = self._ellipse
+        t = np.linspace(0.0, 2.0 * np.pi, 73)
+        a = np.radians(azimuth_deg)
+        # The major axis along (sin a, cos a) — clockwise from north —, the minor across.
+        ex = x + major * np.cos(t) * np.sin(a) + minor * np.sin(t) * np.cos(a)
+        ey = y + major * np.cos(t) * np.cos(a) - minor * np.sin(t) * np.sin(a)
+        geometry = QgsGeometry.fromPolygonXY([[QgsPointXY(float(u), float(v))
+                                               for u, v in zip(ex, ey)]])
+        geometry.transform(ct)
+        self.ellipse.setToGeometry(geometry)
 
     @staticmethod
     def _show_marker(marker, ct, xy):

@@ -27,6 +27,7 @@ def info_html(measuring, ground_text: str, target=None, current=None, target_pix
             _tr("<b>Point {0}</b> · {1} · col {2:.2f}, row {3:.2f}").format(
                 len(points), p.photo, p.col, p.row),
             _tr("X {0:.3f}, Y {1:.3f}, Z {2:.3f} m · EPSG:{3}").format(p.x, p.y, p.z, p.epsg),
+            error_text(p),
             _tr("lat {0:.7f}°, lon {1:.7f}°").format(p.lat, p.lon),
             _tr("range {0:.1f} m · {1} · {2}").format(p.range_m, p.method, ground_text)]))
     m = measuring.measure()
@@ -57,6 +58,17 @@ def info_html(measuring, ground_text: str, target=None, current=None, target_pix
                    "measure; click the first point again (or Close) for an area. The map → "
                    "photo tool shows a map point in the photos.")
     return "<br><br>".join(parts)
+
+
+def error_text(p) -> str:
+    """A point's error bar: "± 1.30 m (95 %)", with the vertical one on a
+    DEM, or why there is none."""
+    if p.err_h95_m is None:
+        return _tr("no error bar ({0})").format(p.flags or _tr("not computable"))
+    text = _tr("<b>± {0:.2f} m</b> (95 %, horizontal)").format(p.err_h95_m)
+    if p.err_z95_m is not None:
+        text += _tr(" · Z ± {0:.2f} m").format(p.err_z95_m)
+    return text
 
 
 def footprint_note(name: str, misses, clipped: bool, range_m: float):

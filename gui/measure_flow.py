@@ -106,6 +106,9 @@ class MeasureFlow(QObject):
     # -- drawing -----------------------------------------------------------------
     def _show(self, path, centre: bool):
         self.overlay.set_points([(p.x, p.y) for p in self.points], self.model.closed)
+        last = self.points[-1] if self.points else None
+        self.overlay.set_ellipse(None if last is None or last.err_major_m is None else (
+            last.x, last.y, last.err_major_m, last.err_minor_m, last.err_azimuth_deg))
         self.mark(path)
         self.changed.emit(centre)
 

@@ -20,10 +20,16 @@ from qgis.core import (
 )
 
 from ..adapter import styles
-from ..adapter.fields import GROUND_POINT_FIELDS, make_fields
+from ..adapter.fields import (
+    GROUND_POINT_ERROR_FIELDS,
+    GROUND_POINT_FIELDS,
+    finite_or_none,
+    make_fields,
+)
 from ..core.errors import QT_TRANSLATE_NOOP, OutputError
 
 GPKG_LAYER = "directgeo_points"
+SAVED_FIELDS = GROUND_POINT_FIELDS + GROUND_POINT_ERROR_FIELDS   # pixelstoground's, in order
 
 
 @dataclass(frozen=True)
@@ -43,6 +49,14 @@ class GroundPoint:
     method: str
     epsg: int
     flags: Optional[str] = None
+    # The error bar (README "Error bars"; None where there is none): 95 %
+    # horizontal radius, the 95 % ellipse's semi-axes and azimuth (degrees
+    # clockwise from grid north), 95 % vertical error on a DEM.
+    err_h95_m: Optional[float] = None
+    err_major_m: Optional[float] = None
+    err_minor_m: Optional[float] = None
+    err_azimuth_deg: Optional[float] = None
+    err_z95_m: Optional[float] = None
 
     @property
     def photo(self) -> str:
@@ -83,6 +97,9 @@ class PointsWriter:
                                 ("lon", p.lon), ("range_m", p.range_m), ("method", p.method),
                                 ("flags", p.flags)):
                 feature.setAttribute(name, value)
+            for name, _ in GROUND_POINT_ERROR_FIELDS:  # when the layer has them
+                if layer.fields().indexOf(name) >= 0:
+                    feature.setAttribute(name, finite_or_none(getattr(p, name)))
             features.append(feature)
         ok, _ = layer.dataProvider().addFeatures(features)
         if not ok:
@@ -104,7 +121,7 @@ class PointsWriter:
                                   and lyr.crs() == crs)
         if layer is None:
             layer = QgsVectorLayer("PointZ?crs=EPSG:%d" % epsg, self.name, "memory")
-            layer.dataProvider().addAttributes(make_fields(GROUND_POINT_FIELDS).toList())
+            layer.dataProvider().addAttributes(make_fields(SAVED_FIELDS).toList())
             layer.updateFields()
             self._adopt(layer)
         return layer
@@ -130,7 +147,7 @@ class PointsWriter:
         opens and closes its own file handle: no writer is left open when the
         layer is opened to be filled (a dangling writer crashed QGIS 3.40)."""
         template = QgsVectorLayer("PointZ?crs=EPSG:%d" % epsg, GPKG_LAYER, "memory")
-        template.dataProvider().addAttributes(make_fields(GROUND_POINT_FIELDS).toList())
+        template.dataProvider().addAttributes(make_fields(SAVED_FIELDS).toList())
         template.updateFields()
         options = QgsVectorFileWriter.SaveVectorOptions()
         options.driverName = "GPKG"

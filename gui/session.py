@@ -138,17 +138,21 @@ class PhotoSession:
         return self._mappers[path]
 
     def pixel_point(self, path: str, col: float, row: float) -> Optional[GroundPoint]:
-        """The ``GroundPoint`` of the photo's pixel (col, row), or None when
-        its ray misses the ground."""
+        """The ``GroundPoint`` of the photo's pixel (col, row), with its error
+        bar (``mapping.point_error``), or None when its ray misses the ground."""
         mapper = self.mapper(path)
         xyz, ok, rng = mapper.pixel_to_ground([col], [row])
         if not ok[0]:
             return None
         x, y, z = (float(v) for v in xyz[0])
         lon, lat = geodesy.utm_to_lonlat(x, y, mapper.epsg)
+        error = mapping.point_error(mapper, self.doc, self.ground, float(col), float(row))
         return GroundPoint(path=os.path.abspath(path), col=float(col), row=float(row), x=x, y=y,
                            z=z, lat=float(lat), lon=float(lon), range_m=float(rng[0]),
-                           method=mapper.method, epsg=mapper.epsg)
+                           method=mapper.method, epsg=mapper.epsg, flags=error.flag,
+                           err_h95_m=error.h95_m, err_major_m=error.major_m,
+                           err_minor_m=error.minor_m, err_azimuth_deg=error.azimuth_deg,
+                           err_z95_m=error.z95_m)
 
     def footprint(self, path: str):
         """``(vertices (K, 3), clipped)`` as the ``footprints`` algorithm

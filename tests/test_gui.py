@@ -41,7 +41,7 @@ from qgis.PyQt.QtWidgets import QAction, QApplication, QDockWidget, QMainWindow,
 from virtualdrone import Flight, make_flight, write_dem
 
 import directgeo
-from directgeo.adapter.fields import GROUND_POINT_FIELDS as OWN_FIELDS
+from directgeo.adapter.fields import GROUND_POINT_ERROR_FIELDS, GROUND_POINT_FIELDS
 from directgeo.core import mapping
 from directgeo.core.codes import Ground
 from directgeo.core.geometry import geodesy, measure, terrain
@@ -50,6 +50,7 @@ from directgeo.gui.photo_dock import PhotoDock
 
 pytestmark = pytest.mark.gui
 
+OWN_FIELDS = GROUND_POINT_FIELDS + GROUND_POINT_ERROR_FIELDS   # pixelstoground's
 CANVAS_CRS = QgsCoordinateReferenceSystem("EPSG:3857")  # not the photos' UTM zone
 SCREENSHOTS = os.environ.get("DIRECTGEO_SCREENSHOTS")
 
@@ -237,6 +238,12 @@ def test_click_on_photo_puts_the_marker_at_cores_ground_point(dock, canvas, flig
     assert "%.7f" % lat in text and "%.7f" % lon in text
     assert "col %.2f, row %.2f" % (col, row) in text
     assert "EPSG:%d" % drone.epsg in text
+    # Its error bar beside it, and its 95 % ellipse on the map around it.
+    point = dock.points[-1]
+    assert point.err_h95_m is not None and "± %.2f m" % point.err_h95_m in text
+    assert dock.overlay.ellipse.numberOfVertices() > 60
+    # The 95 % circle lies between the 95 % ellipse's semi-axes.
+    assert point.err_minor_m - 1e-9 <= point.err_h95_m <= point.err_major_m + 1e-9
     # The metadata tell the truth here: the point is where the true camera sees it.
     truth, _, _ = drone.true_ground_points(drone.shots[1], [col], [row])
     assert np.hypot(*(truth[0, :2] - xyz[0, :2])) < 0.05
@@ -711,6 +718,7 @@ def test_save_points_to_a_memory_layer_and_a_geopackage(dock, canvas, flight, tm
     symbol = layer.renderer().symbol()   # the ground points' style, not QGIS's random one
     assert symbol.symbolLayer(0).shape() == symbol.symbolLayer(0).decodeShape("cross2")[0]
     assert [f.name() for f in layer.fields()] == [name for name, _ in OWN_FIELDS]
+    # The error bar of each point, as core propagates it for that pixel.
     features = list(layer.getFeatures())
     assert len(features) == 2
     for f, p in zip(features, dock.points):
@@ -718,6 +726,11 @@ def test_save_points_to_a_memory_layer_and_a_geopackage(dock, canvas, flight, tm
         assert (f["col"], f["row"], f["x"], f["y"], f["z"]) == pytest.approx(
             (p.col, p.row, p.x, p.y, p.z))
         assert (f["lat"], f["lon"], f["range_m"]) == pytest.approx((p.lat, p.lon, p.range_m))
+        error = mapping.point_error(dock.session.mapper(path), None, dock.session.ground,
+                                    p.col, p.row)
+        assert error.h95_m is not None and f["err_h95_m"] == pytest.approx(error.h95_m)
+        assert (f["err_major_m"], f["err_minor_m"]) == pytest.approx((error.major_m,
+                                                                      error.minor_m))
         g = f.geometry().constGet()
         assert (g.x(), g.y(), g.z()) == pytest.approx((p.x, p.y, p.z))
     # Saving again appends only the points not saved there yet.

@@ -89,7 +89,8 @@ def test_ground_chooser_emits_on_user_changes_only_and_seeds_z(qgis_new_project)
     assert chooser.layer() is None
 
 
-Point = namedtuple("Point", "photo col row x y z epsg lat lon range_m method")
+Point = namedtuple("Point", "photo col row x y z epsg lat lon range_m method flags err_h95_m "
+                   "err_z95_m", defaults=(None, 1.234, None))
 
 
 def test_info_text_of_points_measurement_and_map_point(qgis_new_project):
@@ -106,6 +107,14 @@ def test_info_text_of_points_measurement_and_map_point(qgis_new_project):
     html = info_html(m, "", target=(1.0, 2.0), current="/f/a.jpg",
                      target_pixel=(3.0, 4.0, PixelStatus.OUTSIDE))
     assert "not on a.jpg" in html
+    # The last point's error bar, or why it has none.
+    assert "± 1.23 m</b> (95 %, horizontal)" in html and "Z ±" not in html
+    m.add(Point("a.jpg", 0.0, 0.0, 5e5, 5e6, 50.0, 32632, 45.1, 9.0, 60.0, "rigorous",
+                "grazing ray", None, None))
+    assert "no error bar (grazing ray)" in info_html(m, "DEM dem")
+    m.add(Point("a.jpg", 0.0, 0.0, 5e5, 5e6, 50.0, 32632, 45.1, 9.0, 60.0, "rigorous",
+                None, 0.5, 0.8))
+    assert "± 0.50 m</b> (95 %, horizontal) · Z ± 0.80 m" in info_html(m, "DEM dem")
 
 
 def test_canvas_points_reach_the_grid_from_any_valid_crs(qgis_new_project):

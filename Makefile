@@ -30,7 +30,7 @@ test-qgis344:
 zip: setup
 	@$(PY) tools/make_zip.py --output dist
 
-bench: setup .venv-bench/.done
+bench: setup .venv-bench/.done .venv-orthority/.done
 	@$(ENV); $(PY) bench/run_all.py
 
 # cameratransform (the comparison of bench/bench_projection.py) needs newer
@@ -38,6 +38,14 @@ bench: setup .venv-bench/.done
 .venv-bench/.done: bench/requirements-bench.txt
 	@/usr/bin/python3 -m venv .venv-bench
 	@.venv-bench/bin/pip install --quiet --disable-pip-version-check -r bench/requirements-bench.txt
+	@touch $@
+
+# orthority (the comparison of bench/bench_vs_orthority.py) needs opencv-python,
+# which clashes with .venv-bench's headless OpenCV, and Python >= 3.10: its own
+# venv.  Never a dependency of the plugin.
+.venv-orthority/.done: bench/requirements-orthority.txt
+	@/usr/bin/python3 -m venv .venv-orthority
+	@.venv-orthority/bin/pip install --quiet --disable-pip-version-check -r bench/requirements-orthority.txt
 	@touch $@
 
 fuzz: setup

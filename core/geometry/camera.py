@@ -219,7 +219,8 @@ TABLE_NODES = (289, 217)
 UNDISTORT_CONVERGED = 1e-8
 
 
-def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-9):
+def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-9,
+              use_table: Optional[bool] = None):
     """Distorted normalised (xd, yd) → undistorted (x, y) by Newton's method.
 
     Newton on the 2 × 2 Jacobian of ``distort`` converges in a few steps over
@@ -234,12 +235,17 @@ def undistort(intr: Intrinsics, xd, yd, iterations: int = 20, tol: float = 1e-9)
     A distorted radius beyond what the lens polynomial reaches before it
     folds back (off the image, past the corners) has no inverse: there x and
     y are NaN, never the point Newton happened to stop at.
+
+    ``use_table`` forces the choice (None: by the number of points), so a
+    large job cast in chunks gets each point exactly as in one call.
     """
     xd = np.asarray(xd, dtype=float)
     yd = np.asarray(yd, dtype=float)
     if not intr.has_distortion:
         return xd.copy(), yd.copy()
-    if xd.size >= TABLE_MIN_POINTS:
+    if use_table is None:
+        use_table = xd.size >= TABLE_MIN_POINTS
+    if use_table:
         x, y, covered = intr.undistortion_table.start(xd, yd)
         x, y, step = _newton(intr, xd, yd, x, y, 1, 0.0)
         # Newton converges quadratically: after a step of 3e-5 (0.1 px) the
@@ -304,19 +310,49 @@ def _newton(intr, xd, yd, x, y, iterations, tol):
 
 
 def _newton_steps(x, y, xd, yd, k1, k2, k3, p1, p2, iterations, tol):
+    # In-place arithmetic: a step is about fifty passes over the points,
+    # each a new array otherwise.
     step = np.zeros_like(x)
     for _ in range(iterations):
-        r2 = x * x + y * y
-        radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
-        dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)  # d radial / d r²
-        fx = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) - xd
-        fy = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y - yd
-        j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
-        j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
-        j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
-        det = j11 * j22 - j12 * j12
-        dx = (fx * j22 - fy * j12) / det
-        dy = (fy * j11 - fx * j12) / det
+        xx, yy, xy = x * x, y * y, x * y
+        r2 = xx + yy
+        radial = r2 * k3
+        radial += k2
+        radial *= r2
+        radial += k1
+        dradial = r2 * (6.0 * k3)  # 2 · d radial / d r²
+        dradial += 4.0 * k2
+        dradial *= r2
+        dradial += 2.0 * k1
+        radial *= r2
+        radial += 1.0
+        fx = x * radial
+        fx += (2.0 * p1) * xy
+        fx += p2 * (r2 + 2.0 * xx)
+        fx -= xd
+        fy = y * radial
+        fy += (2.0 * p2) * xy
+        fy += p1 * (r2 + 2.0 * yy)
+        fy -= yd
+        j12 = xy * dradial
+        j12 += (2.0 * p1) * x
+        j12 += (2.0 * p2) * y
+        j11 = xx * dradial
+        j11 += radial
+        j11 += (2.0 * p1) * y
+        j11 += (6.0 * p2) * x
+        j22 = yy * dradial
+        j22 += radial
+        j22 += (6.0 * p1) * y
+        j22 += (2.0 * p2) * x
+        det = j11 * j22
+        det -= j12 * j12
+        dx = fx * j22
+        dx -= fy * j12
+        dx /= det
+        dy = fy * j11
+        dy -= fx * j12
+        dy /= det
         x -= dx
         y -= dy
         step = np.abs(dx) + np.abs(dy)
@@ -366,11 +402,12 @@ class UndistortionTable:
         return x, y, covered
 
 
-def pixel_to_ray(intr: Intrinsics, col, row):
-    """Pixels → unit ray directions in the camera frame, shape (..., 3)."""
+def pixel_to_ray(intr: Intrinsics, col, row, use_table: Optional[bool] = None):
+    """Pixels → unit ray directions in the camera frame, shape (..., 3)
+    (``use_table``: see ``undistort``)."""
     xd = (np.asarray(col, dtype=float) - intr.cx) / intr.fx
     yd = (np.asarray(row, dtype=float) - intr.cy) / intr.fy
-    x, y = undistort(intr, xd, yd)
+    x, y = undistort(intr, xd, yd, use_table=use_table)
     inv_norm = 1.0 / np.sqrt(x * x + y * y + 1.0)
     ray = np.empty(x.shape + (3,))
     np.multiply(x, inv_norm, out=ray[..., 0])

@@ -8,6 +8,8 @@ photo's metadata and, optionally, the ``Correction`` a calibration fitted.
 """
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Optional, Tuple
 
@@ -173,10 +175,20 @@ def corrected_intrinsics(intr: camera.Intrinsics, correction: Correction) -> cam
                              k1=intr.k1 + correction.k1_delta)
 
 
-def pixel_rays(model: PhotoModel, col, row):
-    """Unit ray directions (N, 3) in the grid frame through pixels."""
-    rays_cam = camera.pixel_to_ray(model.intrinsics, np.ravel(col), np.ravel(row))
+def pixel_rays(model: PhotoModel, col, row, use_table: Optional[bool] = None):
+    """Unit ray directions (N, 3) in the grid frame through pixels
+    (``use_table``: see ``camera.undistort``)."""
+    rays_cam = camera.pixel_to_ray(model.intrinsics, np.ravel(col), np.ravel(row), use_table)
     return rays_cam @ model.R_enu_from_cam.T
+
+
+# Many pixels are cast in chunks: a chunk's arrays stay in the CPU's cache
+# (one numpy pass over a million doubles streams 8 MB through memory, and
+# the lens inverse takes about a hundred passes), and chunks go to threads,
+# since numpy releases the GIL.  A DEM's ray marching loops until its
+# slowest ray is done, so there each thread gets one chunk.
+CHUNK_PIXELS = 65536
+THREADS = max(min(os.cpu_count() or 1, 4), 1)
 
 
 def pixel_to_ground(model: PhotoModel, col, row, ground,
@@ -185,8 +197,34 @@ def pixel_to_ground(model: PhotoModel, col, row, ground,
 
     ``ok`` is False (and the point NaN) for pixels whose ray misses the
     ground within ``max_range_m`` — above the horizon, off the DEM, no-data.
+    Each pixel's result is the same whatever else is cast with it.
     """
-    return terrain.intersect(ground, model.position, pixel_rays(model, col, row), max_range_m)
+    col = np.ravel(np.asarray(col, dtype=float))
+    row = np.ravel(np.asarray(row, dtype=float))
+    n = col.size
+    use_table = n >= camera.TABLE_MIN_POINTS
+    if n <= CHUNK_PIXELS or THREADS == 1:
+        return _cast(model, col, row, ground, max_range_m, use_table)
+    chunk = CHUNK_PIXELS if isinstance(ground, terrain.Plane) else -(-n // THREADS)
+    points, ok, range_m = np.empty((n, 3)), np.empty(n, dtype=bool), np.empty(n)
+    intr = model.intrinsics
+    if intr.has_distortion:  # built once, before the threads share them
+        _ = intr.fold_radius, (intr.undistortion_table if use_table else None)
+
+    def cast(start):
+        part = slice(start, start + chunk)
+        points[part], ok[part], range_m[part] = _cast(model, col[part], row[part], ground,
+                                                      max_range_m, use_table)
+
+    with ThreadPoolExecutor(THREADS) as pool:
+        list(pool.map(cast, range(0, n, chunk)))
+    return points, ok, range_m
+
+
+def _cast(model, col, row, ground, max_range_m, use_table):
+    """``pixel_to_ground`` of one chunk."""
+    return terrain.intersect(ground, model.position, pixel_rays(model, col, row, use_table),
+                             max_range_m)
 
 
 def ground_to_pixel(model: PhotoModel, points):

@@ -2,6 +2,7 @@
 
 import math
 import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from osgeo import gdal
@@ -17,12 +18,20 @@ from qgis.core import (
 from ..adapter import destinations, qgis_io
 from ..core import georeference, mapping
 from ..core.errors import QT_TRANSLATE_NOOP, GroundError, OutputError
+from ..core.geometry import terrain
 from ..core.io import photos
 from .base import MappingAlgorithm
 
+# Rows per block: a row of tiles, and a multiple of the coarsest overview's
+# factor (32), so each block's overviews are whole rows of theirs.
 BLOCK_ROWS = 256
-CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "BIGTIFF=IF_SAFER",
-                  "BLOCKXSIZE=256", "BLOCKYSIZE=256", "NUM_THREADS=ALL_CPUS"]
+# DEFLATE at level 1 with the horizontal predictor: 5× faster to write than
+# the default level 6, files about 10 % larger (libdeflate).
+CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "ZLEVEL=1",
+                  "BIGTIFF=IF_SAFER", "BLOCKXSIZE=256", "BLOCKYSIZE=256", "NUM_THREADS=ALL_CPUS"]
+# Threads computing blocks of rows (numpy releases the GIL); the process
+# stays one (inside qgis_process sys.executable is not a Python).
+THREADS = max(min(os.cpu_count() or 1, 4), 1)
 
 
 class GeoreferenceAlgorithm(MappingAlgorithm):
@@ -109,47 +118,77 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         if not math.isfinite(cell):
             raise GroundError(QT_TRANSLATE_NOOP(
                 "core", "the image centre does not see the ground (no own GSD); give GSD"))
-        grid = georeference.grid_for(vertices[:, :2], cell)
-        depth = georeference.depth_map_for(mapper, surface, max_range) if mask_hidden else None
-        image = qgis_io.read_image(meta.path)
+        within = surface.data_extent if isinstance(surface, terrain.Dem) else None
+        grid = georeference.grid_for(vertices[:, :2], cell, within)
+        with ThreadPoolExecutor(THREADS) as pool:
+            # GDAL decodes the JPEG while the depth map's rays are cast.
+            decoding = pool.submit(qgis_io.read_image, meta.path)
+            depth = (georeference.depth_map_for(mapper, surface, max_range) if mask_hidden
+                     else None)
+            image = decoding.result()
+            pixels = georeference.packed(image) if image.shape[0] <= 3 else None
+            return self._write(meta, mapper, setup, grid, image, pixels, vertices, depth, target,
+                               feedback, start, span, pool)
+
+    def _write(self, meta, mapper, setup, grid, image, pixels, vertices, depth, target,
+               feedback, start, span, pool):
+        """Blocks of rows computed on the pool's threads, written here in
+        order, straight into the GeoTIFF (GDAL compresses on its own
+        threads meanwhile), with overviews averaged from each block as it
+        comes: memory holds a few blocks, whatever the grid's size."""
         bands = image.shape[0]
-        partial = target + ".part"
-        # Cells go into memory first: overviews built there need no
-        # decompression, and the compressed file is written once, with them.
-        memory = gdal.GetDriverByName("MEM").Create("", grid.cols, grid.rows, bands + 1,
-                                                     gdal.GDT_Byte)
-        memory.SetGeoTransform(grid.geotransform)
-        memory.SetProjection(setup.target_crs.toWkt())
-        for r0 in range(0, grid.rows, BLOCK_ROWS):
-            if feedback.isCanceled():
-                raise QgsProcessingException(self.tr("Cancelled."))
-            r1 = min(r0 + BLOCK_ROWS, grid.rows)
-            values, valid = georeference.resample_rows(mapper, surface, image, grid, r0, r1,
-                                                       mapper.image_size, vertices[:, :2],
-                                                       depth)
-            for b in range(bands):
-                block = np.where(valid, np.clip(np.rint(values[b]), 0, 255), 0)
-                memory.GetRasterBand(b + 1).WriteArray(block.astype(np.uint8), 0, r0)
-            memory.GetRasterBand(bands + 1).WriteArray(
-                np.where(valid, 255, 0).astype(np.uint8), 0, r0)
-            feedback.setProgress(start + span * 0.8 * r1 / grid.rows)
         levels = [f for f in (2, 4, 8, 16, 32) if min(grid.cols, grid.rows) // f >= 64]
-        if levels:
-            memory.BuildOverviews("AVERAGE", levels)
+        partial = target + ".part"
         options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
-                                    "ALPHA=YES", "COPY_SRC_OVERVIEWS=YES"]
+                                    "ALPHA=YES"]
+
+        def block(r0):
+            r1 = min(r0 + BLOCK_ROWS, grid.rows)
+            values, valid = georeference.resample_rows(mapper, mapper.surface, image, grid, r0,
+                                                       r1, mapper.image_size, vertices[:, :2],
+                                                       depth, pixels)
+            cells = np.concatenate([values, np.where(valid, 255, 0).astype(np.uint8)[None]])
+            cells[:bands, ~valid] = 0
+            reduced = [cells]
+            for _ in levels:
+                reduced.append(georeference.halved(reduced[-1]))
+            return r0, reduced
+
         try:
-            dataset = qgis_io.gdal_call(gdal.GetDriverByName("GTiff").CreateCopy, partial,
-                                        memory, 0, options)
+            dataset = qgis_io.gdal_call(gdal.GetDriverByName("GTiff").Create, partial, grid.cols,
+                                        grid.rows, bands + 1, gdal.GDT_Byte, options)
             if dataset is None:
                 raise OutputError(QT_TRANSLATE_NOOP("core", "cannot write {0}"), partial)
+            dataset.SetGeoTransform(grid.geotransform)
+            dataset.SetProjection(setup.target_crs.toWkt())
+            if levels:
+                dataset.BuildOverviews("NONE", levels)  # filled below, block by block
+            band_list = list(range(1, bands + 2))
+            starts = list(range(0, grid.rows, BLOCK_ROWS))
+            ahead = [pool.submit(block, r0) for r0 in starts[:THREADS + 1]]
+            for n in range(len(starts)):
+                if feedback.isCanceled():
+                    for future in ahead:
+                        future.cancel()
+                    raise QgsProcessingException(self.tr("Cancelled."))
+                r0, reduced = ahead.pop(0).result()
+                if n + THREADS + 1 < len(starts):
+                    ahead.append(pool.submit(block, starts[n + THREADS + 1]))
+                cells = reduced[0]
+                dataset.WriteRaster(0, r0, grid.cols, cells.shape[1], cells.tobytes(),
+                                    band_list=band_list)
+                for k, level in enumerate(reduced[1:]):
+                    for b in band_list:
+                        dataset.GetRasterBand(b).GetOverview(k).WriteArray(level[b - 1], 0,
+                                                                           r0 >> (k + 1))
+                feedback.setProgress(start + span * (r0 + cells.shape[1]) / grid.rows)
             dataset.FlushCache()
             dataset = None
             os.replace(partial, target)
         finally:
-            memory = None
+            dataset = None
             if os.path.exists(partial):
                 os.unlink(partial)
         feedback.pushInfo(self.tr("{0}: {1} × {2} cells of {3:.3f} m").format(
-            meta.photo, grid.cols, grid.rows, cell))
+            meta.photo, grid.cols, grid.rows, grid.gsd_m))
         return target

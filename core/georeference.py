@@ -18,6 +18,7 @@ cols); pixel (col, row) follows core.camera: the centre of array element
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Optional
 
 import numpy as np
@@ -51,9 +52,12 @@ class Grid:
 MAX_CELLS = 400_000_000  # a grid larger than this is a mistake (a GSD far too small)
 
 
-def grid_for(footprint_xy, gsd_m: float) -> Grid:
+def grid_for(footprint_xy, gsd_m: float, within=None) -> Grid:
     """The grid covering a footprint (N, 2), its corners on multiples of the
-    cell size (so photos of one flight share cell edges).  Raises
+    cell size (so photos of one flight share cell edges).  ``within``
+    (xmin, ymin, xmax, ymax), where the ground has heights (a DEM's
+    ``data_extent``), trims off the cells wholly outside it, which could
+    only be no-data (the footprint goes on past a DEM's edge).  Raises
     ``GroundError`` when no such grid can be made."""
     if not (gsd_m > 0 and math.isfinite(gsd_m)):
         raise GroundError(QT_TRANSLATE_NOOP(
@@ -65,6 +69,14 @@ def grid_for(footprint_xy, gsd_m: float) -> Grid:
     x1 = math.ceil(xy[:, 0].max() / gsd_m) * gsd_m
     y0 = math.ceil(xy[:, 1].max() / gsd_m) * gsd_m
     y1 = math.floor(xy[:, 1].min() / gsd_m) * gsd_m
+    if within is not None:
+        # Cells whose centre lies outside ``within`` have no height.
+        wx0 = math.floor(within[0] / gsd_m - 0.5) * gsd_m
+        wx1 = math.ceil(within[2] / gsd_m + 0.5) * gsd_m
+        wy0 = math.ceil(within[3] / gsd_m + 0.5) * gsd_m
+        wy1 = math.floor(within[1] / gsd_m - 0.5) * gsd_m
+        if max(x0, wx0) < min(x1, wx1) and max(y1, wy1) < min(y0, wy0):
+            x0, x1, y0, y1 = max(x0, wx0), min(x1, wx1), min(y0, wy0), max(y1, wy1)
     cols = max(int(round((x1 - x0) / gsd_m)), 1)
     rows = max(int(round((y0 - y1) / gsd_m)), 1)
     if cols * rows > MAX_CELLS:
@@ -106,6 +118,23 @@ def _neighbours(f, n):
     sample: both indices 0)."""
     low = np.minimum(f.astype(np.intp), max(n - 2, 0))
     return low, np.minimum(low + 1, n - 1), f - low
+
+
+def halved(cells: np.ndarray) -> np.ndarray:
+    """An overview level: (bands, H, W) uint8 averaged over 2 × 2 cells
+    (rounded to the nearest), (bands, ⌈H/2⌉, ⌈W/2⌉); at an odd edge the
+    cells there are averaged — GDAL's AVERAGE."""
+    bands, height, width = cells.shape
+    total = np.zeros((bands, (height + 1) // 2, (width + 1) // 2), dtype=np.uint16)
+    count = np.zeros(total.shape[1:], dtype=np.uint16)
+    for dr in (0, 1):
+        for dc in (0, 1):
+            part = cells[:, dr::2, dc::2]
+            total[:, :part.shape[1], :part.shape[2]] += part
+            count[:part.shape[1], :part.shape[2]] += 1
+    total += count // 2
+    total //= count
+    return total.astype(np.uint8)
 
 
 def polygon_x_range(polygon_xy, y_lo: float, y_hi: float):
@@ -156,23 +185,37 @@ class DepthMap:
         self.tolerance_m = tolerance_m
         self.relative_tolerance = relative_tolerance
 
+    @cached_property
+    def _farthest_m(self):
+        """Per cell of nodes (the four around it) the farthest range seen."""
+        d = self.range_m
+        rows, cols = d.shape
+        i1, j1 = min(1, rows - 1), min(1, cols - 1)
+        top, bottom = d[:max(rows - 1, 1)], d[i1:i1 + max(rows - 1, 1)]
+        both = np.maximum(top, bottom)
+        return np.maximum(both[:, :max(cols - 1, 1)], both[:, j1:j1 + max(cols - 1, 1)])
+
     def hides(self, col, row, range_m):
         """True where ground at ``range_m`` seen at pixel (col, row) is hidden
         behind nearer ground (arrays of one shape; NaN pixels: False)."""
         col = np.asarray(col, dtype=float)
         row = np.asarray(row, dtype=float)
-        rows, cols = self.range_m.shape
+        farthest = self._farthest_m
         fine = np.isfinite(col) & np.isfinite(row)
-        j0, j1, _ = _neighbours(np.clip(np.where(fine, col, 0.0) / self.step_col, 0, cols - 1),
-                                cols)
-        i0, i1, _ = _neighbours(np.clip(np.where(fine, row, 0.0) / self.step_row, 0, rows - 1),
-                                rows)
-        d = self.range_m
-        farthest_seen = np.maximum(np.maximum(d[i0, j0], d[i0, j1]),
-                                   np.maximum(d[i1, j0], d[i1, j1]))
-        tol = np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
+        j = _low_node(np.where(fine, col, 0.0), self.step_col, farthest.shape[1])
+        i = _low_node(np.where(fine, row, 0.0), self.step_row, farthest.shape[0])
+        limit = farthest[i, j]
+        limit += np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
         with np.errstate(invalid="ignore"):
-            return fine & (range_m > farthest_seen + tol)
+            return fine & (range_m > limit)
+
+
+def _low_node(position, step, cells):
+    """Index of the cell of nodes (``cells`` of them, ``step`` apart) that a
+    position lies in, the last one for the far edge and beyond."""
+    f = position * (1.0 / step)
+    np.clip(f, 0, cells, out=f)
+    return np.minimum(f.astype(np.intp), cells - 1)
 
 
 def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
@@ -185,40 +228,347 @@ def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
     return DepthMap(mapper, max_range_m)
 
 
-def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
-                  row_end: int, image_size, footprint_xy=None, depth=None):
-    """One block of grid rows of the georeferenced photo: (values (bands,
-    rows, cols) float, valid (rows, cols)).  ``image_size`` is the photo's
-    (width, height) in the mapper's pixels; the decoded ``image`` may be a
-    reduced copy and is sampled at the scaled position.  With the photo's
+# Cells map to the photo through a coarse grid of nodes: the exact mapping
+# (DEM height, lens) at nodes, bilinear between.  On a DEM the ground is
+# bilinear within each quad of four DEM cell centres and bends (a kink)
+# across their edges, so nodes sit on the cells either side of every quad
+# edge and no interpolation spans one; within a quad, and on a plane,
+# nodes are ``NODE_STEP_CELLS`` apart.  The mapping is then smooth inside
+# each block of cells between four nodes, and its bilinear interpolation
+# errs most near the block's centre and edge midpoints: a block is
+# interpolated only when the exact mapping there is within ``CHECK_PX`` of
+# it (``CHECK_PX`` is well under ``SOURCE_TOLERANCE_PX`` less the
+# sampling's rounding, ``FRACTION_BITS``).  Every other block — one that
+# bends more (the horizon), leaves the photo, the DEM's data or the
+# camera's front — is mapped cell by cell, exactly.
+NODE_STEP_CELLS = 16
+SOURCE_TOLERANCE_PX = 0.05
+CHECK_PX = 0.02
+BORDER_MARGIN_PX = 1.0
+# Positions in the photo are rounded to 1/64 pixel for sampling (at most
+# 1/128 px off): bilinear weights of 6 bits per axis, so the three bands
+# of a pixel are interpolated at once in 21-bit lanes of one 64-bit integer
+# (255 · 64 · 64 < 2²¹).
+FRACTION_BITS = 6
+LANE_BITS = 21
+GOOD, OUT, EXACT = 0, 1, 2  # how the cells of a block are mapped
+
+
+def source_pixels(mapper, surface, grid: Grid, row_start: int, row_end: int,
+                  footprint_xy=None, depth=None, step: int = NODE_STEP_CELLS):
+    """Where the cells of grid rows [row_start, row_end) come from in the
+    photo: (col, row, valid), arrays (rows, cols), pixel coordinates of the
+    mapper's image (``core.camera``), each within ``SOURCE_TOLERANCE_PX``
+    − 1/128 px of the exact ``mapper.project`` of the cell's ground point;
+    valid where the cell's ground is on the DEM, in front of the camera, on
+    the image and (with a ``depth`` map) not hidden.  With the photo's
     ``footprint_xy`` only the columns the footprint reaches in this block
-    (plus a cell) are mapped; the others are invalid at once.  With a
-    ``depth`` map (``DepthMap``) ground it hides is invalid."""
-    values = np.zeros((image.shape[0], row_end - row_start, grid.cols))
-    valid = np.zeros((row_end - row_start, grid.cols), dtype=bool)
-    c0, c1 = 0, grid.cols
-    if footprint_xy is not None:
-        y_hi = grid.y0 - row_start * grid.gsd_m
-        y_lo = grid.y0 - row_end * grid.gsd_m
-        reach = polygon_x_range(footprint_xy, y_lo, y_hi)
-        if reach is None:
-            return values, valid
-        c0 = max(int(math.floor((reach[0] - grid.x0) / grid.gsd_m)) - 1, 0)
-        c1 = min(int(math.ceil((reach[1] - grid.x0) / grid.gsd_m)) + 1, grid.cols)
-        if c1 <= c0:
-            return values, valid
-    x, y = grid.centres(row_start, row_end)
-    x, y = x[:, c0:c1], y[:, c0:c1]
-    z = surface.height(x, y)
-    points = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
-    col, row, in_front = mapper.project(points)
-    scale_c = image.shape[2] / image_size[0]
-    scale_r = image.shape[1] / image_size[1]
-    sampled, on_image = bilinear(image, col * scale_c, row * scale_r)
-    ok = in_front & on_image & np.isfinite(points[:, 2])
+    (plus a cell) are mapped; the others are invalid at once."""
+    shape = (row_end - row_start, grid.cols)
+    col = np.zeros(shape)
+    row = np.zeros(shape)
+    valid = np.zeros(shape, dtype=bool)
+    c0, c1 = _reach(grid, row_start, row_end, footprint_xy)
+    if c1 <= c0:
+        return col, row, valid
+    width, height = mapper.image_size
+    rows = np.arange(row_start, row_end)
+    cols = np.arange(c0, c1)
+    quad_r = quad_c = None
+    if isinstance(surface, terrain.Dem):
+        # The DEM quad of each cell centre (terrain.Dem.height's indices).
+        quad_c = np.floor((grid.x0 + (cols + 0.5) * grid.gsd_m - surface.x0) / surface.dx - 0.5)
+        quad_r = np.floor((surface.y0 - grid.y0 + (rows + 0.5) * grid.gsd_m) / surface.dy - 0.5)
+    node_r = _nodes(rows, step, quad_r)
+    node_c = _nodes(cols, step, quad_c)
+    if step < 2 or len(node_r) < 2 or len(node_c) < 2:
+        exact = _exact(mapper, surface, grid, *np.meshgrid(rows, cols, indexing="ij"))
+        c, r, ok, range_m = (a.reshape(len(rows), len(cols)) for a in exact)
+    else:
+        c, r, ok, range_m = _interpolated(mapper, surface, grid, rows, cols, node_r, node_c,
+                                          width, height)
+    with np.errstate(invalid="ignore"):
+        ok &= (c >= 0) & (c <= width) & (r >= 0) & (r <= height)
     if depth is not None and ok.any():
-        range_m = np.linalg.norm(points - mapper.position, axis=1)
-        ok &= ~depth.hides(col, row, range_m)
-    values[:, :, c0:c1] = sampled.reshape((image.shape[0],) + x.shape)
-    valid[:, c0:c1] = ok.reshape(x.shape)
+        ok &= ~depth.hides(c, r, range_m)
+    col[:, c0:c1] = np.where(ok, c, 0.0)
+    row[:, c0:c1] = np.where(ok, r, 0.0)
+    valid[:, c0:c1] = ok
+    return col, row, valid
+
+
+def _reach(grid, row_start, row_end, footprint_xy):
+    """Columns [c0, c1) the footprint reaches in the rows (plus a cell)."""
+    if footprint_xy is None:
+        return 0, grid.cols
+    y_hi = grid.y0 - row_start * grid.gsd_m
+    y_lo = grid.y0 - row_end * grid.gsd_m
+    reach = polygon_x_range(footprint_xy, y_lo, y_hi)
+    if reach is None:
+        return 0, 0
+    c0 = max(int(math.floor((reach[0] - grid.x0) / grid.gsd_m)) - 1, 0)
+    c1 = min(int(math.ceil((reach[1] - grid.x0) / grid.gsd_m)) + 1, grid.cols)
+    return c0, c1
+
+
+def _nodes(cells, step, quad=None):
+    """Node indices among consecutive ``cells``: the first and the last, every
+    ``step`` between, and where ``quad`` (per cell) changes the cells on
+    both sides."""
+    if quad is None:
+        starts = cells[:1]
+    else:
+        starts = cells[np.r_[True, quad[1:] != quad[:-1]]]
+    ends = np.r_[starts[1:] - 1, cells[-1]]
+    parts = [np.arange(a, b + 1, max(step, 1)) for a, b in zip(starts, ends)]
+    return np.unique(np.concatenate(parts + [ends]))
+
+
+def _exact(mapper, surface, grid, r, c):
+    """The exact mapping of cells (index arrays): (col, row, ok, range_m),
+    flat; ok: ground on the surface and in front of the camera."""
+    x = grid.x0 + (np.ravel(c) + 0.5) * grid.gsd_m
+    y = grid.y0 - (np.ravel(r) + 0.5) * grid.gsd_m
+    z = surface.height(x, y)
+    points = np.column_stack([x, y, z])
+    col, row, in_front = mapper.project(points)
+    ok = in_front & np.isfinite(z)
+    range_m = np.sqrt(((points - mapper.position) ** 2).sum(axis=1))
+    return col, row, ok, range_m
+
+
+def _interpolated(mapper, surface, grid, rows, cols, node_r, node_c, width, height):
+    """(col, row, ok, range_m) of the cells rows × cols, (rows, cols) arrays:
+    bilinear from the nodes in blocks that pass the checks of
+    NODE_STEP_CELLS; a block that fails is split in four, each checked the
+    same way; the cells of a quarter that fails too are mapped exactly."""
+    mid_r = (node_r[:-1] + node_r[1:]) // 2
+    mid_c = (node_c[:-1] + node_c[1:]) // 2
+
+    def exact_on(r, c):
+        rr, cc = np.meshgrid(r, c, indexing="ij")
+        return np.stack([a.reshape(rr.shape) for a in _exact(mapper, surface, grid, rr, cc)])
+
+    nodes = exact_on(node_r, node_c)             # (4, R, C): col, row, ok, range
+    top = exact_on(node_r, mid_c)                # (4, R, C − 1)
+    left = exact_on(mid_r, node_c)               # (4, R − 1, C)
+    centre = exact_on(mid_r, mid_c)              # (4, R − 1, C − 1)
+    # Each block's 3 × 3 samples: corners, edge midpoints, centre.
+    samples = np.stack([
+        np.stack([nodes[:, :-1, :-1], top[:, :-1], nodes[:, :-1, 1:]], axis=-1),
+        np.stack([left[:, :, :-1], centre, left[:, :, 1:]], axis=-1),
+        np.stack([nodes[:, 1:, :-1], top[:, 1:], nodes[:, 1:, 1:]], axis=-1)], axis=-2)
+    kind = _kinds(samples, _fraction(mid_c, node_c[:-1], node_c[1:])[None, :],
+                  _fraction(mid_r, node_r[:-1], node_r[1:])[:, None], width, height, surface,
+                  grid, (node_r[:-1, None], node_r[1:, None], node_c[None, :-1], node_c[None, 1:]))
+    values = [_bilinear_blocks(nodes[k], rows, cols, node_r, node_c) for k in (0, 1, 3)]
+    block_r = np.clip(np.searchsorted(node_r, rows, side="right") - 1, 0, len(node_r) - 2)
+    block_c = np.clip(np.searchsorted(node_c, cols, side="right") - 1, 0, len(node_c) - 2)
+    cell_kind = kind[block_r][:, block_c]
+    ok_cells = cell_kind == GOOD
+    i, j = np.nonzero(cell_kind == EXACT)
+    if i.size:
+        _refine(mapper, surface, grid, rows, cols, node_r, node_c, block_r[i], block_c[j], i, j,
+                values, ok_cells, width, height)
+    return values[0], values[1], ok_cells, values[2]
+
+
+def _fraction(x, lo, hi):
+    """(x − lo) / (hi − lo), 0 where hi = lo."""
+    span = hi - lo
+    return (x - lo) / np.where(span > 0, span, 1)
+
+
+def _kinds(samples, tc, tr, width, height, surface, grid, bounds):
+    """GOOD, OUT or EXACT per block from its 3 × 3 samples (4, …, 3, 3) of
+    (col, row, ok, range): the middle sample of each axis at fraction
+    ``tc`` (``tr``) of the block; ``bounds`` (r0, r1, c0, c1) its cells."""
+    ok = samples[2].astype(bool)
+    good = ok.all(axis=(-2, -1))
+    on_image = np.ones(good.shape, dtype=bool)
+    off_image = np.zeros(good.shape, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        for k, limit in ((0, width), (1, height)):
+            v = samples[k]
+            c00, c02, c20, c22 = v[..., 0, 0], v[..., 0, 2], v[..., 2, 0], v[..., 2, 2]
+            upper = c00 + (c02 - c00) * tc
+            lower = c20 + (c22 - c20) * tc
+            err = np.abs(upper - v[..., 0, 1])
+            err = np.maximum(err, np.abs(lower - v[..., 2, 1]))
+            err = np.maximum(err, np.abs(c00 + (c20 - c00) * tr - v[..., 1, 0]))
+            err = np.maximum(err, np.abs(c02 + (c22 - c02) * tr - v[..., 1, 2]))
+            err = np.maximum(err, np.abs(upper + (lower - upper) * tr - v[..., 1, 1]))
+            good &= err <= CHECK_PX
+            # Interpolated positions lie within the corners' range (± the
+            # tolerance): corners a margin inside the image keep every cell
+            # on it, corners a margin beyond one edge every cell off it.
+            corners = np.stack([c00, c02, c20, c22])
+            low, high = corners.min(axis=0), corners.max(axis=0)
+            on_image &= (low >= BORDER_MARGIN_PX) & (high <= limit - BORDER_MARGIN_PX)
+            off_image |= (high <= -BORDER_MARGIN_PX) | (low >= limit + BORDER_MARGIN_PX)
+    out = good & off_image
+    good &= on_image
+    if isinstance(surface, terrain.Dem):
+        r0, r1, c0, c1 = bounds
+        everywhere, somewhere = surface.defined_in(
+            grid.x0 + (c0 + 0.5) * grid.gsd_m, grid.y0 - (r1 + 0.5) * grid.gsd_m,
+            grid.x0 + (c1 + 0.5) * grid.gsd_m, grid.y0 - (r0 + 0.5) * grid.gsd_m)
+        out = (out & everywhere) | ~somewhere
+        good &= everywhere
+    return np.where(good, GOOD, np.where(out, OUT, EXACT)).astype(np.int8)
+
+
+def _refine(mapper, surface, grid, rows, cols, node_r, node_c, cell_br, cell_bc, i, j, values,
+            ok_cells, width, height):
+    """The cells (i, j) of blocks that failed their checks (block indices
+    ``cell_br``, ``cell_bc``): each block split in four on a 5 × 5 grid of
+    exact samples, each quarter interpolated, left out or mapped exactly
+    as ``_kinds`` says.  Writes into ``values`` and ``ok_cells``."""
+    n_bc = len(node_c) - 1
+    keys, cell_block = np.unique(cell_br * n_bc + cell_bc, return_inverse=True)
+    br, bc = np.divmod(keys, n_bc)
+    r5 = _five(node_r[br], node_r[br + 1])           # (B, 5) sample rows of each block
+    c5 = _five(node_c[bc], node_c[bc + 1])
+    rr = np.broadcast_to(r5[:, :, None], (len(keys), 5, 5))
+    cc = np.broadcast_to(c5[:, None, :], (len(keys), 5, 5))
+    grid5 = np.stack([a.reshape(rr.shape) for a in _exact(mapper, surface, grid, rr, cc)])
+    quarters = np.stack([np.stack([grid5[:, :, 2 * a:2 * a + 3, 2 * b:2 * b + 3]
+                                   for b in (0, 1)], axis=2) for a in (0, 1)], axis=2)
+    # quarters: (4, B, 2, 2, 3, 3); their bounds and mid fractions (B, 2, 2).
+    qr = np.stack([r5[:, 0:3], r5[:, 2:5]], axis=1)  # (B, 2, 3)
+    qc = np.stack([c5[:, 0:3], c5[:, 2:5]], axis=1)
+    tr = _fraction(qr[:, :, 1], qr[:, :, 0], qr[:, :, 2])[:, :, None]
+    tc = _fraction(qc[:, :, 1], qc[:, :, 0], qc[:, :, 2])[:, None, :]
+    bounds = (qr[:, :, 0][:, :, None], qr[:, :, 2][:, :, None],
+              qc[:, :, 0][:, None, :], qc[:, :, 2][:, None, :])
+    kind = _kinds(quarters, tc, tr, width, height, surface, grid, bounds)
+    r, c = rows[i], cols[j]
+    a = (r >= r5[cell_block, 2]).astype(np.intp)     # lower half
+    b = (c >= c5[cell_block, 2]).astype(np.intp)     # right half
+    cell_kind = kind[cell_block, a, b]
+    good = cell_kind == GOOD
+    if good.any():
+        g, ga, gb = cell_block[good], a[good], b[good]
+        u = _fraction(r[good], r5[g, 2 * ga], r5[g, 2 * ga + 2])
+        t = _fraction(c[good], c5[g, 2 * gb], c5[g, 2 * gb + 2])
+        for target, k in zip(values, (0, 1, 3)):
+            q = quarters[k, g, ga, gb]
+            upper = q[:, 0, 0] + (q[:, 0, 2] - q[:, 0, 0]) * t
+            lower = q[:, 2, 0] + (q[:, 2, 2] - q[:, 2, 0]) * t
+            target[i[good], j[good]] = upper + (lower - upper) * u
+        ok_cells[i[good], j[good]] = True
+    exact = cell_kind == EXACT
+    if exact.any():
+        ie, je = i[exact], j[exact]
+        col, row, ok, range_m = _exact(mapper, surface, grid, rows[ie], cols[je])
+        for target, value in zip(values, (col, row, range_m)):
+            target[ie, je] = value
+        ok_cells[ie, je] = ok
+
+
+def _five(lo, hi):
+    """Five sample indices from lo to hi: the ends, the middle, the quarters."""
+    mid = (lo + hi) // 2
+    return np.stack([lo, (lo + mid) // 2, mid, (mid + hi) // 2, hi], axis=1)
+
+
+def _bilinear_blocks(v, rows, cols, node_r, node_c):
+    """Node values v (R, C) interpolated to every cell rows × cols:
+    along each row of nodes first, then between the rows (bilinear,
+    separable)."""
+    j = np.clip(np.searchsorted(node_c, cols, side="right") - 1, 0, len(node_c) - 2)
+    tc = (cols - node_c[j]) / (node_c[j + 1] - node_c[j])
+    along = v[:, j] + (v[:, j + 1] - v[:, j]) * tc                    # (R, cols)
+    i = np.clip(np.searchsorted(node_r, rows, side="right") - 1, 0, len(node_r) - 2)
+    tr = ((rows - node_r[i]) / (node_r[i + 1] - node_r[i]))[:, None]
+    upper = along[i]
+    out = along[i + 1] - upper
+    out *= tr
+    out += upper
+    return out
+
+
+def packed(image: np.ndarray) -> np.ndarray:
+    """An image (bands ≤ 3, H, W) uint8 as (H, W) uint64, band b in bits
+    [21·b, 21·b + 8): the form ``sample`` reads."""
+    out = np.zeros(image.shape[1:], dtype=np.uint64)
+    for b in range(image.shape[0]):
+        out |= image[b].astype(np.uint64) << np.uint64(LANE_BITS * b)
+    return out
+
+
+def sample(pixels: np.ndarray, bands: int, col, row):
+    """Bilinear samples (bands, N) uint8 of a ``packed`` image at pixel
+    coordinates of that image (flat arrays, on the image: 0 ≤ col ≤ W, 0 ≤
+    row ≤ H), positions rounded to 1/64 px and values to the nearest
+    integer; half a pixel at the border is the edge pixel's value."""
+    height, width = pixels.shape
+    one = 1 << FRACTION_BITS
+    j0, tj = _fixed(col, width, one)
+    i0, ti = _fixed(row, height, one)
+    flat = pixels.ravel()
+    k = i0 * width + j0
+    step_c = 1 if width > 1 else 0
+    step_r = width if height > 1 else 0
+    p00 = flat[k]
+    p01 = flat[k + step_c]
+    p10 = flat[k + step_r]
+    p11 = flat[k + (step_r + step_c)]
+    sj = np.uint64(one) - tj
+    top = p00 * sj
+    top += p01 * tj
+    bottom = p10 * sj
+    bottom += p11 * tj
+    top *= np.uint64(one) - ti
+    bottom *= ti
+    top += bottom
+    out = np.empty((bands, top.size), dtype=np.uint8)
+    half = np.uint64(one * one // 2)
+    shift = np.uint64(2 * FRACTION_BITS)
+    mask = np.uint64((1 << LANE_BITS) - 1)
+    for b in range(bands):
+        lane = top >> np.uint64(LANE_BITS * b) if b else top.copy()
+        lane &= mask
+        lane += half
+        lane >>= shift
+        out[b] = lane
+    return out
+
+
+def _fixed(position, n, one):
+    """Pixel positions (origin at the image's edge) → index of the sample
+    centre below, and the fixed-point fraction to the next (0 … one), as
+    uint64; clamped to the edge samples."""
+    f = np.asarray(position, dtype=float) - 0.5
+    np.clip(f, 0.0, n - 1.0, out=f)
+    f *= one
+    q = np.rint(f).astype(np.int64)
+    low = np.minimum(q >> FRACTION_BITS, max(n - 2, 0))
+    return low, (q - low * one).astype(np.uint64)
+
+
+def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
+                  row_end: int, image_size, footprint_xy=None, depth=None, pixels=None):
+    """One block of grid rows of the georeferenced photo: (values (bands,
+    rows, cols) uint8, valid (rows, cols)).  ``image_size`` is the photo's
+    (width, height) in the mapper's pixels; the decoded ``image`` may be a
+    reduced copy and is sampled at the scaled position.  ``pixels``: the
+    image ``packed`` (made here when not given).  See ``source_pixels`` for
+    the footprint and the depth map."""
+    col, row, valid = source_pixels(mapper, surface, grid, row_start, row_end, footprint_xy,
+                                    depth)
+    bands = image.shape[0]
+    values = np.zeros((bands,) + valid.shape, dtype=np.uint8)
+    if valid.any() and bands > 3:  # more bands than lanes: float bilinear
+        idx = np.flatnonzero(valid)
+        sampled, _ = bilinear(image, col.ravel()[idx] * (image.shape[2] / image_size[0]),
+                              row.ravel()[idx] * (image.shape[1] / image_size[1]))
+        values.reshape(bands, -1)[:, idx] = np.clip(np.rint(sampled), 0, 255)
+    elif valid.any():
+        if pixels is None:
+            pixels = packed(image)
+        idx = np.flatnonzero(valid)
+        c = col.ravel()[idx] * (image.shape[2] / image_size[0])
+        r = row.ravel()[idx] * (image.shape[1] / image_size[1])
+        values.reshape(bands, -1)[:, idx] = sample(pixels, bands, c, r)
     return values, valid

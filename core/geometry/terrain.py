@@ -68,6 +68,52 @@ class Dem:
             sy = np.nanmax(np.abs(np.diff(self.heights, axis=0)), initial=0.0) / self.dy
         return float(np.hypot(sx, sy))
 
+    @cached_property
+    def _incomplete_quads(self):
+        """Summed-area table of the quads (between four cell centres) with a
+        no-data corner: entry [r, c] counts those above and left of it."""
+        finite = np.isfinite(self.heights)
+        bad = ~(finite[:-1, :-1] & finite[:-1, 1:] & finite[1:, :-1] & finite[1:, 1:])
+        table = np.zeros((bad.shape[0] + 1, bad.shape[1] + 1), dtype=np.int64)
+        table[1:, 1:] = bad.cumsum(axis=0).cumsum(axis=1)
+        return table
+
+    def defined_in(self, x_lo, y_lo, x_hi, y_hi):
+        """For boxes x_lo ≤ x ≤ x_hi, y_lo ≤ y ≤ y_hi (arrays broadcast
+        together): (everywhere, somewhere) — True where ``height`` is
+        defined (not NaN) everywhere in the box (inside the cell centres'
+        extent and no quad it touches next to no-data), and False where it
+        is defined nowhere in it (every quad it touches next to no-data)."""
+        rows, cols = self.heights.shape
+        if rows < 2 or cols < 2:
+            shape = np.broadcast(x_lo, y_lo, x_hi, y_hi).shape
+            return np.zeros(shape, dtype=bool), np.ones(shape, dtype=bool)
+        fc_lo = (np.asarray(x_lo, dtype=float) - self.x0) / self.dx - 0.5
+        fc_hi = (np.asarray(x_hi, dtype=float) - self.x0) / self.dx - 0.5
+        fr_lo = (self.y0 - np.asarray(y_hi, dtype=float)) / self.dy - 0.5
+        fr_hi = (self.y0 - np.asarray(y_lo, dtype=float)) / self.dy - 0.5
+        inside = (fc_lo >= 0.0) & (fc_hi <= cols - 1) & (fr_lo >= 0.0) & (fr_hi <= rows - 1)
+        # The quads ``height`` uses: index floor(f), the last one for f = n − 1.
+        c0 = np.clip(np.floor(fc_lo), 0, cols - 2).astype(np.intp)
+        c1 = np.clip(np.floor(fc_hi), 0, cols - 2).astype(np.intp) + 1
+        r0 = np.clip(np.floor(fr_lo), 0, rows - 2).astype(np.intp)
+        r1 = np.clip(np.floor(fr_hi), 0, rows - 2).astype(np.intp) + 1
+        t = self._incomplete_quads
+        count = t[r1, c1] - t[r0, c1] - t[r1, c0] + t[r0, c0]
+        return inside & (count == 0), count < (r1 - r0) * (c1 - c0)
+
+    @cached_property
+    def data_extent(self):
+        """(xmin, ymin, xmax, ymax) of the centres of cells with data: outside
+        it no height is defined; None when there is no data at all."""
+        finite = np.isfinite(self.heights)
+        if not finite.any():
+            return None
+        r = np.nonzero(finite.any(axis=1))[0]
+        c = np.nonzero(finite.any(axis=0))[0]
+        return (self.x0 + (c[0] + 0.5) * self.dx, self.y0 - (r[-1] + 0.5) * self.dy,
+                self.x0 + (c[-1] + 0.5) * self.dx, self.y0 - (r[0] + 0.5) * self.dy)
+
     @property
     def extent(self):
         """(xmin, ymin, xmax, ymax) of the cell centres, where heights are defined."""

@@ -425,7 +425,12 @@ def _refine(mapper, surface, grid, rows, cols, node_r, node_c, cell_br, cell_bc,
     exact samples, each quarter interpolated, left out or mapped exactly
     as ``_kinds`` says.  Writes into ``values`` and ``ok_cells``."""
     n_bc = len(node_c) - 1
-    keys, cell_block = np.unique(cell_br * n_bc + cell_bc, return_inverse=True)
+    failed = np.zeros((len(node_r) - 1) * n_bc, dtype=bool)
+    failed[cell_br * n_bc + cell_bc] = True
+    keys = np.flatnonzero(failed)
+    compact = np.zeros(failed.size, dtype=np.intp)
+    compact[keys] = np.arange(keys.size)
+    cell_block = compact[cell_br * n_bc + cell_bc]
     br, bc = np.divmod(keys, n_bc)
     r5 = _five(node_r[br], node_r[br + 1])           # (B, 5) sample rows of each block
     c5 = _five(node_c[bc], node_c[bc + 1])
@@ -451,11 +456,17 @@ def _refine(mapper, surface, grid, rows, cols, node_r, node_c, cell_br, cell_bc,
         g, ga, gb = cell_block[good], a[good], b[good]
         u = _fraction(r[good], r5[g, 2 * ga], r5[g, 2 * ga + 2])
         t = _fraction(c[good], c5[g, 2 * gb], c5[g, 2 * gb + 2])
+        which = (g * 2 + ga) * 2 + gb
         for target, k in zip(values, (0, 1, 3)):
-            q = quarters[k, g, ga, gb]
-            upper = q[:, 0, 0] + (q[:, 0, 2] - q[:, 0, 0]) * t
-            lower = q[:, 2, 0] + (q[:, 2, 2] - q[:, 2, 0]) * t
-            target[i[good], j[good]] = upper + (lower - upper) * u
+            q = quarters[k].reshape(-1, 9)  # per quarter its 3 × 3 samples
+            upper = q[which, 0]
+            upper += (q[which, 2] - upper) * t
+            lower = q[which, 6]
+            lower += (q[which, 8] - lower) * t
+            lower -= upper
+            lower *= u
+            upper += lower
+            target[i[good], j[good]] = upper
         ok_cells[i[good], j[good]] = True
     exact = cell_kind == EXACT
     if exact.any():
@@ -491,9 +502,12 @@ def _bilinear_blocks(v, rows, cols, node_r, node_c):
 def packed(image: np.ndarray) -> np.ndarray:
     """An image (bands ≤ 3, H, W) uint8 as (H, W) uint64, band b in bits
     [21·b, 21·b + 8): the form ``sample`` reads."""
-    out = np.zeros(image.shape[1:], dtype=np.uint64)
-    for b in range(image.shape[0]):
-        out |= image[b].astype(np.uint64) << np.uint64(LANE_BITS * b)
+    out = np.empty(image.shape[1:], dtype=np.uint64)
+    for r in range(0, image.shape[1], 64):  # a few rows at a time, in the cache
+        part = out[r:r + 64]
+        part[...] = image[0, r:r + 64]
+        for b in range(1, image.shape[0]):
+            part |= image[b, r:r + 64].astype(np.uint64) << np.uint64(LANE_BITS * b)
     return out
 
 
@@ -504,47 +518,45 @@ def sample(pixels: np.ndarray, bands: int, col, row):
     integer; half a pixel at the border is the edge pixel's value."""
     height, width = pixels.shape
     one = 1 << FRACTION_BITS
-    j0, tj = _fixed(col, width, one)
-    i0, ti = _fixed(row, height, one)
+    j0, tj = _fixed(col, width)
+    i0, ti = _fixed(row, height)
     flat = pixels.ravel()
-    k = i0 * width + j0
+    k = i0 * width
+    k += j0
     step_c = 1 if width > 1 else 0
     step_r = width if height > 1 else 0
-    p00 = flat[k]
-    p01 = flat[k + step_c]
-    p10 = flat[k + step_r]
-    p11 = flat[k + (step_r + step_c)]
     sj = np.uint64(one) - tj
-    top = p00 * sj
-    top += p01 * tj
-    bottom = p10 * sj
-    bottom += p11 * tj
+    top = flat[k] * sj
+    top += flat[k + step_c] * tj
+    k += step_r
+    bottom = flat[k] * sj
+    bottom += flat[k + step_c] * tj
     top *= np.uint64(one) - ti
     bottom *= ti
     top += bottom
+    # Round each lane (+ half of 64 · 64; no lane overflows into the next),
+    # then each band is its lane shifted down: the byte cast drops the rest.
+    half = one * one // 2
+    top += np.uint64(sum(half << (LANE_BITS * b) for b in range(bands)))
     out = np.empty((bands, top.size), dtype=np.uint8)
-    half = np.uint64(one * one // 2)
-    shift = np.uint64(2 * FRACTION_BITS)
-    mask = np.uint64((1 << LANE_BITS) - 1)
     for b in range(bands):
-        lane = top >> np.uint64(LANE_BITS * b) if b else top.copy()
-        lane &= mask
-        lane += half
-        lane >>= shift
-        out[b] = lane
+        out[b] = top >> np.uint64(LANE_BITS * b + 2 * FRACTION_BITS)
     return out
 
 
-def _fixed(position, n, one):
-    """Pixel positions (origin at the image's edge) → index of the sample
-    centre below, and the fixed-point fraction to the next (0 … one), as
-    uint64; clamped to the edge samples."""
-    f = np.asarray(position, dtype=float) - 0.5
-    np.clip(f, 0.0, n - 1.0, out=f)
-    f *= one
-    q = np.rint(f).astype(np.int64)
-    low = np.minimum(q >> FRACTION_BITS, max(n - 2, 0))
-    return low, (q - low * one).astype(np.uint64)
+def _fixed(position, n):
+    """Pixel positions (origin at the image's edge) → index (int64) of the
+    sample centre below, and the fixed-point fraction to the next (0 … 64,
+    uint64); clamped to the edge samples."""
+    one = 1 << FRACTION_BITS
+    f = np.asarray(position, dtype=float) * one
+    f -= one // 2
+    np.clip(f, 0.0, (n - 1.0) * one, out=f)
+    q = np.rint(f, out=f).astype(np.int64)
+    low = q >> FRACTION_BITS
+    np.minimum(low, max(n - 2, 0), out=low)
+    q -= low << FRACTION_BITS
+    return low, q.view(np.uint64)
 
 
 def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,

@@ -1,0 +1,125 @@
+"""Benchmark: how `photometadata` and `footprints` grow with the number of
+photos (issue 20), end to end through ``qgis_process`` (its start-up
+included, as a batch user sees it).
+
+The photos are hard links of the four real DJI photos of
+sample_data/paper, repeated under new names into a temporary folder of
+1 000, 10 000 and 20 000 photos (a hard link is the same bytes: the file
+cache holds four photos' worth, so this measures a *warm* cache).  Per size
+one untimed run warms the start-up, then the timed run; printed: wall
+time, peak RSS of the process, the time and memory per photo, and the
+growth from the first size to the last (1.0 = linear).  Memory per photo
+is the slope of peak RSS between the smallest and the largest size, in KB.
+
+Targets: 20 000 photos in ≤ 12 s (photometadata) and ≤ 15 s (footprints);
+growth close to linear (time per photo at 20 000 ≤ 1.25 × at 10 000).
+The machine's load (1-minute average) is printed: it is shared.
+Run: ``.venv/bin/python bench/bench_scaling.py [SIZES...]``.
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+SAMPLE = os.path.join(ROOT, "sample_data", "paper")
+SIZES = (1000, 10000, 20000)
+TARGETS_S = {"photometadata": 12.0, "footprints": 15.0}  # at the largest size
+MAX_GROWTH = 1.25  # time per photo at the largest size / at the middle one
+
+
+def qgis_process_binary():
+    for name in ("qgis_process.bin", "qgis_process"):
+        path = shutil.which(name) or ("/usr/bin/" + name if os.path.exists("/usr/bin/" + name)
+                                      else None)
+        if path:
+            return path
+    return None
+
+
+def qgis_env():
+    env = dict(os.environ)
+    env.update(QGIS_PLUGINPATH=os.path.join(ROOT, ".build", "plugins"),
+               QT_QPA_PLATFORM="offscreen", PROJ_DATA="/usr/share/proj",
+               QGIS_CUSTOM_CONFIG_PATH=tempfile.mkdtemp(prefix="directgeo-bench-qgis-"))
+    env.setdefault("XDG_RUNTIME_DIR", tempfile.mkdtemp(prefix="directgeo-bench-xdg-"))
+    return env
+
+
+def linked_folder(folder, count):
+    """``count`` hard links of the sample photos, named as a survey's."""
+    os.makedirs(folder)
+    photos = sorted(f for f in os.listdir(SAMPLE) if f.upper().endswith(".JPG"))
+    for i in range(count):
+        os.link(os.path.join(SAMPLE, photos[i % len(photos)]),
+                os.path.join(folder, "DJI_%05d.JPG" % i))
+
+
+def run(exe, env, algorithm, folder, out):
+    """(seconds, peak RSS MB) of one qgis_process run."""
+    photos = "INPUT" if algorithm == "photometadata" else "PHOTOS"  # the parameters' names
+    command = [exe, "run", "directgeo:" + algorithm, "--", "%s=%s" % (photos, folder),
+               "OUTPUT=" + out]
+    start = time.perf_counter()
+    proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    text = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    elapsed = time.perf_counter() - start
+    proc.stdout.close()
+    if os.waitstatus_to_exitcode(status):
+        sys.exit("%s failed:\n%s" % (algorithm, text.decode(errors="replace")[-3000:]))
+    return elapsed, usage.ru_maxrss / 1024.0
+
+
+def main():
+    exe = qgis_process_binary()
+    if exe is None:
+        print("qgis_process is not installed: skipped")
+        return
+    sizes = tuple(int(a) for a in sys.argv[1:]) or SIZES
+    env = qgis_env()
+    subprocess.run([exe, "plugins", "enable", "directgeo"], env=env, capture_output=True,
+                   check=True)
+    print("machine load before: %.2f (1-minute average, %d cores); photos: hard links of the "
+          "%s samples, warm file cache" % (os.getloadavg()[0], os.cpu_count(), SAMPLE))
+    results = {name: {} for name in TARGETS_S}
+    with tempfile.TemporaryDirectory() as tmp:
+        for count in sizes:
+            folder = os.path.join(tmp, "photos%d" % count)
+            linked_folder(folder, count)
+            for name in TARGETS_S:
+                run(exe, env, name, folder, os.path.join(tmp, "warm.gpkg"))
+                results[name][count] = run(exe, env, name, folder,
+                                           os.path.join(tmp, "%s%d.gpkg" % (name, count)))
+            shutil.rmtree(folder)
+    ok = True
+    for name, target in TARGETS_S.items():
+        for count, (seconds, rss) in results[name].items():
+            print("%-13s %6d photos: %6.2f s (%.3f ms per photo), peak RSS %5.0f MB"
+                  % (name, count, seconds, 1e3 * seconds / count, rss))
+        first, last = min(sizes), max(sizes)
+        kb_per_photo = 1024.0 * (results[name][last][1] - results[name][first][1]) / (last - first)
+        print("%-13s memory per photo %.1f KB (slope of peak RSS from %d to %d photos)"
+              % (name, kb_per_photo, first, last))
+        if len(sizes) >= 2:
+            mid = sorted(sizes)[-2]
+            growth = (results[name][last][0] / last) / (results[name][mid][0] / mid)
+            print("%-13s time per photo at %d / at %d: %.2f (1.0 = linear; target ≤ %.2f): %s"
+                  % (name, last, mid, growth, MAX_GROWTH,
+                     "ok" if growth <= MAX_GROWTH else "GROWS FASTER"))
+            ok &= growth <= MAX_GROWTH
+        if last == SIZES[-1]:
+            seconds = results[name][last][0]
+            print("%-13s %d photos: %.2f s; target ≤ %.0f s: %s"
+                  % (name, last, seconds, target, "ok" if seconds <= target else "TOO SLOW"))
+            ok &= seconds <= target
+    print("machine load after: %.2f" % os.getloadavg()[0])
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

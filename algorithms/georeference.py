@@ -4,7 +4,6 @@ import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
-import numpy as np
 from osgeo import gdal
 from qgis.core import (
     QgsProcessingContext,
@@ -122,21 +121,25 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         grid = georeference.grid_for(vertices[:, :2], cell, within)
         with ThreadPoolExecutor(THREADS) as pool:
             # GDAL decodes the JPEG while the depth map's rays are cast.
-            decoding = pool.submit(qgis_io.read_image, meta.path)
+            decoding = pool.submit(self._decode, meta.path)
             depth = (georeference.depth_map_for(mapper, surface, max_range) if mask_hidden
                      else None)
-            image = decoding.result()
-            pixels = georeference.packed(image) if image.shape[0] <= 3 else None
-            return self._write(meta, mapper, setup, grid, image, pixels, vertices, depth, target,
+            bands, pixels = decoding.result()
+            return self._write(meta, mapper, setup, grid, bands, pixels, vertices, depth, target,
                                feedback, start, span, pool)
 
-    def _write(self, meta, mapper, setup, grid, image, pixels, vertices, depth, target,
+    @staticmethod
+    def _decode(path):
+        """(bands, the photo's pixels ``packed`` for sampling)."""
+        image = qgis_io.read_image(path)
+        return image.shape[0], georeference.packed(image)
+
+    def _write(self, meta, mapper, setup, grid, bands, pixels, vertices, depth, target,
                feedback, start, span, pool):
         """Blocks of rows computed on the pool's threads, written here in
         order, straight into the GeoTIFF (GDAL compresses on its own
         threads meanwhile), with overviews averaged from each block as it
         comes: memory holds a few blocks, whatever the grid's size."""
-        bands = image.shape[0]
         levels = [f for f in (2, 4, 8, 16, 32) if min(grid.cols, grid.rows) // f >= 64]
         partial = target + ".part"
         options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
@@ -144,12 +147,8 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
 
         def block(r0):
             r1 = min(r0 + BLOCK_ROWS, grid.rows)
-            values, valid = georeference.resample_rows(mapper, mapper.surface, image, grid, r0,
-                                                       r1, mapper.image_size, vertices[:, :2],
-                                                       depth, pixels)
-            cells = np.concatenate([values, np.where(valid, 255, 0).astype(np.uint8)[None]])
-            cells[:bands, ~valid] = 0
-            reduced = [cells]
+            reduced = [georeference.georeferenced_rows(mapper, mapper.surface, pixels, bands,
+                                                       grid, r0, r1, vertices[:, :2], depth)]
             for _ in levels:
                 reduced.append(georeference.halved(reduced[-1]))
             return r0, reduced

@@ -195,6 +195,27 @@ class DepthMap:
         both = np.maximum(top, bottom)
         return np.maximum(both[:, :max(cols - 1, 1)], both[:, j1:j1 + max(cols - 1, 1)])
 
+    def cannot_hide(self, col_lo, col_hi, row_lo, row_hi, range_lo, range_hi):
+        """True where no point seen within the pixel box [col_lo, col_hi] ×
+        [row_lo, row_hi] at a range within [range_lo, range_hi] can be
+        hidden (arrays of one shape): the box spans at most three cells of
+        nodes each way and the farthest range seen in each of them reaches
+        beyond range_hi, less the tolerance at range_lo."""
+        farthest = self._farthest_m
+        rows, cols = farthest.shape
+        j0 = _low_node(np.array(col_lo, dtype=float), self.step_col, cols)
+        j1 = _low_node(np.array(col_hi, dtype=float), self.step_col, cols)
+        i0 = _low_node(np.array(row_lo, dtype=float), self.step_row, rows)
+        i1 = _low_node(np.array(row_hi, dtype=float), self.step_row, rows)
+        nearest = np.full(np.shape(j0), np.inf)
+        for di in (0, 1, 2):
+            for dj in (0, 1, 2):
+                np.minimum(nearest, farthest[np.minimum(i0 + di, i1), np.minimum(j0 + dj, j1)],
+                           out=nearest)
+        tol = np.maximum(self.tolerance_m, self.relative_tolerance * range_lo)
+        with np.errstate(invalid="ignore"):
+            return (j1 - j0 <= 2) & (i1 - i0 <= 2) & (range_hi <= nearest + tol)
+
     def hides(self, col, row, range_m):
         """True where ground at ``range_m`` seen at pixel (col, row) is hidden
         behind nearer ground (arrays of one shape; NaN pixels: False)."""
@@ -202,8 +223,10 @@ class DepthMap:
         row = np.asarray(row, dtype=float)
         farthest = self._farthest_m
         fine = np.isfinite(col) & np.isfinite(row)
-        j = _low_node(np.where(fine, col, 0.0), self.step_col, farthest.shape[1])
-        i = _low_node(np.where(fine, row, 0.0), self.step_row, farthest.shape[0])
+        if not fine.all():
+            col, row = np.where(fine, col, 0.0), np.where(fine, row, 0.0)
+        j = _low_node(col, self.step_col, farthest.shape[1])
+        i = _low_node(row, self.step_row, farthest.shape[0])
         limit = farthest[i, j]
         limit += np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
         with np.errstate(invalid="ignore"):
@@ -214,7 +237,7 @@ def _low_node(position, step, cells):
     """Index of the cell of nodes (``cells`` of them, ``step`` apart) that a
     position lies in, the last one for the far edge and beyond."""
     f = position * (1.0 / step)
-    np.clip(f, 0, cells, out=f)
+    np.clip(f, 0, cells, out=f)  # a new array: ``position`` stays
     return np.minimum(f.astype(np.intp), cells - 1)
 
 
@@ -245,6 +268,9 @@ NODE_STEP_CELLS = 16
 SOURCE_TOLERANCE_PX = 0.05
 CHECK_PX = 0.02
 BORDER_MARGIN_PX = 1.0
+# A block's range between its samples: within this of theirs (the range is
+# far smoother than the pixel position; the checks bound the latter).
+RANGE_MARGIN_M = 0.05
 # Positions in the photo are rounded to 1/64 pixel for sampling (at most
 # 1/128 px off): bilinear weights of 6 bits per axis, so the three bands
 # of a pixel are interpolated at once in 21-bit lanes of one 64-bit integer
@@ -268,9 +294,18 @@ def source_pixels(mapper, surface, grid: Grid, row_start: int, row_end: int,
     col = np.zeros(shape)
     row = np.zeros(shape)
     valid = np.zeros(shape, dtype=bool)
+    index, c, r = _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, step)
+    col.ravel()[index], row.ravel()[index], valid.ravel()[index] = c, r, True
+    return col, row, valid
+
+
+def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, step):
+    """``source_pixels`` of the valid cells only: (flat index in the block of
+    rows, col, row)."""
+    empty = np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
     c0, c1 = _reach(grid, row_start, row_end, footprint_xy)
     if c1 <= c0:
-        return col, row, valid
+        return empty
     width, height = mapper.image_size
     rows = np.arange(row_start, row_end)
     cols = np.arange(c0, c1)
@@ -281,20 +316,35 @@ def source_pixels(mapper, surface, grid: Grid, row_start: int, row_end: int,
         quad_r = np.floor((surface.y0 - grid.y0 + (rows + 0.5) * grid.gsd_m) / surface.dy - 0.5)
     node_r = _nodes(rows, step, quad_r)
     node_c = _nodes(cols, step, quad_c)
+    need_range = depth is not None
     if step < 2 or len(node_r) < 2 or len(node_c) < 2:
         exact = _exact(mapper, surface, grid, *np.meshgrid(rows, cols, indexing="ij"))
         c, r, ok, range_m = (a.reshape(len(rows), len(cols)) for a in exact)
+        ok &= _on_image(c, r, width, height)
+        may_hide = ok
     else:
-        c, r, ok, range_m = _interpolated(mapper, surface, grid, rows, cols, node_r, node_c,
-                                          width, height)
+        c, r, ok, range_m, may_hide = _interpolated(mapper, surface, grid, rows, cols, node_r,
+                                                    node_c, width, height, depth)
+    # Flat indices in the block of rows (all columns) of the valid cells.
+    k = np.flatnonzero(ok)
+    c, r = c.ravel()[k], r.ravel()[k]
+    index = k // len(cols)
+    index *= grid.cols - len(cols)
+    index += k
+    index += c0
+    if need_range and index.size:
+        test = np.flatnonzero(may_hide.ravel()[k])
+        hidden = test[depth.hides(c[test], r[test], range_m.ravel()[k[test]])]
+        if hidden.size:
+            seen = np.ones(index.size, dtype=bool)
+            seen[hidden] = False
+            index, c, r = index[seen], c[seen], r[seen]
+    return index, c, r
+
+
+def _on_image(col, row, width, height):
     with np.errstate(invalid="ignore"):
-        ok &= (c >= 0) & (c <= width) & (r >= 0) & (r <= height)
-    if depth is not None and ok.any():
-        ok &= ~depth.hides(c, r, range_m)
-    col[:, c0:c1] = np.where(ok, c, 0.0)
-    row[:, c0:c1] = np.where(ok, r, 0.0)
-    valid[:, c0:c1] = ok
-    return col, row, valid
+        return (col >= 0) & (col <= width) & (row >= 0) & (row <= height)
 
 
 def _reach(grid, row_start, row_end, footprint_xy):
@@ -337,11 +387,15 @@ def _exact(mapper, surface, grid, r, c):
     return col, row, ok, range_m
 
 
-def _interpolated(mapper, surface, grid, rows, cols, node_r, node_c, width, height):
-    """(col, row, ok, range_m) of the cells rows × cols, (rows, cols) arrays:
-    bilinear from the nodes in blocks that pass the checks of
+def _interpolated(mapper, surface, grid, rows, cols, node_r, node_c, width, height,
+                  depth=None):
+    """(col, row, ok, range_m, may_hide) of the cells rows × cols, (rows,
+    cols) arrays: bilinear from the nodes in blocks that pass the checks of
     NODE_STEP_CELLS; a block that fails is split in four, each checked the
-    same way; the cells of a quarter that fails too are mapped exactly."""
+    same way; the cells of a quarter that fails too are mapped exactly.
+    With a ``depth`` map, ``may_hide`` is False in the interpolated blocks
+    it shows cannot be hidden (range_m None without it)."""
+    need_range = depth is not None
     mid_r = (node_r[:-1] + node_r[1:]) // 2
     mid_c = (node_c[:-1] + node_c[1:]) // 2
 
@@ -361,16 +415,30 @@ def _interpolated(mapper, surface, grid, rows, cols, node_r, node_c, width, heig
     kind = _kinds(samples, _fraction(mid_c, node_c[:-1], node_c[1:])[None, :],
                   _fraction(mid_r, node_r[:-1], node_r[1:])[:, None], width, height, surface,
                   grid, (node_r[:-1, None], node_r[1:, None], node_c[None, :-1], node_c[None, 1:]))
-    values = [_bilinear_blocks(nodes[k], rows, cols, node_r, node_c) for k in (0, 1, 3)]
+    values = [_bilinear_blocks(nodes[k], rows, cols, node_r, node_c)
+              for k in ((0, 1, 3) if need_range else (0, 1))]
     block_r = np.clip(np.searchsorted(node_r, rows, side="right") - 1, 0, len(node_r) - 2)
     block_c = np.clip(np.searchsorted(node_c, cols, side="right") - 1, 0, len(node_c) - 2)
-    cell_kind = kind[block_r][:, block_c]
+    # C order: cells are then written through flat views (``_refine``).
+    cell_kind = np.ascontiguousarray(kind[block_r][:, block_c])
     ok_cells = cell_kind == GOOD
+    may_hide = None
+    if need_range:
+        # Blocks not interpolated have NaN samples: 0 there, their verdict unused.
+        near = np.nan_to_num(samples[3].reshape(kind.shape + (9,)))
+        box = [np.nan_to_num(samples[k][..., ::2, ::2].reshape(kind.shape + (4,)))
+               for k in (0, 1)]
+        margin = SOURCE_TOLERANCE_PX
+        safe = (kind == GOOD) & depth.cannot_hide(
+            box[0].min(axis=-1) - margin, box[0].max(axis=-1) + margin,
+            box[1].min(axis=-1) - margin, box[1].max(axis=-1) + margin,
+            near.min(axis=-1) - RANGE_MARGIN_M, near.max(axis=-1) + RANGE_MARGIN_M)
+        may_hide = np.ascontiguousarray(~safe[block_r][:, block_c])
     i, j = np.nonzero(cell_kind == EXACT)
     if i.size:
         _refine(mapper, surface, grid, rows, cols, node_r, node_c, block_r[i], block_c[j], i, j,
                 values, ok_cells, width, height)
-    return values[0], values[1], ok_cells, values[2]
+    return values[0], values[1], ok_cells, values[2] if need_range else None, may_hide
 
 
 def _fraction(x, lo, hi):
@@ -446,35 +514,43 @@ def _refine(mapper, surface, grid, rows, cols, node_r, node_c, cell_br, cell_bc,
     tc = _fraction(qc[:, :, 1], qc[:, :, 0], qc[:, :, 2])[:, None, :]
     bounds = (qr[:, :, 0][:, :, None], qr[:, :, 2][:, :, None],
               qc[:, :, 0][:, None, :], qc[:, :, 2][:, None, :])
-    kind = _kinds(quarters, tc, tr, width, height, surface, grid, bounds)
+    kind = _kinds(quarters, tc, tr, width, height, surface, grid, bounds).ravel()
+    # Per quarter (block, lower?, right?) flat: its first row and column and spans.
+    r_lo = np.repeat(qr[:, :, 0], 2, axis=1).ravel()
+    r_span = np.maximum(np.repeat(qr[:, :, 2] - qr[:, :, 0], 2, axis=1).ravel(), 1)
+    c_lo = np.tile(qc[:, :, 0], 2).ravel()
+    c_span = np.maximum(np.tile(qc[:, :, 2] - qc[:, :, 0], 2).ravel(), 1)
     r, c = rows[i], cols[j]
-    a = (r >= r5[cell_block, 2]).astype(np.intp)     # lower half
-    b = (c >= c5[cell_block, 2]).astype(np.intp)     # right half
-    cell_kind = kind[cell_block, a, b]
-    good = cell_kind == GOOD
-    if good.any():
-        g, ga, gb = cell_block[good], a[good], b[good]
-        u = _fraction(r[good], r5[g, 2 * ga], r5[g, 2 * ga + 2])
-        t = _fraction(c[good], c5[g, 2 * gb], c5[g, 2 * gb + 2])
-        which = (g * 2 + ga) * 2 + gb
-        for target, k in zip(values, (0, 1, 3)):
+    which = cell_block * 4
+    which += 2 * (r >= r5[:, 2][cell_block])          # lower half
+    which += c >= c5[:, 2][cell_block]                # right half
+    cell_kind = kind[which]
+    flat = i * len(cols)
+    flat += j
+    good = np.nonzero(cell_kind == GOOD)[0]
+    if good.size:
+        w = which[good]
+        u = (r[good] - r_lo[w]) / r_span[w]
+        t = (c[good] - c_lo[w]) / c_span[w]
+        cells = flat[good]
+        for target, k in zip(values, (0, 1, 3)):  # zip: range only when wanted
             q = quarters[k].reshape(-1, 9)  # per quarter its 3 × 3 samples
-            upper = q[which, 0]
-            upper += (q[which, 2] - upper) * t
-            lower = q[which, 6]
-            lower += (q[which, 8] - lower) * t
+            upper = q[:, 0][w]
+            upper += (q[:, 2][w] - upper) * t
+            lower = q[:, 6][w]
+            lower += (q[:, 8][w] - lower) * t
             lower -= upper
             lower *= u
             upper += lower
-            target[i[good], j[good]] = upper
-        ok_cells[i[good], j[good]] = True
-    exact = cell_kind == EXACT
-    if exact.any():
-        ie, je = i[exact], j[exact]
-        col, row, ok, range_m = _exact(mapper, surface, grid, rows[ie], cols[je])
+            target.ravel()[cells] = upper
+        ok_cells.ravel()[cells] = True
+    exact = np.nonzero(cell_kind == EXACT)[0]
+    if exact.size:
+        col, row, ok, range_m = _exact(mapper, surface, grid, r[exact], c[exact])
+        cells = flat[exact]
         for target, value in zip(values, (col, row, range_m)):
-            target[ie, je] = value
-        ok_cells[ie, je] = ok
+            target.ravel()[cells] = value
+        ok_cells.ravel()[cells] = ok & _on_image(col, row, width, height)
 
 
 def _five(lo, hi):
@@ -499,16 +575,21 @@ def _bilinear_blocks(v, rows, cols, node_r, node_c):
     return out
 
 
-def packed(image: np.ndarray) -> np.ndarray:
-    """An image (bands ≤ 3, H, W) uint8 as (H, W) uint64, band b in bits
-    [21·b, 21·b + 8): the form ``sample`` reads."""
-    out = np.empty(image.shape[1:], dtype=np.uint64)
-    for r in range(0, image.shape[1], 64):  # a few rows at a time, in the cache
-        part = out[r:r + 64]
-        part[...] = image[0, r:r + 64]
-        for b in range(1, image.shape[0]):
-            part |= image[b, r:r + 64].astype(np.uint64) << np.uint64(LANE_BITS * b)
-    return out
+def packed(image: np.ndarray):
+    """An image (bands, H, W) uint8 as a list of (H, W) uint64, one per three
+    bands, band b of a group in bits [21·b, 21·b + 8): the form ``sample``
+    reads."""
+    groups = []
+    for first in range(0, image.shape[0], 3):
+        group = image[first:first + 3]
+        out = np.empty(image.shape[1:], dtype=np.uint64)
+        for r in range(0, image.shape[1], 64):  # a few rows at a time, in the cache
+            part = out[r:r + 64]
+            part[...] = group[0, r:r + 64]
+            for b in range(1, group.shape[0]):
+                part |= group[b, r:r + 64].astype(np.uint64) << np.uint64(LANE_BITS * b)
+        groups.append((out, group.shape[0]))
+    return groups
 
 
 def sample(pixels: np.ndarray, bands: int, col, row):
@@ -559,28 +640,27 @@ def _fixed(position, n):
     return low, q.view(np.uint64)
 
 
-def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
-                  row_end: int, image_size, footprint_xy=None, depth=None, pixels=None):
-    """One block of grid rows of the georeferenced photo: (values (bands,
-    rows, cols) uint8, valid (rows, cols)).  ``image_size`` is the photo's
-    (width, height) in the mapper's pixels; the decoded ``image`` may be a
-    reduced copy and is sampled at the scaled position.  ``pixels``: the
-    image ``packed`` (made here when not given).  See ``source_pixels`` for
-    the footprint and the depth map."""
-    col, row, valid = source_pixels(mapper, surface, grid, row_start, row_end, footprint_xy,
-                                    depth)
-    bands = image.shape[0]
-    values = np.zeros((bands,) + valid.shape, dtype=np.uint8)
-    if valid.any() and bands > 3:  # more bands than lanes: float bilinear
-        idx = np.flatnonzero(valid)
-        sampled, _ = bilinear(image, col.ravel()[idx] * (image.shape[2] / image_size[0]),
-                              row.ravel()[idx] * (image.shape[1] / image_size[1]))
-        values.reshape(bands, -1)[:, idx] = np.clip(np.rint(sampled), 0, 255)
-    elif valid.any():
-        if pixels is None:
-            pixels = packed(image)
-        idx = np.flatnonzero(valid)
-        c = col.ravel()[idx] * (image.shape[2] / image_size[0])
-        r = row.ravel()[idx] * (image.shape[1] / image_size[1])
-        values.reshape(bands, -1)[:, idx] = sample(pixels, bands, c, r)
-    return values, valid
+def georeferenced_rows(mapper, surface, pixels: np.ndarray, bands: int, grid: Grid,
+                       row_start: int, row_end: int, footprint_xy=None, depth=None):
+    """One block of grid rows of the georeferenced photo: (bands + 1, rows,
+    cols) uint8, the photo's bands sampled bilinearly and an alpha band, 255
+    where valid (``source_pixels``), 0 elsewhere (bands 0 too).  ``pixels``:
+    the decoded image ``packed`` (with ``bands`` bands), which may be a
+    reduced copy of the photo (``mapper.image_size``): it is sampled at the
+    scaled position."""
+    index, col, row = _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth,
+                               NODE_STEP_CELLS)
+    cells = np.zeros((bands + 1, row_end - row_start, grid.cols), dtype=np.uint8)
+    if index.size:
+        width, height = mapper.image_size
+        shape = pixels[0][0].shape
+        if shape != (height, width):
+            col = col * (shape[1] / width)
+            row = row * (shape[0] / height)
+        flat = cells.reshape(bands + 1, -1)
+        first = 0
+        for group, count in pixels:
+            flat[first:first + count, index] = sample(group, count, col, row)
+            first += count
+        flat[bands, index] = 255
+    return cells

@@ -562,12 +562,13 @@ def _five(lo, hi):
 def _bilinear_blocks(v, rows, cols, node_r, node_c):
     """Node values v (R, C) interpolated to every cell rows × cols:
     along each row of nodes first, then between the rows (bilinear,
-    separable)."""
+    separable).  Single precision: pixel positions to 1/2000 px, ranges to
+    0.1 mm, with half the memory traffic."""
     j = np.clip(np.searchsorted(node_c, cols, side="right") - 1, 0, len(node_c) - 2)
     tc = (cols - node_c[j]) / (node_c[j + 1] - node_c[j])
-    along = v[:, j] + (v[:, j + 1] - v[:, j]) * tc                    # (R, cols)
+    along = (v[:, j] + (v[:, j + 1] - v[:, j]) * tc).astype(np.float32)    # (R, cols)
     i = np.clip(np.searchsorted(node_r, rows, side="right") - 1, 0, len(node_r) - 2)
-    tr = ((rows - node_r[i]) / (node_r[i + 1] - node_r[i]))[:, None]
+    tr = ((rows - node_r[i]) / (node_r[i + 1] - node_r[i])).astype(np.float32)[:, None]
     upper = along[i]
     out = along[i + 1] - upper
     out *= tr
@@ -630,8 +631,8 @@ def _fixed(position, n):
     sample centre below, and the fixed-point fraction to the next (0 … 64,
     uint64); clamped to the edge samples."""
     one = 1 << FRACTION_BITS
-    f = np.asarray(position, dtype=float) * one
-    f -= one // 2
+    f = np.asarray(position, dtype=np.float32) * np.float32(one)  # to 1/500 of a 64th
+    f -= np.float32(one // 2)
     np.clip(f, 0.0, (n - 1.0) * one, out=f)
     q = np.rint(f, out=f).astype(np.int64)
     low = q >> FRACTION_BITS

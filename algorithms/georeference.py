@@ -28,6 +28,9 @@ BLOCK_ROWS = 256
 # the default level 6, files about 10 % larger (libdeflate).
 CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "ZLEVEL=1",
                   "BIGTIFF=IF_SAFER", "BLOCKXSIZE=256", "BLOCKYSIZE=256", "NUM_THREADS=ALL_CPUS"]
+# Points per image edge of the outline that bounds, on a DEM, where cells
+# can have ground (``georeference.seen_extent``).
+SEEN_PER_EDGE = 32
 # Threads computing blocks of rows (numpy releases the GIL); the process
 # stays one (inside qgis_process sys.executable is not a Python).
 THREADS = max(min(os.cpu_count() or 1, 4), 1)
@@ -117,7 +120,10 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         if not math.isfinite(cell):
             raise GroundError(QT_TRANSLATE_NOOP(
                 "core", "the image centre does not see the ground (no own GSD); give GSD"))
-        within = surface.data_extent if isinstance(surface, terrain.Dem) else None
+        within = None
+        if isinstance(surface, terrain.Dem):
+            outline, _ = mapper.footprint(max_range, per_edge=SEEN_PER_EDGE)
+            within = georeference.seen_extent(outline[:, :2], surface)
         grid = georeference.grid_for(vertices[:, :2], cell, within)
         with ThreadPoolExecutor(THREADS) as pool:
             # GDAL decodes the JPEG while the depth map's rays are cast.

@@ -2,7 +2,8 @@
 
 Each script prints its figures and exits non-zero when it misses its
 target.  bench_projection.py runs in .venv-bench (cameratransform's venv,
-made by `make bench`); the others in the interpreter running this script.
+made by `make bench`); the others in the interpreter running this script
+(bench_vs_orthority.py runs orthority from .venv-orthority itself).
 """
 
 import os
@@ -15,6 +16,7 @@ BENCH_VENV_PYTHON = os.path.join(ROOT, ".venv-bench", "bin", "python")
 SCRIPTS = ["bench_metadata.py", "bench_footprints.py", "bench_projection.py",
            "bench_calibration.py", "bench_paper.py", "bench_georeference.py",
            "bench_photo_dock.py", "accuracy.py", "p4rtk_attitudes.py", "flight_biases.py"]
+SCRIPTS += ["bench_vs_orthority.py", "bench_scaling.py"]  # issue 20: orthority, growth
 OWN_VENV = {"bench_projection.py"}
 
 

@@ -55,9 +55,9 @@ MAX_CELLS = 400_000_000  # a grid larger than this is a mistake (a GSD far too s
 def grid_for(footprint_xy, gsd_m: float, within=None) -> Grid:
     """The grid covering a footprint (N, 2), its corners on multiples of the
     cell size (so photos of one flight share cell edges).  ``within``
-    (xmin, ymin, xmax, ymax), where the ground has heights (a DEM's
-    ``data_extent``), trims off the cells wholly outside it, which could
-    only be no-data (the footprint goes on past a DEM's edge).  Raises
+    (xmin, ymin, xmax, ymax), where the ground can be seen (``seen_extent``
+    on a DEM), trims off the cells whose centres lie outside it, which
+    could only be no-data.  Raises
     ``GroundError`` when no such grid can be made."""
     if not (gsd_m > 0 and math.isfinite(gsd_m)):
         raise GroundError(QT_TRANSLATE_NOOP(
@@ -118,6 +118,45 @@ def _neighbours(f, n):
     sample: both indices 0)."""
     low = np.minimum(f.astype(np.intp), max(n - 2, 0))
     return low, np.minimum(low + 1, n - 1), f - low
+
+
+def seen_extent(footprint_xy, dem: terrain.Dem):
+    """Where a photo's cells can have ground on a DEM: (xmin, ymin, xmax,
+    ymax) around the quads of data (between four cell centres with heights)
+    whose centres lie inside the footprint polygon (N, 2), with a quad's
+    margin; None when there are none.  Beyond it the footprint goes on over
+    no-data or past the DEM (``projection.footprint``): cells there are
+    no-data."""
+    h = dem.heights
+    if h.shape[0] < 2 or h.shape[1] < 2:
+        return None
+    finite = np.isfinite(h)
+    complete = finite[:-1, :-1] & finite[:-1, 1:] & finite[1:, :-1] & finite[1:, 1:]
+    r, c = np.nonzero(complete)
+    x = dem.x0 + (c + 1.0) * dem.dx
+    y = dem.y0 - (r + 1.0) * dem.dy
+    inside = _in_polygon(x, y, np.asarray(footprint_xy, dtype=float))
+    if not inside.any():
+        return None
+    x, y = x[inside], y[inside]
+    # The polygon's edges are chords of the photo's curved (lens) border:
+    # a margin of a quad and a hundredth of the footprint's size (give a
+    # footprint of 32 points per edge or more).
+    span = np.ptp(footprint_xy, axis=0)
+    mx, my = 1.5 * dem.dx + 0.01 * span[0], 1.5 * dem.dy + 0.01 * span[1]
+    return x.min() - mx, y.min() - my, x.max() + mx, y.max() + my
+
+
+def _in_polygon(x, y, polygon):
+    """Even-odd rule: True where (x, y) lies inside the polygon (N, 2)."""
+    inside = np.zeros(x.shape, dtype=bool)
+    for (xa, ya), (xb, yb) in zip(polygon, np.roll(polygon, -1, axis=0)):
+        if ya == yb:
+            continue
+        spans = (ya > y) != (yb > y)
+        cross = xa + (y - ya) * (xb - xa) / (yb - ya)
+        inside ^= spans & (x < cross)
+    return inside
 
 
 def halved(cells: np.ndarray) -> np.ndarray:

@@ -48,8 +48,24 @@ def scene(tmp_path_factory):
     dem = stepped_dem(ahead, model.position[2] - 100.0)
     mapper = mapping.RigorousMapper(meta, dem, projection.Correction(), model.epsg)
     vertices, _ = mapper.footprint(1000.0)
-    grid = georeference.grid_for(vertices[:, :2], 0.1, dem.data_extent)
+    outline, _ = mapper.footprint(1000.0, per_edge=32)
+    grid = georeference.grid_for(vertices[:, :2], 0.1,
+                                 georeference.seen_extent(outline[:, :2], dem))
     return mapper, dem, grid
+
+
+def test_the_grid_trimmed_to_the_seen_ground_keeps_every_valid_cell(scene):
+    mapper, dem, grid = scene
+    vertices, _ = mapper.footprint(1000.0)
+    full = georeference.grid_for(vertices[:, :2], 0.1)
+    assert full.cols * full.rows > 1.2 * grid.cols * grid.rows  # it trims
+    _, _, valid, _ = exact(mapper, dem, full, 0, full.rows)
+    rows, cols = np.nonzero(valid)
+    x = full.x0 + (cols + 0.5) * full.gsd_m
+    y = full.y0 - (rows + 0.5) * full.gsd_m
+    assert valid.sum() > 300_000
+    assert x.min() > grid.x0 and x.max() < grid.x0 + grid.cols * grid.gsd_m
+    assert y.max() < grid.y0 and y.min() > grid.y0 - grid.rows * grid.gsd_m
 
 
 def exact(mapper, dem, grid, r0, r1):

@@ -102,18 +102,6 @@ class Dem:
         count = t[r1, c1] - t[r0, c1] - t[r1, c0] + t[r0, c0]
         return inside & (count == 0), count < (r1 - r0) * (c1 - c0)
 
-    @cached_property
-    def data_extent(self):
-        """(xmin, ymin, xmax, ymax) of the centres of cells with data: outside
-        it no height is defined; None when there is no data at all."""
-        finite = np.isfinite(self.heights)
-        if not finite.any():
-            return None
-        r = np.nonzero(finite.any(axis=1))[0]
-        c = np.nonzero(finite.any(axis=0))[0]
-        return (self.x0 + (c[0] + 0.5) * self.dx, self.y0 - (r[-1] + 0.5) * self.dy,
-                self.x0 + (c[-1] + 0.5) * self.dx, self.y0 - (r[0] + 0.5) * self.dy)
-
     @property
     def extent(self):
         """(xmin, ymin, xmax, ymax) of the cell centres, where heights are defined."""

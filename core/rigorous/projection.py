@@ -223,8 +223,49 @@ def pixel_to_ground(model: PhotoModel, col, row, ground,
 
 def _cast(model, col, row, ground, max_range_m, use_table):
     """``pixel_to_ground`` of one chunk."""
+    if isinstance(ground, terrain.Plane):
+        return _cast_on_plane(model, col, row, ground.z_m, max_range_m, use_table)
     return terrain.intersect(ground, model.position, pixel_rays(model, col, row, use_table),
                              max_range_m)
+
+
+def _cast_on_plane(model, col, row, z_m, max_range_m, use_table):
+    """``terrain.intersect`` of the pixels' rays with the plane z = z_m, the
+    rays never made as (N, 3) arrays: the same points, ok and ranges (to
+    rounding) in a third of the passes over memory."""
+    intr = model.intrinsics
+    x, y = camera.undistort(intr, (col - intr.cx) / intr.fx, (row - intr.cy) / intr.fy,
+                            use_table=use_table)
+    inv_norm = x * x
+    inv_norm += y * y
+    inv_norm += 1.0
+    np.sqrt(inv_norm, out=inv_norm)
+    np.divide(1.0, inv_norm, out=inv_norm)
+    r = model.R_enu_from_cam
+    c = model.position
+
+    def grid_axis(k):  # component k of the unit ray in the grid frame
+        d = x * r[k, 0]
+        d += y * r[k, 1]
+        d += r[k, 2]
+        d *= inv_norm
+        return d
+
+    dz = grid_axis(2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        range_m = (z_m - c[2]) / dz
+        ok = (dz < -1e-12) & (range_m >= 0.0) & (range_m <= max_range_m)  # NaN rays: False
+    range_m[~ok] = np.nan
+    points = np.empty((x.size, 3))
+    for k in (0, 1):
+        d = grid_axis(k)
+        d *= range_m
+        d += c[k]
+        points[:, k] = d
+    dz *= range_m
+    dz += c[2]
+    points[:, 2] = dz
+    return points, ok, range_m
 
 
 def ground_to_pixel(model: PhotoModel, points):

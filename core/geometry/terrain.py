@@ -117,19 +117,24 @@ class Dem:
         fc = (x - self.x0) / self.dx - 0.5
         fr = (self.y0 - y) / self.dy - 0.5
         inside = (fc >= 0.0) & (fc <= cols - 1) & (fr >= 0.0) & (fr <= rows - 1)
-        fc = np.where(inside, fc, 0.0)
-        fr = np.where(inside, fr, 0.0)
+        every = inside.all()
+        if not every:
+            fc = np.where(inside, fc, 0.0)
+            fr = np.where(inside, fr, 0.0)
         c0 = np.minimum(fc.astype(np.intp), max(cols - 2, 0))
         r0 = np.minimum(fr.astype(np.intp), max(rows - 2, 0))
-        c1 = np.minimum(c0 + 1, cols - 1)
-        r1 = np.minimum(r0 + 1, rows - 1)
         tc = fc - c0
         tr = fr - r0
-        h = self.heights
-        top = h[r0, c0] * (1.0 - tc) + h[r0, c1] * tc
-        bottom = h[r1, c0] * (1.0 - tc) + h[r1, c1] * tc
+        # Flat indices of the four neighbours (1-D gathers are the fast ones).
+        k00 = r0 * cols
+        k00 += c0
+        k01 = k00 + (1 if cols > 1 else 0)
+        down = cols if rows > 1 else 0
+        h = self.heights.ravel()
+        top = h[k00] * (1.0 - tc) + h[k01] * tc
+        bottom = h[k00 + down] * (1.0 - tc) + h[k01 + down] * tc
         z = top * (1.0 - tr) + bottom * tr
-        return np.where(inside, z, np.nan)
+        return z if every else np.where(inside, z, np.nan)
 
 
 def intersect(ground, origin, direction, max_range_m=DEFAULT_MAX_RANGE_M):
@@ -228,11 +233,18 @@ def _intersect_dem(dem, origin, direction, max_range_m):
     ok = np.zeros(n, dtype=bool)
     # A camera under the terrain, or starting off the DEM, gets nothing.
     active = np.nonzero(np.isfinite(f) & (f >= 0.0) & (t <= t_end))[0]
+    # The active rays' values, compacted as rays finish (one gather of
+    # each 1-D array per step, not of (N, 3) rows).
     t_a, f_a = t[active], f[active]
+    speed_a = np.maximum(speed[active], 1e-12)
+    end_a = t_end[active]
+    o_a = [origin[active, k] for k in range(3)]
+    d_a = [direction[active, k] for k in range(3)]
     while active.size:
-        step = np.maximum(f_a / np.maximum(speed[active], 1e-12), min_step)
-        t_next = np.minimum(t_a + step, t_end[active])
-        f_next = _height_above(dem, origin[active], direction[active], t_next)
+        step = np.maximum(f_a / speed_a, min_step)
+        t_next = np.minimum(t_a + step, end_a)
+        f_next = (o_a[2] + t_next * d_a[2]) - dem.height(o_a[0] + t_next * d_a[0],
+                                                          o_a[1] + t_next * d_a[1])
         crossed = f_next <= 0.0
         if crossed.any():
             rays = active[crossed]
@@ -240,8 +252,14 @@ def _intersect_dem(dem, origin, direction, max_range_m):
                                           t_next[crossed], f_a[crossed], f_next[crossed])
             ok[rays] = True
         # No-data or off the DEM before any crossing, or the end reached: stop.
-        going = ~crossed & np.isfinite(f_next) & (t_next < t_end[active])
-        active, t_a, f_a = active[going], t_next[going], f_next[going]
+        going = ~crossed & np.isfinite(f_next) & (t_next < end_a)
+        if not going.all():
+            keep = np.nonzero(going)[0]
+            active, t_next, f_next = active[keep], t_next[keep], f_next[keep]
+            speed_a, end_a = speed_a[keep], end_a[keep]
+            o_a = [a[keep] for a in o_a]
+            d_a = [a[keep] for a in d_a]
+        t_a, f_a = t_next, f_next
     return t_hit, ok
 
 

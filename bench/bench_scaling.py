@@ -12,7 +12,8 @@ growth from the first size to the last (1.0 = linear).  Memory per photo
 is the slope of peak RSS between the smallest and the largest size, in KB.
 
 Targets: 20 000 photos in ≤ 12 s (photometadata) and ≤ 15 s (footprints);
-growth close to linear (time per photo at 20 000 ≤ 1.25 × at 10 000).
+growth close to linear (the time of one more photo between 10 000 and
+20 000 ≤ 1.25 × between 1 000 and 10 000).
 The machine's load (1-minute average) is printed: it is shared.
 Run: ``.venv/bin/python bench/bench_scaling.py [SIZES...]``.
 """
@@ -29,7 +30,7 @@ ROOT = os.path.dirname(HERE)
 SAMPLE = os.path.join(ROOT, "sample_data", "paper")
 SIZES = (1000, 10000, 20000)
 TARGETS_S = {"photometadata": 12.0, "footprints": 15.0}  # at the largest size
-MAX_GROWTH = 1.25  # time per photo at the largest size / at the middle one
+MAX_GROWTH = 1.25  # time of one more photo at the top of the range / at the bottom
 
 
 def qgis_process_binary():
@@ -105,12 +106,15 @@ def main():
         kb_per_photo = 1024.0 * (results[name][last][1] - results[name][first][1]) / (last - first)
         print("%-13s memory per photo %.1f KB (slope of peak RSS from %d to %d photos)"
               % (name, kb_per_photo, first, last))
-        if len(sizes) >= 2:
-            mid = sorted(sizes)[-2]
-            growth = (results[name][last][0] / last) / (results[name][mid][0] / mid)
-            print("%-13s time per photo at %d / at %d: %.2f (1.0 = linear; target ≤ %.2f): %s"
-                  % (name, last, mid, growth, MAX_GROWTH,
-                     "ok" if growth <= MAX_GROWTH else "GROWS FASTER"))
+        if len(sizes) >= 3:
+            # The cost of one more photo (start-up taken out) at the top
+            # against the bottom of the range: 1.0 is linear growth.
+            low, mid = sorted(sizes)[:2]
+            t = {k: results[name][k][0] for k in (low, mid, last)}
+            growth = ((t[last] - t[mid]) / (last - mid)) / ((t[mid] - t[low]) / (mid - low))
+            print("%-13s time per extra photo, %d→%d against %d→%d: %.2f (1.0 = linear; "
+                  "target ≤ %.2f): %s" % (name, mid, last, low, mid, growth, MAX_GROWTH,
+                                          "ok" if growth <= MAX_GROWTH else "GROWS FASTER"))
             ok &= growth <= MAX_GROWTH
         if last == SIZES[-1]:
             seconds = results[name][last][0]

@@ -86,40 +86,6 @@ def grid_for(footprint_xy, gsd_m: float, within=None) -> Grid:
     return Grid(x0=x0, y0=y0, gsd_m=gsd_m, cols=cols, rows=rows)
 
 
-def bilinear(image: np.ndarray, col, row):
-    """Sample ``image`` (bands, H, W) at pixel coordinates: (values (bands,
-    N) float, valid (N,)).  Valid where the point lies on the image
-    (0 ≤ col ≤ W, 0 ≤ row ≤ H); half a pixel at the border is the edge
-    pixel's value."""
-    bands, height, width = image.shape
-    col = np.asarray(col, dtype=float).ravel()
-    row = np.asarray(row, dtype=float).ravel()
-    with np.errstate(invalid="ignore"):
-        valid = (col >= 0) & (col <= width) & (row >= 0) & (row <= height)
-    # Array coordinates of the pixel centres around each point.
-    j0, j1, tj = _neighbours(np.clip(np.where(valid, col, 0.5) - 0.5, 0.0, width - 1.0), width)
-    i0, i1, ti = _neighbours(np.clip(np.where(valid, row, 0.5) - 0.5, 0.0, height - 1.0),
-                             height)
-    # Flat indices of the four neighbours: one gather each per band.
-    k00, k01 = i0 * width + j0, i0 * width + j1
-    k10, k11 = i1 * width + j0, i1 * width + j1
-    out = np.empty((bands, col.size), dtype=float)
-    for b in range(bands):
-        band = image[b].ravel()
-        top = band[k00] + (band[k01] - band[k00].astype(float)) * tj
-        bottom = band[k10] + (band[k11] - band[k10].astype(float)) * tj
-        out[b] = top + (bottom - top) * ti
-    return out, valid
-
-
-def _neighbours(f, n):
-    """For positions ``f`` in [0, n − 1] along n samples: the indices of the
-    samples below and above each, and the fraction between them (one
-    sample: both indices 0)."""
-    low = np.minimum(f.astype(np.intp), max(n - 2, 0))
-    return low, np.minimum(low + 1, n - 1), f - low
-
-
 def seen_extent(footprint_xy, dem: terrain.Dem):
     """Where a photo's cells can have ground on a DEM: (xmin, ymin, xmax,
     ymax) around the quads of data (between four cell centres with heights)

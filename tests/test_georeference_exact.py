@@ -20,6 +20,23 @@ WIDTH, HEIGHT = 1368, 912  # the metadata's 5472 × 3648 frame, a quarter each w
 FOLD_PX = 1.0 / 2 ** (georeference.FRACTION_BITS + 1)  # the sampling's rounding
 
 
+def bilinear(image, col, row):
+    """Float bilinear samples (bands, N) of ``image`` (bands, H, W) at pixel
+    positions on it (origin at the image's corner; half a pixel at the
+    border is the edge pixel's value): the reference for the fixed point."""
+    bands, height, width = image.shape
+    f = np.clip(np.asarray(col, dtype=float) - 0.5, 0.0, width - 1.0)
+    g = np.clip(np.asarray(row, dtype=float) - 0.5, 0.0, height - 1.0)
+    j0 = np.minimum(f.astype(int), max(width - 2, 0))
+    i0 = np.minimum(g.astype(int), max(height - 2, 0))
+    j1, i1 = np.minimum(j0 + 1, width - 1), np.minimum(i0 + 1, height - 1)
+    tj, ti = f - j0, g - i0
+    image = image.astype(float)
+    top = image[:, i0, j0] * (1 - tj) + image[:, i0, j1] * tj
+    bottom = image[:, i1, j0] * (1 - tj) + image[:, i1, j1] * tj
+    return top * (1 - ti) + bottom * ti
+
+
 def stepped_dem(centre_xy, z0):
     """1 m cells: terraces stepping 4 m every 15 m, a 12 m wall (hides what
     is behind it), steps of random height every cell in one band, a hole."""
@@ -144,8 +161,7 @@ def test_fixed_point_sampling_matches_float_bilinear():
     col = np.concatenate([rng.uniform(0.0, 50.0, 20000), [0.0, 50.0, 0.5, 49.5, 0.25]])
     row = np.concatenate([rng.uniform(0.0, 40.0, 20000), [0.0, 40.0, 0.5, 39.5, 39.9]])
     got = georeference.sample(pixels, bands, col, row).astype(float)
-    want, ok = georeference.bilinear(image, col, row)
-    assert ok.all()
+    want = bilinear(image, col, row)
     assert np.abs(got - want).max() <= 0.5 + slope / 2 ** (georeference.FRACTION_BITS + 1)
     assert np.abs(got - want).mean() < 0.3  # rounded, not truncated
 
@@ -157,7 +173,7 @@ def test_four_bands_sample_in_two_groups():
     assert [count for _, count in groups] == [3, 1]
     col, row = rng.uniform(0, 11, 200), rng.uniform(0, 9, 200)
     got = np.concatenate([georeference.sample(p, n, col, row) for p, n in groups])
-    want, _ = georeference.bilinear(image, col, row)
+    want = bilinear(image, col, row)
     # Random grey levels: up to 255 per pixel, 2 per 1/128 px of rounding.
     assert np.abs(got - want).max() <= 0.5 + 255 / 2 ** (georeference.FRACTION_BITS + 1)
 

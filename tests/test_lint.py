@@ -11,8 +11,8 @@ import sys
 import pytest
 from conftest import ROOT
 
-SKIPPED = {".git", ".venv", ".venv-bench", ".build", "dist", "ext-libs", "__pycache__",
-           ".hypothesis", "demo_output"}
+SKIPPED = {".git", ".venv", ".venv-bench", ".venv-orthority", ".build", "dist", "ext-libs",
+           "__pycache__", ".hypothesis", "demo_output"}
 
 
 def python_files():

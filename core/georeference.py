@@ -130,16 +130,26 @@ def halved(cells: np.ndarray) -> np.ndarray:
     (rounded to the nearest), (bands, ⌈H/2⌉, ⌈W/2⌉); at an odd edge the
     cells there are averaged — GDAL's AVERAGE."""
     bands, height, width = cells.shape
-    total = np.zeros((bands, (height + 1) // 2, (width + 1) // 2), dtype=np.uint16)
-    count = np.zeros(total.shape[1:], dtype=np.uint16)
-    for dr in (0, 1):
-        for dc in (0, 1):
-            part = cells[:, dr::2, dc::2]
-            total[:, :part.shape[1], :part.shape[2]] += part
-            count[:part.shape[1], :part.shape[2]] += 1
-    total += count // 2
-    total //= count
-    return total.astype(np.uint8)
+    h2, w2 = height // 2, width // 2
+    out = np.empty((bands, (height + 1) // 2, (width + 1) // 2), dtype=np.uint8)
+    total = cells[:, 0:2 * h2:2, 0:2 * w2:2].astype(np.uint16)
+    total += cells[:, 0:2 * h2:2, 1:2 * w2:2]
+    total += cells[:, 1:2 * h2:2, 0:2 * w2:2]
+    total += cells[:, 1:2 * h2:2, 1:2 * w2:2]
+    total += 2
+    total >>= 2
+    out[:, :h2, :w2] = total
+    if width % 2:  # the last column: two cells each
+        pair = cells[:, 0:2 * h2:2, -1].astype(np.uint16)
+        pair += cells[:, 1:2 * h2:2, -1]
+        out[:, :h2, -1] = (pair + 1) >> 1
+    if height % 2:  # the last row
+        pair = cells[:, -1, 0:2 * w2:2].astype(np.uint16)
+        pair += cells[:, -1, 1:2 * w2:2]
+        out[:, -1, :w2] = (pair + 1) >> 1
+    if width % 2 and height % 2:
+        out[:, -1, -1] = cells[:, -1, -1]
+    return out
 
 
 def polygon_x_range(polygon_xy, y_lo: float, y_hi: float):
@@ -613,11 +623,11 @@ def sample(pixels: np.ndarray, bands: int, col, row):
     step_c = 1 if width > 1 else 0
     step_r = width if height > 1 else 0
     sj = np.uint64(one) - tj
-    top = flat[k] * sj
-    top += flat[k + step_c] * tj
+    top = flat.take(k) * sj
+    top += flat.take(k + step_c) * tj
     k += step_r
-    bottom = flat[k] * sj
-    bottom += flat[k + step_c] * tj
+    bottom = flat.take(k) * sj
+    bottom += flat.take(k + step_c) * tj
     top *= np.uint64(one) - ti
     bottom *= ti
     top += bottom

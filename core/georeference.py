@@ -18,6 +18,7 @@ cols); pixel (col, row) follows core.camera: the centre of array element
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Optional
 
 import numpy as np
@@ -51,9 +52,12 @@ class Grid:
 MAX_CELLS = 400_000_000  # a grid larger than this is a mistake (a GSD far too small)
 
 
-def grid_for(footprint_xy, gsd_m: float) -> Grid:
+def grid_for(footprint_xy, gsd_m: float, within=None) -> Grid:
     """The grid covering a footprint (N, 2), its corners on multiples of the
-    cell size (so photos of one flight share cell edges).  Raises
+    cell size (so photos of one flight share cell edges).  ``within``
+    (xmin, ymin, xmax, ymax), where the ground can be seen (``seen_extent``
+    on a DEM), trims off the cells whose centres lie outside it, which
+    could only be no-data.  Raises
     ``GroundError`` when no such grid can be made."""
     if not (gsd_m > 0 and math.isfinite(gsd_m)):
         raise GroundError(QT_TRANSLATE_NOOP(
@@ -65,6 +69,14 @@ def grid_for(footprint_xy, gsd_m: float) -> Grid:
     x1 = math.ceil(xy[:, 0].max() / gsd_m) * gsd_m
     y0 = math.ceil(xy[:, 1].max() / gsd_m) * gsd_m
     y1 = math.floor(xy[:, 1].min() / gsd_m) * gsd_m
+    if within is not None:
+        # Cells whose centre lies outside ``within`` have no height.
+        wx0 = math.floor(within[0] / gsd_m - 0.5) * gsd_m
+        wx1 = math.ceil(within[2] / gsd_m + 0.5) * gsd_m
+        wy0 = math.ceil(within[3] / gsd_m + 0.5) * gsd_m
+        wy1 = math.floor(within[1] / gsd_m - 0.5) * gsd_m
+        if max(x0, wx0) < min(x1, wx1) and max(y1, wy1) < min(y0, wy0):
+            x0, x1, y0, y1 = max(x0, wx0), min(x1, wx1), min(y0, wy0), max(y1, wy1)
     cols = max(int(round((x1 - x0) / gsd_m)), 1)
     rows = max(int(round((y0 - y1) / gsd_m)), 1)
     if cols * rows > MAX_CELLS:
@@ -74,38 +86,70 @@ def grid_for(footprint_xy, gsd_m: float) -> Grid:
     return Grid(x0=x0, y0=y0, gsd_m=gsd_m, cols=cols, rows=rows)
 
 
-def bilinear(image: np.ndarray, col, row):
-    """Sample ``image`` (bands, H, W) at pixel coordinates: (values (bands,
-    N) float, valid (N,)).  Valid where the point lies on the image
-    (0 ≤ col ≤ W, 0 ≤ row ≤ H); half a pixel at the border is the edge
-    pixel's value."""
-    bands, height, width = image.shape
-    col = np.asarray(col, dtype=float).ravel()
-    row = np.asarray(row, dtype=float).ravel()
-    with np.errstate(invalid="ignore"):
-        valid = (col >= 0) & (col <= width) & (row >= 0) & (row <= height)
-    # Array coordinates of the pixel centres around each point.
-    j0, j1, tj = _neighbours(np.clip(np.where(valid, col, 0.5) - 0.5, 0.0, width - 1.0), width)
-    i0, i1, ti = _neighbours(np.clip(np.where(valid, row, 0.5) - 0.5, 0.0, height - 1.0),
-                             height)
-    # Flat indices of the four neighbours: one gather each per band.
-    k00, k01 = i0 * width + j0, i0 * width + j1
-    k10, k11 = i1 * width + j0, i1 * width + j1
-    out = np.empty((bands, col.size), dtype=float)
-    for b in range(bands):
-        band = image[b].ravel()
-        top = band[k00] + (band[k01] - band[k00].astype(float)) * tj
-        bottom = band[k10] + (band[k11] - band[k10].astype(float)) * tj
-        out[b] = top + (bottom - top) * ti
-    return out, valid
+def seen_extent(footprint_xy, dem: terrain.Dem):
+    """Where a photo's cells can have ground on a DEM: (xmin, ymin, xmax,
+    ymax) around the quads of data (between four cell centres with heights)
+    whose centres lie inside the footprint polygon (N, 2), with a quad's
+    margin; None when there are none.  Beyond it the footprint goes on over
+    no-data or past the DEM (``projection.footprint``): cells there are
+    no-data."""
+    h = dem.heights
+    if h.shape[0] < 2 or h.shape[1] < 2:
+        return None
+    finite = np.isfinite(h)
+    complete = finite[:-1, :-1] & finite[:-1, 1:] & finite[1:, :-1] & finite[1:, 1:]
+    r, c = np.nonzero(complete)
+    x = dem.x0 + (c + 1.0) * dem.dx
+    y = dem.y0 - (r + 1.0) * dem.dy
+    inside = _in_polygon(x, y, np.asarray(footprint_xy, dtype=float))
+    if not inside.any():
+        return None
+    x, y = x[inside], y[inside]
+    # The polygon's edges are chords of the photo's curved (lens) border:
+    # a margin of a quad and a hundredth of the footprint's size (give a
+    # footprint of 32 points per edge or more).
+    span = np.ptp(footprint_xy, axis=0)
+    mx, my = 1.5 * dem.dx + 0.01 * span[0], 1.5 * dem.dy + 0.01 * span[1]
+    return x.min() - mx, y.min() - my, x.max() + mx, y.max() + my
 
 
-def _neighbours(f, n):
-    """For positions ``f`` in [0, n − 1] along n samples: the indices of the
-    samples below and above each, and the fraction between them (one
-    sample: both indices 0)."""
-    low = np.minimum(f.astype(np.intp), max(n - 2, 0))
-    return low, np.minimum(low + 1, n - 1), f - low
+def _in_polygon(x, y, polygon):
+    """Even-odd rule: True where (x, y) lies inside the polygon (N, 2)."""
+    inside = np.zeros(x.shape, dtype=bool)
+    for (xa, ya), (xb, yb) in zip(polygon, np.roll(polygon, -1, axis=0)):
+        if ya == yb:
+            continue
+        spans = (ya > y) != (yb > y)
+        cross = xa + (y - ya) * (xb - xa) / (yb - ya)
+        inside ^= spans & (x < cross)
+    return inside
+
+
+def halved(cells: np.ndarray) -> np.ndarray:
+    """An overview level: (bands, H, W) uint8 averaged over 2 × 2 cells
+    (rounded to the nearest), (bands, ⌈H/2⌉, ⌈W/2⌉); at an odd edge the
+    cells there are averaged — GDAL's AVERAGE."""
+    bands, height, width = cells.shape
+    h2, w2 = height // 2, width // 2
+    out = np.empty((bands, (height + 1) // 2, (width + 1) // 2), dtype=np.uint8)
+    total = cells[:, 0:2 * h2:2, 0:2 * w2:2].astype(np.uint16)
+    total += cells[:, 0:2 * h2:2, 1:2 * w2:2]
+    total += cells[:, 1:2 * h2:2, 0:2 * w2:2]
+    total += cells[:, 1:2 * h2:2, 1:2 * w2:2]
+    total += 2
+    total >>= 2
+    out[:, :h2, :w2] = total
+    if width % 2:  # the last column: two cells each
+        pair = cells[:, 0:2 * h2:2, -1].astype(np.uint16)
+        pair += cells[:, 1:2 * h2:2, -1]
+        out[:, :h2, -1] = (pair + 1) >> 1
+    if height % 2:  # the last row
+        pair = cells[:, -1, 0:2 * w2:2].astype(np.uint16)
+        pair += cells[:, -1, 1:2 * w2:2]
+        out[:, -1, :w2] = (pair + 1) >> 1
+    if width % 2 and height % 2:
+        out[:, -1, -1] = cells[:, -1, -1]
+    return out
 
 
 def polygon_x_range(polygon_xy, y_lo: float, y_hi: float):
@@ -156,23 +200,60 @@ class DepthMap:
         self.tolerance_m = tolerance_m
         self.relative_tolerance = relative_tolerance
 
+    @cached_property
+    def _farthest_m(self):
+        """Per cell of nodes (the four around it) the farthest range seen."""
+        d = self.range_m
+        rows, cols = d.shape
+        i1, j1 = min(1, rows - 1), min(1, cols - 1)
+        top, bottom = d[:max(rows - 1, 1)], d[i1:i1 + max(rows - 1, 1)]
+        both = np.maximum(top, bottom)
+        return np.maximum(both[:, :max(cols - 1, 1)], both[:, j1:j1 + max(cols - 1, 1)])
+
+    def cannot_hide(self, col_lo, col_hi, row_lo, row_hi, range_lo, range_hi):
+        """True where no point seen within the pixel box [col_lo, col_hi] ×
+        [row_lo, row_hi] at a range within [range_lo, range_hi] can be
+        hidden (arrays of one shape): the box spans at most three cells of
+        nodes each way and the farthest range seen in each of them reaches
+        beyond range_hi, less the tolerance at range_lo."""
+        farthest = self._farthest_m
+        rows, cols = farthest.shape
+        j0 = _low_node(np.array(col_lo, dtype=float), self.step_col, cols)
+        j1 = _low_node(np.array(col_hi, dtype=float), self.step_col, cols)
+        i0 = _low_node(np.array(row_lo, dtype=float), self.step_row, rows)
+        i1 = _low_node(np.array(row_hi, dtype=float), self.step_row, rows)
+        nearest = np.full(np.shape(j0), np.inf)
+        for di in (0, 1, 2):
+            for dj in (0, 1, 2):
+                np.minimum(nearest, farthest[np.minimum(i0 + di, i1), np.minimum(j0 + dj, j1)],
+                           out=nearest)
+        tol = np.maximum(self.tolerance_m, self.relative_tolerance * range_lo)
+        with np.errstate(invalid="ignore"):
+            return (j1 - j0 <= 2) & (i1 - i0 <= 2) & (range_hi <= nearest + tol)
+
     def hides(self, col, row, range_m):
         """True where ground at ``range_m`` seen at pixel (col, row) is hidden
         behind nearer ground (arrays of one shape; NaN pixels: False)."""
         col = np.asarray(col, dtype=float)
         row = np.asarray(row, dtype=float)
-        rows, cols = self.range_m.shape
+        farthest = self._farthest_m
         fine = np.isfinite(col) & np.isfinite(row)
-        j0, j1, _ = _neighbours(np.clip(np.where(fine, col, 0.0) / self.step_col, 0, cols - 1),
-                                cols)
-        i0, i1, _ = _neighbours(np.clip(np.where(fine, row, 0.0) / self.step_row, 0, rows - 1),
-                                rows)
-        d = self.range_m
-        farthest_seen = np.maximum(np.maximum(d[i0, j0], d[i0, j1]),
-                                   np.maximum(d[i1, j0], d[i1, j1]))
-        tol = np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
+        if not fine.all():
+            col, row = np.where(fine, col, 0.0), np.where(fine, row, 0.0)
+        j = _low_node(col, self.step_col, farthest.shape[1])
+        i = _low_node(row, self.step_row, farthest.shape[0])
+        limit = farthest[i, j]
+        limit += np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
         with np.errstate(invalid="ignore"):
-            return fine & (range_m > farthest_seen + tol)
+            return fine & (range_m > limit)
+
+
+def _low_node(position, step, cells):
+    """Index of the cell of nodes (``cells`` of them, ``step`` apart) that a
+    position lies in, the last one for the far edge and beyond."""
+    f = position * (1.0 / step)
+    np.clip(f, 0, cells, out=f)  # a new array: ``position`` stays
+    return np.minimum(f.astype(np.intp), cells - 1)
 
 
 def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
@@ -185,40 +266,417 @@ def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
     return DepthMap(mapper, max_range_m)
 
 
-def resample_rows(mapper, surface, image: np.ndarray, grid: Grid, row_start: int,
-                  row_end: int, image_size, footprint_xy=None, depth=None):
-    """One block of grid rows of the georeferenced photo: (values (bands,
-    rows, cols) float, valid (rows, cols)).  ``image_size`` is the photo's
-    (width, height) in the mapper's pixels; the decoded ``image`` may be a
-    reduced copy and is sampled at the scaled position.  With the photo's
+# Cells map to the photo through a coarse grid of nodes: the exact mapping
+# (DEM height, lens) at nodes, bilinear between.  On a DEM the ground is
+# bilinear within each quad of four DEM cell centres and bends (a kink)
+# across their edges, so nodes sit on the cells either side of every quad
+# edge and no interpolation spans one; within a quad, and on a plane,
+# nodes are ``NODE_STEP_CELLS`` apart.  The mapping is then smooth inside
+# each block of cells between four nodes, and its bilinear interpolation
+# errs most near the block's centre and edge midpoints: a block is
+# interpolated only when the exact mapping there is within ``CHECK_PX`` of
+# it (``CHECK_PX`` is well under ``SOURCE_TOLERANCE_PX`` less the
+# sampling's rounding, ``FRACTION_BITS``).  Every other block — one that
+# bends more (the horizon), leaves the photo, the DEM's data or the
+# camera's front — is mapped cell by cell, exactly.
+NODE_STEP_CELLS = 16
+SOURCE_TOLERANCE_PX = 0.05
+CHECK_PX = 0.02
+BORDER_MARGIN_PX = 1.0
+# A block's range between its samples: within this of theirs (the range is
+# far smoother than the pixel position; the checks bound the latter).
+RANGE_MARGIN_M = 0.05
+# Positions in the photo are rounded to 1/64 pixel for sampling (at most
+# 1/128 px off): bilinear weights of 6 bits per axis, so the three bands
+# of a pixel are interpolated at once in 21-bit lanes of one 64-bit integer
+# (255 · 64 · 64 < 2²¹).
+FRACTION_BITS = 6
+LANE_BITS = 21
+GOOD, OUT, EXACT = 0, 1, 2  # how the cells of a block are mapped
+
+
+def source_pixels(mapper, surface, grid: Grid, row_start: int, row_end: int,
+                  footprint_xy=None, depth=None, step: int = NODE_STEP_CELLS):
+    """Where the cells of grid rows [row_start, row_end) come from in the
+    photo: (col, row, valid), arrays (rows, cols), pixel coordinates of the
+    mapper's image (``core.camera``), each within ``SOURCE_TOLERANCE_PX``
+    − 1/128 px of the exact ``mapper.project`` of the cell's ground point;
+    valid where the cell's ground is on the DEM, in front of the camera, on
+    the image and (with a ``depth`` map) not hidden.  With the photo's
     ``footprint_xy`` only the columns the footprint reaches in this block
-    (plus a cell) are mapped; the others are invalid at once.  With a
-    ``depth`` map (``DepthMap``) ground it hides is invalid."""
-    values = np.zeros((image.shape[0], row_end - row_start, grid.cols))
-    valid = np.zeros((row_end - row_start, grid.cols), dtype=bool)
-    c0, c1 = 0, grid.cols
-    if footprint_xy is not None:
-        y_hi = grid.y0 - row_start * grid.gsd_m
-        y_lo = grid.y0 - row_end * grid.gsd_m
-        reach = polygon_x_range(footprint_xy, y_lo, y_hi)
-        if reach is None:
-            return values, valid
-        c0 = max(int(math.floor((reach[0] - grid.x0) / grid.gsd_m)) - 1, 0)
-        c1 = min(int(math.ceil((reach[1] - grid.x0) / grid.gsd_m)) + 1, grid.cols)
-        if c1 <= c0:
-            return values, valid
-    x, y = grid.centres(row_start, row_end)
-    x, y = x[:, c0:c1], y[:, c0:c1]
+    (plus a cell) are mapped; the others are invalid at once."""
+    shape = (row_end - row_start, grid.cols)
+    col = np.zeros(shape)
+    row = np.zeros(shape)
+    valid = np.zeros(shape, dtype=bool)
+    index, c, r = _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, step)
+    col.ravel()[index], row.ravel()[index], valid.ravel()[index] = c, r, True
+    return col, row, valid
+
+
+def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, step):
+    """``source_pixels`` of the valid cells only: (flat index in the block of
+    rows, col, row)."""
+    empty = np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
+    c0, c1 = _reach(grid, row_start, row_end, footprint_xy)
+    if c1 <= c0:
+        return empty
+    width, height = mapper.image_size
+    rows = np.arange(row_start, row_end)
+    cols = np.arange(c0, c1)
+    quad_r = quad_c = None
+    if isinstance(surface, terrain.Dem):
+        # The DEM quad of each cell centre (terrain.Dem.height's indices).
+        quad_c = np.floor((grid.x0 + (cols + 0.5) * grid.gsd_m - surface.x0) / surface.dx - 0.5)
+        quad_r = np.floor((surface.y0 - grid.y0 + (rows + 0.5) * grid.gsd_m) / surface.dy - 0.5)
+    node_r = _nodes(rows, step, quad_r)
+    node_c = _nodes(cols, step, quad_c)
+    need_range = depth is not None
+    if step < 2 or len(node_r) < 2 or len(node_c) < 2:
+        exact = _exact(mapper, surface, grid, *np.meshgrid(rows, cols, indexing="ij"))
+        c, r, ok, range_m = (a.reshape(len(rows), len(cols)) for a in exact)
+        ok &= _on_image(c, r, width, height)
+        may_hide = ok
+    else:
+        c, r, ok, range_m, may_hide = _interpolated(mapper, surface, grid, rows, cols, node_r,
+                                                    node_c, width, height, depth)
+    # Flat indices in the block of rows (all columns) of the valid cells.
+    k = np.flatnonzero(ok)
+    c, r = c.ravel()[k], r.ravel()[k]
+    index = k // len(cols)
+    index *= grid.cols - len(cols)
+    index += k
+    index += c0
+    if need_range and index.size:
+        test = np.flatnonzero(may_hide.ravel()[k])
+        hidden = test[depth.hides(c[test], r[test], range_m.ravel()[k[test]])]
+        if hidden.size:
+            seen = np.ones(index.size, dtype=bool)
+            seen[hidden] = False
+            index, c, r = index[seen], c[seen], r[seen]
+    return index, c, r
+
+
+def _on_image(col, row, width, height):
+    with np.errstate(invalid="ignore"):
+        return (col >= 0) & (col <= width) & (row >= 0) & (row <= height)
+
+
+def _reach(grid, row_start, row_end, footprint_xy):
+    """Columns [c0, c1) the footprint reaches in the rows (plus a cell)."""
+    if footprint_xy is None:
+        return 0, grid.cols
+    y_hi = grid.y0 - row_start * grid.gsd_m
+    y_lo = grid.y0 - row_end * grid.gsd_m
+    reach = polygon_x_range(footprint_xy, y_lo, y_hi)
+    if reach is None:
+        return 0, 0
+    c0 = max(int(math.floor((reach[0] - grid.x0) / grid.gsd_m)) - 1, 0)
+    c1 = min(int(math.ceil((reach[1] - grid.x0) / grid.gsd_m)) + 1, grid.cols)
+    return c0, c1
+
+
+def _nodes(cells, step, quad=None):
+    """Node indices among consecutive ``cells``: the first and the last, every
+    ``step`` between, and where ``quad`` (per cell) changes the cells on
+    both sides."""
+    if quad is None:
+        starts = cells[:1]
+    else:
+        starts = cells[np.r_[True, quad[1:] != quad[:-1]]]
+    ends = np.r_[starts[1:] - 1, cells[-1]]
+    parts = [np.arange(a, b + 1, max(step, 1)) for a, b in zip(starts, ends)]
+    return np.unique(np.concatenate(parts + [ends]))
+
+
+def _exact(mapper, surface, grid, r, c):
+    """The exact mapping of cells (index arrays): (col, row, ok, range_m),
+    flat; ok: ground on the surface and in front of the camera."""
+    x = grid.x0 + (np.ravel(c) + 0.5) * grid.gsd_m
+    y = grid.y0 - (np.ravel(r) + 0.5) * grid.gsd_m
     z = surface.height(x, y)
-    points = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    points = np.column_stack([x, y, z])
     col, row, in_front = mapper.project(points)
-    scale_c = image.shape[2] / image_size[0]
-    scale_r = image.shape[1] / image_size[1]
-    sampled, on_image = bilinear(image, col * scale_c, row * scale_r)
-    ok = in_front & on_image & np.isfinite(points[:, 2])
-    if depth is not None and ok.any():
-        range_m = np.linalg.norm(points - mapper.position, axis=1)
-        ok &= ~depth.hides(col, row, range_m)
-    values[:, :, c0:c1] = sampled.reshape((image.shape[0],) + x.shape)
-    valid[:, c0:c1] = ok.reshape(x.shape)
-    return values, valid
+    ok = in_front & np.isfinite(z)
+    range_m = np.sqrt(((points - mapper.position) ** 2).sum(axis=1))
+    return col, row, ok, range_m
+
+
+def _interpolated(mapper, surface, grid, rows, cols, node_r, node_c, width, height,
+                  depth=None):
+    """(col, row, ok, range_m, may_hide) of the cells rows × cols, (rows,
+    cols) arrays: bilinear from the nodes in blocks that pass the checks of
+    NODE_STEP_CELLS; a block that fails is split in four, each checked the
+    same way; the cells of a quarter that fails too are mapped exactly.
+    With a ``depth`` map, ``may_hide`` is False in the interpolated blocks
+    it shows cannot be hidden (range_m None without it)."""
+    need_range = depth is not None
+    mid_r = (node_r[:-1] + node_r[1:]) // 2
+    mid_c = (node_c[:-1] + node_c[1:]) // 2
+
+    def exact_on(r, c):
+        rr, cc = np.meshgrid(r, c, indexing="ij")
+        return np.stack([a.reshape(rr.shape) for a in _exact(mapper, surface, grid, rr, cc)])
+
+    nodes = exact_on(node_r, node_c)             # (4, R, C): col, row, ok, range
+    top = exact_on(node_r, mid_c)                # (4, R, C − 1)
+    left = exact_on(mid_r, node_c)               # (4, R − 1, C)
+    centre = exact_on(mid_r, mid_c)              # (4, R − 1, C − 1)
+    # Each block's 3 × 3 samples: corners, edge midpoints, centre.
+    samples = np.stack([
+        np.stack([nodes[:, :-1, :-1], top[:, :-1], nodes[:, :-1, 1:]], axis=-1),
+        np.stack([left[:, :, :-1], centre, left[:, :, 1:]], axis=-1),
+        np.stack([nodes[:, 1:, :-1], top[:, 1:], nodes[:, 1:, 1:]], axis=-1)], axis=-2)
+    kind = _kinds(samples, _fraction(mid_c, node_c[:-1], node_c[1:])[None, :],
+                  _fraction(mid_r, node_r[:-1], node_r[1:])[:, None], width, height, surface,
+                  grid, (node_r[:-1, None], node_r[1:, None], node_c[None, :-1], node_c[None, 1:]))
+    values = [_bilinear_blocks(nodes[k], rows, cols, node_r, node_c)
+              for k in ((0, 1, 3) if need_range else (0, 1))]
+    block_r = np.clip(np.searchsorted(node_r, rows, side="right") - 1, 0, len(node_r) - 2)
+    block_c = np.clip(np.searchsorted(node_c, cols, side="right") - 1, 0, len(node_c) - 2)
+    # C order: cells are then written through flat views (``_refine``).
+    cell_kind = np.ascontiguousarray(kind[block_r][:, block_c])
+    ok_cells = cell_kind == GOOD
+    may_hide = None
+    if need_range:
+        # Blocks not interpolated have NaN samples: 0 there, their verdict unused.
+        near = np.nan_to_num(samples[3].reshape(kind.shape + (9,)))
+        box = [np.nan_to_num(samples[k][..., ::2, ::2].reshape(kind.shape + (4,)))
+               for k in (0, 1)]
+        margin = SOURCE_TOLERANCE_PX
+        safe = (kind == GOOD) & depth.cannot_hide(
+            box[0].min(axis=-1) - margin, box[0].max(axis=-1) + margin,
+            box[1].min(axis=-1) - margin, box[1].max(axis=-1) + margin,
+            near.min(axis=-1) - RANGE_MARGIN_M, near.max(axis=-1) + RANGE_MARGIN_M)
+        may_hide = np.ascontiguousarray(~safe[block_r][:, block_c])
+    i, j = np.nonzero(cell_kind == EXACT)
+    if i.size:
+        _refine(mapper, surface, grid, rows, cols, node_r, node_c, block_r[i], block_c[j], i, j,
+                values, ok_cells, width, height)
+    return values[0], values[1], ok_cells, values[2] if need_range else None, may_hide
+
+
+def _fraction(x, lo, hi):
+    """(x − lo) / (hi − lo), 0 where hi = lo."""
+    span = hi - lo
+    return (x - lo) / np.where(span > 0, span, 1)
+
+
+def _kinds(samples, tc, tr, width, height, surface, grid, bounds):
+    """GOOD, OUT or EXACT per block from its 3 × 3 samples (4, …, 3, 3) of
+    (col, row, ok, range): the middle sample of each axis at fraction
+    ``tc`` (``tr``) of the block; ``bounds`` (r0, r1, c0, c1) its cells."""
+    ok = samples[2].astype(bool)
+    good = ok.all(axis=(-2, -1))
+    on_image = np.ones(good.shape, dtype=bool)
+    off_image = np.zeros(good.shape, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        for k, limit in ((0, width), (1, height)):
+            v = samples[k]
+            c00, c02, c20, c22 = v[..., 0, 0], v[..., 0, 2], v[..., 2, 0], v[..., 2, 2]
+            upper = c00 + (c02 - c00) * tc
+            lower = c20 + (c22 - c20) * tc
+            err = np.abs(upper - v[..., 0, 1])
+            err = np.maximum(err, np.abs(lower - v[..., 2, 1]))
+            err = np.maximum(err, np.abs(c00 + (c20 - c00) * tr - v[..., 1, 0]))
+            err = np.maximum(err, np.abs(c02 + (c22 - c02) * tr - v[..., 1, 2]))
+            err = np.maximum(err, np.abs(upper + (lower - upper) * tr - v[..., 1, 1]))
+            good &= err <= CHECK_PX
+            # Interpolated positions lie within the corners' range (± the
+            # tolerance): corners a margin inside the image keep every cell
+            # on it, corners a margin beyond one edge every cell off it.
+            corners = np.stack([c00, c02, c20, c22])
+            low, high = corners.min(axis=0), corners.max(axis=0)
+            on_image &= (low >= BORDER_MARGIN_PX) & (high <= limit - BORDER_MARGIN_PX)
+            off_image |= (high <= -BORDER_MARGIN_PX) | (low >= limit + BORDER_MARGIN_PX)
+    out = good & off_image
+    good &= on_image
+    if isinstance(surface, terrain.Dem):
+        r0, r1, c0, c1 = bounds
+        everywhere, somewhere = surface.defined_in(
+            grid.x0 + (c0 + 0.5) * grid.gsd_m, grid.y0 - (r1 + 0.5) * grid.gsd_m,
+            grid.x0 + (c1 + 0.5) * grid.gsd_m, grid.y0 - (r0 + 0.5) * grid.gsd_m)
+        out = (out & everywhere) | ~somewhere
+        good &= everywhere
+    return np.where(good, GOOD, np.where(out, OUT, EXACT)).astype(np.int8)
+
+
+def _refine(mapper, surface, grid, rows, cols, node_r, node_c, cell_br, cell_bc, i, j, values,
+            ok_cells, width, height):
+    """The cells (i, j) of blocks that failed their checks (block indices
+    ``cell_br``, ``cell_bc``): each block split in four on a 5 × 5 grid of
+    exact samples, each quarter interpolated, left out or mapped exactly
+    as ``_kinds`` says.  Writes into ``values`` and ``ok_cells``."""
+    n_bc = len(node_c) - 1
+    failed = np.zeros((len(node_r) - 1) * n_bc, dtype=bool)
+    failed[cell_br * n_bc + cell_bc] = True
+    keys = np.flatnonzero(failed)
+    compact = np.zeros(failed.size, dtype=np.intp)
+    compact[keys] = np.arange(keys.size)
+    cell_block = compact[cell_br * n_bc + cell_bc]
+    br, bc = np.divmod(keys, n_bc)
+    r5 = _five(node_r[br], node_r[br + 1])           # (B, 5) sample rows of each block
+    c5 = _five(node_c[bc], node_c[bc + 1])
+    rr = np.broadcast_to(r5[:, :, None], (len(keys), 5, 5))
+    cc = np.broadcast_to(c5[:, None, :], (len(keys), 5, 5))
+    grid5 = np.stack([a.reshape(rr.shape) for a in _exact(mapper, surface, grid, rr, cc)])
+    quarters = np.stack([np.stack([grid5[:, :, 2 * a:2 * a + 3, 2 * b:2 * b + 3]
+                                   for b in (0, 1)], axis=2) for a in (0, 1)], axis=2)
+    # quarters: (4, B, 2, 2, 3, 3); their bounds and mid fractions (B, 2, 2).
+    qr = np.stack([r5[:, 0:3], r5[:, 2:5]], axis=1)  # (B, 2, 3)
+    qc = np.stack([c5[:, 0:3], c5[:, 2:5]], axis=1)
+    tr = _fraction(qr[:, :, 1], qr[:, :, 0], qr[:, :, 2])[:, :, None]
+    tc = _fraction(qc[:, :, 1], qc[:, :, 0], qc[:, :, 2])[:, None, :]
+    bounds = (qr[:, :, 0][:, :, None], qr[:, :, 2][:, :, None],
+              qc[:, :, 0][:, None, :], qc[:, :, 2][:, None, :])
+    kind = _kinds(quarters, tc, tr, width, height, surface, grid, bounds).ravel()
+    # Per quarter (block, lower?, right?) flat: its first row and column and spans.
+    r_lo = np.repeat(qr[:, :, 0], 2, axis=1).ravel()
+    r_span = np.maximum(np.repeat(qr[:, :, 2] - qr[:, :, 0], 2, axis=1).ravel(), 1)
+    c_lo = np.tile(qc[:, :, 0], 2).ravel()
+    c_span = np.maximum(np.tile(qc[:, :, 2] - qc[:, :, 0], 2).ravel(), 1)
+    r, c = rows[i], cols[j]
+    which = cell_block * 4
+    which += 2 * (r >= r5[:, 2][cell_block])          # lower half
+    which += c >= c5[:, 2][cell_block]                # right half
+    cell_kind = kind[which]
+    flat = i * len(cols)
+    flat += j
+    good = np.nonzero(cell_kind == GOOD)[0]
+    if good.size:
+        w = which[good]
+        u = (r[good] - r_lo[w]) / r_span[w]
+        t = (c[good] - c_lo[w]) / c_span[w]
+        cells = flat[good]
+        for target, k in zip(values, (0, 1, 3)):  # zip: range only when wanted
+            q = quarters[k].reshape(-1, 9)  # per quarter its 3 × 3 samples
+            upper = q[:, 0][w]
+            upper += (q[:, 2][w] - upper) * t
+            lower = q[:, 6][w]
+            lower += (q[:, 8][w] - lower) * t
+            lower -= upper
+            lower *= u
+            upper += lower
+            target.ravel()[cells] = upper
+        ok_cells.ravel()[cells] = True
+    exact = np.nonzero(cell_kind == EXACT)[0]
+    if exact.size:
+        col, row, ok, range_m = _exact(mapper, surface, grid, r[exact], c[exact])
+        cells = flat[exact]
+        for target, value in zip(values, (col, row, range_m)):
+            target.ravel()[cells] = value
+        ok_cells.ravel()[cells] = ok & _on_image(col, row, width, height)
+
+
+def _five(lo, hi):
+    """Five sample indices from lo to hi: the ends, the middle, the quarters."""
+    mid = (lo + hi) // 2
+    return np.stack([lo, (lo + mid) // 2, mid, (mid + hi) // 2, hi], axis=1)
+
+
+def _bilinear_blocks(v, rows, cols, node_r, node_c):
+    """Node values v (R, C) interpolated to every cell rows × cols:
+    along each row of nodes first, then between the rows (bilinear,
+    separable).  Single precision: pixel positions to 1/2000 px, ranges to
+    0.1 mm, with half the memory traffic."""
+    j = np.clip(np.searchsorted(node_c, cols, side="right") - 1, 0, len(node_c) - 2)
+    tc = (cols - node_c[j]) / (node_c[j + 1] - node_c[j])
+    along = (v[:, j] + (v[:, j + 1] - v[:, j]) * tc).astype(np.float32)    # (R, cols)
+    i = np.clip(np.searchsorted(node_r, rows, side="right") - 1, 0, len(node_r) - 2)
+    tr = ((rows - node_r[i]) / (node_r[i + 1] - node_r[i])).astype(np.float32)[:, None]
+    upper = along[i]
+    out = along[i + 1] - upper
+    out *= tr
+    out += upper
+    return out
+
+
+def packed(image: np.ndarray):
+    """An image (bands, H, W) uint8 as a list of (H, W) uint64, one per three
+    bands, band b of a group in bits [21·b, 21·b + 8): the form ``sample``
+    reads."""
+    groups = []
+    for first in range(0, image.shape[0], 3):
+        group = image[first:first + 3]
+        out = np.empty(image.shape[1:], dtype=np.uint64)
+        for r in range(0, image.shape[1], 64):  # a few rows at a time, in the cache
+            part = out[r:r + 64]
+            part[...] = group[0, r:r + 64]
+            for b in range(1, group.shape[0]):
+                part |= group[b, r:r + 64].astype(np.uint64) << np.uint64(LANE_BITS * b)
+        groups.append((out, group.shape[0]))
+    return groups
+
+
+def sample(pixels: np.ndarray, bands: int, col, row):
+    """Bilinear samples (bands, N) uint8 of a ``packed`` image at pixel
+    coordinates of that image (flat arrays, on the image: 0 ≤ col ≤ W, 0 ≤
+    row ≤ H), positions rounded to 1/64 px and values to the nearest
+    integer; half a pixel at the border is the edge pixel's value."""
+    height, width = pixels.shape
+    one = 1 << FRACTION_BITS
+    j0, tj = _fixed(col, width)
+    i0, ti = _fixed(row, height)
+    flat = pixels.ravel()
+    k = i0 * width
+    k += j0
+    step_c = 1 if width > 1 else 0
+    step_r = width if height > 1 else 0
+    sj = np.uint64(one) - tj
+    top = flat.take(k) * sj
+    top += flat.take(k + step_c) * tj
+    k += step_r
+    bottom = flat.take(k) * sj
+    bottom += flat.take(k + step_c) * tj
+    top *= np.uint64(one) - ti
+    bottom *= ti
+    top += bottom
+    # Round each lane (+ half of 64 · 64; no lane overflows into the next),
+    # then each band is its lane shifted down: the byte cast drops the rest.
+    half = one * one // 2
+    top += np.uint64(sum(half << (LANE_BITS * b) for b in range(bands)))
+    out = np.empty((bands, top.size), dtype=np.uint8)
+    for b in range(bands):
+        out[b] = top >> np.uint64(LANE_BITS * b + 2 * FRACTION_BITS)
+    return out
+
+
+def _fixed(position, n):
+    """Pixel positions (origin at the image's edge) → index (int64) of the
+    sample centre below, and the fixed-point fraction to the next (0 … 64,
+    uint64); clamped to the edge samples."""
+    one = 1 << FRACTION_BITS
+    f = np.asarray(position, dtype=np.float32) * np.float32(one)  # to 1/500 of a 64th
+    f -= np.float32(one // 2)
+    np.clip(f, 0.0, (n - 1.0) * one, out=f)
+    q = np.rint(f, out=f).astype(np.int64)
+    low = q >> FRACTION_BITS
+    np.minimum(low, max(n - 2, 0), out=low)
+    q -= low << FRACTION_BITS
+    return low, q.view(np.uint64)
+
+
+def georeferenced_rows(mapper, surface, pixels: np.ndarray, bands: int, grid: Grid,
+                       row_start: int, row_end: int, footprint_xy=None, depth=None):
+    """One block of grid rows of the georeferenced photo: (bands + 1, rows,
+    cols) uint8, the photo's bands sampled bilinearly and an alpha band, 255
+    where valid (``source_pixels``), 0 elsewhere (bands 0 too).  ``pixels``:
+    the decoded image ``packed`` (with ``bands`` bands), which may be a
+    reduced copy of the photo (``mapper.image_size``): it is sampled at the
+    scaled position."""
+    index, col, row = _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth,
+                               NODE_STEP_CELLS)
+    cells = np.zeros((bands + 1, row_end - row_start, grid.cols), dtype=np.uint8)
+    if index.size:
+        width, height = mapper.image_size
+        shape = pixels[0][0].shape
+        if shape != (height, width):
+            col = col * (shape[1] / width)
+            row = row * (shape[0] / height)
+        flat = cells.reshape(bands + 1, -1)
+        first = 0
+        for group, count in pixels:
+            flat[first:first + count, index] = sample(group, count, col, row)
+            first += count
+        flat[bands, index] = 255
+    return cells

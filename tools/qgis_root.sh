@@ -107,6 +107,7 @@ fi
 rm -rf --one-file-system "$root/build"
 mkdir -p "$root/build/src"
 tar -C "$here" --exclude=./.git --exclude=./.venv --exclude=./.venv-bench --exclude=./.venv-qt6 \
+    --exclude=./.venv-orthority \
     --exclude=./.build \
     --exclude=./dist --exclude=./.hypothesis --exclude=./demo_output -cf - . \
   | tar -C "$root/build/src" -xf -

@@ -9,13 +9,19 @@ run by QGIS (``--code``), docks the Processing Toolbox and the Results
 Viewer on the right, opens the dock from its toolbar, opens the sample
 photos (and, when ``../shared/data`` is there, the real oblique frames with
 their DSM as the ground), clicks pixels, uses map → photo, measures the
-layout, runs the Processing checks and saves screenshots; it writes what it
-saw to a JSON file read here.
+layout, runs the Processing checks and, at the first size, walks through
+calibrating from control points (issues 16 and 17: a control-point layer
+made in the dock, points picked with clicks in the zoomed photo and on the
+map at the SfM truth of the real frames, Calibrate, the photo on the map, a
+footprint half drawn) and saves screenshots; it writes what it saw to a
+JSON file read here.
 
-Prints a checklist — each defect of issue 15's trial, PASS / FAIL / SKIP
-with what was seen — and exits 1 when a check fails (2 when the trial
-itself could not run).  ``--update-docs`` also writes the README's
-screenshots (docs/photo_dock*.png, quantised below 300 KB).
+Prints a checklist — each defect of issue 15's trial and the walkthrough's
+steps, PASS / FAIL / SKIP with what was seen — and exits 1 when a check
+fails (2 when the trial itself could not run).  ``--update-docs`` also
+writes the README's screenshots (docs/photo_dock*.png and the
+walkthrough's docs/calibrate_in_qgis_*.png, docs/reference_footprints.png,
+quantised below 300 KB).
 
 Needs a display-less X stack: ``apt-get install -y xvfb xdotool openbox
 imagemagick`` (and qgis).  Runs with /usr/bin/python3; imports no QGIS.
@@ -70,7 +76,27 @@ CHECKLIST = (
     ("points_style", "The dock's \"DirectGeo points\" layer styled"),
     ("no_html_message", "No \"HTML output\" message when no report"),
     ("calibrate_hscroll", "No sideways scroll in the calibrate dialog at its default size"),
+    # Issues 16 and 17: the control-point walkthrough (the first size only).
+    ("cp_layer", "A control-point layer made through the dock (New layer)"),
+    ("cp_rows", "Control points picked with clicks in the zoomed photo and on the map"),
+    ("cp_prediction", "The prediction shown while picking (a cross on the map, a crosshair in "
+                      "the photo)"),
+    ("cp_calibrated", "Calibrate through the dock writes a calibration and loads it"),
+    ("cp_rms", "The points' RMS before → after calibrating (after smaller)"),
+    ("cp_held_out", "The frame held out maps closer to the SfM truth after calibrating"),
+    ("cp_table_default", "The Control points table shows its rows as the dock opens (2 at "
+                         "least)"),
+    ("cp_table", "After Calibrate the residuals and the whole summary can be seen (dock "
+                 "widened, splitter and scroll bar dragged)"),
+    ("photo_on_map", "The photo on the map over the DSM (the switch in the dock's top row)"),
+    ("fp_drawing", "Footprint drawing: the next corner marked in the photo, the clicked ones "
+                   "on the map"),
 )
+# README's walkthrough screenshots (docs/<name>.png ← the inside script's shot).
+WALKTHROUGH_DOCS = (("calibrate_in_qgis_1", "11_cp_picking"),
+                    ("calibrate_in_qgis_2", "12_cp_calibrated"),
+                    ("calibrate_in_qgis_3", "13_photo_on_map"),
+                    ("reference_footprints", "14_footprint_drawing"))
 
 
 def missing_tools():
@@ -127,7 +153,7 @@ def stop(proc):
         pass
 
 
-def run_size(width, height, plugin_zip, out_dir, full, shared, timeout_s):
+def run_size(width, height, plugin_zip, out_dir, full, shared, timeout_s, only=""):
     """One desktop session at width × height; returns the inside report."""
     tag = "%dx%d" % (width, height)
     base = tempfile.mkdtemp(prefix="directgeo-trial-")
@@ -149,6 +175,7 @@ def run_size(width, height, plugin_zip, out_dir, full, shared, timeout_s):
             env.update(DISPLAY=display, QT_QPA_PLATFORM="xcb", XDG_RUNTIME_DIR=xdg,
                        DIRECTGEO_TRIAL_JSON=result, DIRECTGEO_TRIAL_OUT=out_dir,
                        DIRECTGEO_TRIAL_TAG=tag, DIRECTGEO_TRIAL_SAMPLE=SAMPLE,
+                       DIRECTGEO_TRIAL_ROOT=ROOT, DIRECTGEO_TRIAL_ONLY=only,
                        DIRECTGEO_TRIAL_SHARED=shared, DIRECTGEO_TRIAL_FULL="1" if full else "0")
             procs.append(subprocess.Popen(["openbox"], env=env, stdout=log, stderr=log,
                                           start_new_session=True))
@@ -252,8 +279,9 @@ def checklist(reports):
 
 
 def update_docs(reports):
-    """README's screenshots: the whole screen at each size, and the dock at
-    1600 × 1000 (the real frames when they were shown) as docs/photo_dock.png."""
+    """README's screenshots: the whole screen at each size, the dock at
+    1600 × 1000 (the real frames when they were shown) as docs/photo_dock.png,
+    and the control-point walkthrough at 1280 × 800 (WALKTHROUGH_DOCS)."""
     written = []
     for tag, report in reports.items():
         shots = report.get("screenshots", {})
@@ -266,6 +294,12 @@ def update_docs(reports):
             if crop and crop.get("crop"):
                 written.append(small_png(crop["path"], crop["crop"],
                                          os.path.join(DOCS, "photo_dock.png")))
+    # The walkthrough's, at 1280 × 800 (where it ran), cropped to the map and the dock.
+    walked = reports.get("1280x800", {}).get("screenshots", {})
+    for name, key in WALKTHROUGH_DOCS:
+        if key in walked:
+            written.append(small_png(walked[key]["path"], walked[key]["crop"],
+                                     os.path.join(DOCS, name + ".png")))
     return written
 
 
@@ -294,6 +328,9 @@ def main(argv=None):
     parser.add_argument("--no-shared", action="store_true",
                         help="ignore ../shared/data even when present")
     parser.add_argument("--timeout", type=int, default=600, help="seconds per size")
+    parser.add_argument("--walkthrough-only", action="store_true",
+                        help="only the control-point walkthrough (a quicker run while "
+                             "working on it; its checks only)")
     parser.add_argument("--update-docs", action="store_true",
                         help="also write docs/photo_dock*.png from the screenshots")
     args = parser.parse_args(argv)
@@ -317,7 +354,8 @@ def main(argv=None):
     reports = {}
     for i, (w, h) in enumerate(sizes):
         started = time.monotonic()
-        report = run_size(w, h, plugin_zip, out_dir, i == 0, shared, args.timeout)
+        report = run_size(w, h, plugin_zip, out_dir, i == 0, shared, args.timeout,
+                          "walkthrough" if args.walkthrough_only else "")
         reports["%dx%d" % (w, h)] = report
         print("%dx%d: %.0f s, %d screenshots%s" % (
             w, h, time.monotonic() - started, len(report.get("screenshots", {})),
@@ -325,7 +363,7 @@ def main(argv=None):
             .replace("\n", "\n  ")))
 
     rows = checklist(reports)
-    print("\nChecklist (issue 15's trial):")
+    print("\nChecklist (issue 15's trial; issues 16 and 17's walkthrough):")
     for key, name, status, seen in rows:
         print("%-7s %s [%s]" % (status, name, key))
         for tag, s, saw in seen:

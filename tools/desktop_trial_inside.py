@@ -9,7 +9,10 @@ Settings come from the environment (the outer script sets them):
 DIRECTGEO_TRIAL_JSON (result file), DIRECTGEO_TRIAL_OUT (screenshots),
 DIRECTGEO_TRIAL_TAG (e.g. ``1280x800``), DIRECTGEO_TRIAL_SAMPLE (the sample
 photos), DIRECTGEO_TRIAL_SHARED (``../shared/data`` or ""),
-DIRECTGEO_TRIAL_FULL ("1": also the Processing and message checks).
+DIRECTGEO_TRIAL_FULL ("1": also the Processing and message checks and the
+control-point walkthrough), DIRECTGEO_TRIAL_ROOT (the repository: its
+tests/sfm_truth.py gives the real frames' true ground points),
+DIRECTGEO_TRIAL_ONLY ("walkthrough": that alone).
 
 It relies only on object names (DirectGeoToolbar, DirectGeoPhotoDock,
 ProcessingToolbox, ResultsViewer), the class name PhotoView, the buttons'
@@ -31,12 +34,15 @@ import traceback
 from qgis.core import (
     Qgis,
     QgsApplication,
+    QgsBilinearRasterResampler,
     QgsCoordinateReferenceSystem,
     QgsCoordinateTransform,
+    QgsHillshadeRenderer,
     QgsPointXY,
     QgsProcessingParameterFile,
     QgsProject,
     QgsRasterLayer,
+    QgsRectangle,
     QgsSymbol,
     QgsWkbTypes,
 )
@@ -46,8 +52,10 @@ from qgis.PyQt.QtWidgets import (
     QApplication,
     QDockWidget,
     QScrollArea,
+    QSplitter,
     QTextEdit,
     QToolBar,
+    QToolButton,
     QWidget,
 )
 from qgis.utils import iface, plugins
@@ -59,6 +67,8 @@ TAG = ENV["DIRECTGEO_TRIAL_TAG"]
 SAMPLE = ENV["DIRECTGEO_TRIAL_SAMPLE"]
 SHARED = ENV.get("DIRECTGEO_TRIAL_SHARED", "")
 FULL = ENV.get("DIRECTGEO_TRIAL_FULL") == "1"
+ONLY_WALKTHROUGH = ENV.get("DIRECTGEO_TRIAL_ONLY") == "walkthrough"
+ROOT = ENV.get("DIRECTGEO_TRIAL_ROOT") or os.path.dirname(os.path.dirname(SAMPLE))
 P4RTK = os.path.join(SHARED, "p4rtk-oblique") if SHARED else ""
 P1 = os.path.join(SHARED, "p1-nadir") if SHARED else ""
 FAR_Z_M = 25.31  # the P1 photo's fixed Z that the issue's trial kept for a Taiwan frame
@@ -288,6 +298,9 @@ def scenario():
     check("tabified", "Dock tabified with the Processing Toolbox", "ProcessingToolbox" in tabbed,
           "dock area %s, tabified with %s" % (int(main.dockWidgetArea(dock)), tabbed or "none"))
     layout_measures(dock, "dock_opened")
+    if ONLY_WALKTHROUGH:
+        yield from calibrate_walkthrough(dock)
+        return
 
     # The sample photos: open, click three pixels on the photo.
     dock.open_folder(SAMPLE)
@@ -355,6 +368,8 @@ def scenario():
     yield 1500
     layout_measures(dock, "final")
     shot("09_final", global_rect(dock))
+    if FULL:
+        yield from calibrate_walkthrough(dock)
 
 
 def check_points_style(layer):
@@ -680,6 +695,478 @@ def last_error(text):
     lines = [ln for ln in text.splitlines() if ln.strip()]
     errors = [ln for ln in lines if "rror" in ln or "No photo" in ln]
     return (errors or lines or [""])[-1][:200]
+
+
+# -- the calibration walkthrough (issues 16 and 17) --------------------------------
+# Frames of ../shared/data/p4rtk-oblique picked on (two pixels each, as
+# fractions of the frame: the lower part, whose rays meet the small DSM) and
+# the one held out, whose pixel → ground error is measured before and after.
+PICK_FRAMES = ("100_0005_0018", "100_0005_0136", "100_0005_0140")
+HELD_OUT = "100_0005_0142"
+PICK_FRACTIONS = ((0.30, 0.72), (0.68, 0.80), (0.55, 0.62), (0.22, 0.88), (0.75, 0.66),
+                  (0.45, 0.85))
+PICKS_PER_FRAME = 2
+WHEEL_NOTCHES = 6          # each zooms the photo by √2: 8× the fitted view
+MAP_SCALE = 1500           # 1:1500 while clicking a control point on the map
+WIDER_DOCK_PX = 560        # the dock dragged this wide for the table's columns
+TABLE_ROOM_PX = 150        # and the photo / tabs splitter dragged this far up
+
+
+def xdrag(x0, y0, x1, y1, steps=8):
+    """A left-button drag from (x0, y0) to (x1, y1), in steps (Qt sees moves)."""
+    args = ["xdotool", "mousemove", "--sync", str(int(x0)), str(int(y0)), "mousedown", "1"]
+    for k in range(1, steps + 1):
+        args += ["mousemove", "--sync", str(int(x0 + (x1 - x0) * k / steps)),
+                 str(int(y0 + (y1 - y0) * k / steps)), "sleep", "0.05"]
+    subprocess.run(args + ["mouseup", "1"], check=False, timeout=30)
+
+
+def table_measures(panel, label):
+    """How much of the Control points table and its summary is seen."""
+    QApplication.processEvents()
+    table, summary = panel.table, panel.summary
+    row_h = table.rowHeight(0) if table.rowCount() else table.verticalHeader().defaultSectionSize()
+    m = {"table": [table.width(), table.height()], "viewport_height": table.viewport().height(),
+         "rows": table.rowCount(), "rows_seen": table.viewport().height() / max(1, row_h),
+         "columns_seen": [table.horizontalHeaderItem(c).text() for c in range(table.columnCount())
+                          if 0 <= table.columnViewportPosition(c) and
+                          table.columnViewportPosition(c) + table.columnWidth(c)
+                          <= table.viewport().width()],
+         "summary_height": summary.height(),
+         "summary_needs": summary.heightForWidth(summary.width()) if summary.isVisible() else 0}
+    report["measures"]["cp_table_" + label] = m
+    log("control-point table %s: %s" % (label, m))
+    return m
+
+
+def make_room(dock, room):
+    """Widen the dock (the main window's separator) and give the tabs more
+    of its height (the photo / tabs splitter), with drags as a user does;
+    what was done is appended to ``room``."""
+    main, canvas = main_window(), iface.mapCanvas()
+    d, c = global_rect(dock), global_rect(canvas)
+    x, y = (c.right() + d.left()) / 2.0, d.center().y()
+    xdrag(x, y, x - (WIDER_DOCK_PX - d.width()), y)
+    yield 1000
+    how = ["dock %d → %d px wide by a drag" % (d.width(), dock.width())]
+    if dock.width() < WIDER_DOCK_PX - 40:
+        main.resizeDocks([dock], [WIDER_DOCK_PX], Qt.Orientation.Horizontal)
+        yield 1000
+        how.append("then resizeDocks (the drag did not take): %d px" % dock.width())
+    view = photo_view(dock)
+    splitter = next(s for s in dock.findChildren(QSplitter) if s.indexOf(view) == 0)
+    handle = global_rect(splitter.handle(1))
+    before = splitter.sizes()
+    xdrag(handle.center().x(), handle.center().y(), handle.center().x(),
+          handle.center().y() - TABLE_ROOM_PX)
+    yield 1000
+    how.append("photo / tabs %s → %s px by a drag" % (before, splitter.sizes()))
+    if splitter.sizes()[1] < before[1] + TABLE_ROOM_PX // 2:
+        splitter.setSizes([before[0] - TABLE_ROOM_PX, before[1] + TABLE_ROOM_PX])
+        yield 1000
+        how.append("then setSizes (the drag did not take): %s" % splitter.sizes())
+    log("; ".join(how))
+    room.append("; ".join(how))
+
+
+def scroll_table_right(table):
+    """Clicks in the table's horizontal scroll bar, right of its handle,
+    until the last columns (the residuals) are in view."""
+    bar = table.horizontalScrollBar()
+    clicks = 0
+    while bar.isVisible() and bar.value() < bar.maximum() and clicks < 8:
+        g = global_rect(bar)
+        xclick(g.right() - 20, g.center().y())
+        clicks += 1
+        yield 400
+    if bar.value() < bar.maximum():
+        bar.setValue(bar.maximum())
+        yield 300
+        log("table scrolled by setValue after %d clicks" % clicks)
+    log("table scrolled right by %d clicks: %d of %d" % (clicks, bar.value(), bar.maximum()))
+
+
+def union_rect(*widgets):
+    r = QRect()
+    for w in widgets:
+        r = r.united(global_rect(w))
+    return r.intersected(screen_rect())
+
+
+def use_button(button, fallback):
+    """Click ``button`` (xdotool) when it is on the screen, else ``fallback()``."""
+    if button.isVisible() and on_screen(button) and button.isEnabled():
+        click_widget(button)
+        return "clicked"
+    fallback()
+    return "called (button %s)" % ("disabled" if not button.isEnabled() else "not on screen")
+
+
+def use_tab(tabs, text):
+    """Bring the tab whose text starts with ``text`` forward with clicks: its
+    label, after the tab bar's scroll arrows when it is scrolled away."""
+    index = next((i for i in range(tabs.count()) if tabs.tabText(i).startswith(text)), -1)
+    if index < 0:
+        raise RuntimeError("no %r tab in the dock" % text)
+    bar = tabs.tabBar()
+    arrows = [b for b in bar.findChildren(QToolButton) if b.isVisible()]
+    room = bar.width() - sum(b.width() for b in arrows)
+    scrolled = 0
+    for _ in range(tabs.count()):
+        rect = bar.tabRect(index)
+        if rect.left() >= 0 and rect.right() <= room:
+            break
+        arrow = next((b for b in arrows if b.arrowType() == (
+            Qt.ArrowType.RightArrow if rect.left() >= 0 else Qt.ArrowType.LeftArrow)), None)
+        if arrow is None or not arrow.isEnabled():
+            break
+        click_widget(arrow)
+        QApplication.processEvents()
+        scrolled += 1
+    rect = bar.tabRect(index)
+    if rect.left() >= 0 and rect.right() <= room:
+        centre = bar.mapToGlobal(rect.center())
+        xclick(centre.x(), centre.y())
+        QApplication.processEvents()
+    if tabs.currentIndex() != index:
+        tabs.setCurrentIndex(index)
+        return "setCurrentIndex (the tab could not be clicked; %d arrow clicks)" % scrolled
+    return "clicked%s" % (" after %d arrow click(s)" % scrolled if scrolled else "")
+
+
+def zoom_photo_at(view, col, row, notches=WHEEL_NOTCHES):
+    """Wheel-zoom the photo about the pixel (col, row), as a user does."""
+    p = view.mapToGlobal(view.image_to_view(col, row).toPoint())
+    subprocess.run(["xdotool", "mousemove", "--sync", str(p.x()), str(p.y()), "click",
+                    "--repeat", str(notches), "--delay", "60", "4"], check=False, timeout=30)
+
+
+def click_pixel(view, col, row):
+    """A click on the pixel (col, row) where the view shows it now."""
+    p = view.mapToGlobal(view.image_to_view(col, row).toPoint())
+    xclick(p.x(), p.y())
+
+
+def centre_map(x, y, epsg, scale=MAP_SCALE):
+    """The canvas centred on the grid point (x, y) at 1:``scale``."""
+    canvas = iface.mapCanvas()
+    _, map_xy = grid_to_screen(x, y, epsg)
+    canvas.setCenter(map_xy)
+    canvas.zoomScale(scale)
+    canvas.refresh()
+
+
+def click_map(x, y, epsg):
+    pos, _ = grid_to_screen(x, y, epsg)
+    xclick(pos.x(), pos.y())
+    return pos
+
+
+def shared_truth():
+    """The SfM truth of the P4RTK frames (tests/sfm_truth.py), or None."""
+    import sys
+    tests = os.path.join(ROOT, "tests")
+    if tests not in sys.path:
+        sys.path.insert(0, tests)
+    from sfm_truth import UTM_EPSG, SfmTruth
+    return SfmTruth(P4RTK), UTM_EPSG
+
+
+def link_folder(source, names):
+    """A folder of symbolic links to ``names`` of ``source``: the dock writes
+    its control-point layer and calibration beside the photos, and neither
+    ../shared/data nor sample_data may get them."""
+    folder = os.path.join(OUT, "%s_walkthrough" % TAG)
+    if os.path.isdir(folder):
+        for name in os.listdir(folder):
+            os.remove(os.path.join(folder, name))
+    else:
+        os.makedirs(folder)
+    for name in names:
+        os.symlink(os.path.join(source, name), os.path.join(folder, name))
+    return folder
+
+
+def held_out_error(dock, truth, path):
+    """Median pixel → ground error (m) of the held-out frame against the
+    truth, under the dock's mapping now (None when nothing could be had)."""
+    import numpy as np
+    shot = os.path.splitext(os.path.basename(path))[0]
+    col, row = truth.evaluation_pixels()
+    true_pts, ok_t = truth.ground(shot, col, row)
+    xyz, ok, _ = dock.session.mapper(path).pixel_to_ground(col, row)
+    good = np.asarray(ok) & ok_t
+    if not good.any():
+        return None, 0
+    err = np.hypot(*(np.asarray(xyz)[good, :2] - true_pts[good, :2]).T)
+    return float(np.median(err)), int(good.sum())
+
+
+def calibrate_walkthrough(dock):
+    """Issue 16's loop in the desktop: a control-point layer made in the
+    dock, points picked with clicks in the zoomed photo and on the map (the
+    true ground of each pixel from the SfM truth), Calibrate, the photo on
+    the map; screenshots for README's "Calibrate your camera in QGIS"."""
+    if not (P4RTK and os.path.isdir(P4RTK)):
+        for key in ("cp_layer", "cp_rows", "cp_prediction", "cp_calibrated", "cp_rms",
+                    "cp_table_default", "cp_table", "cp_held_out", "photo_on_map", "fp_drawing"):
+            check(key, key, None, "../shared/data/p4rtk-oblique absent")
+        return
+    Ground = ground_enum()
+    truth, epsg = shared_truth()
+    folder = link_folder(P4RTK, [os.path.basename(p) for p in photos(P4RTK)] + ["dsm.tif"])
+    project = QgsProject.instance()
+    project.setCrs(QgsCoordinateReferenceSystem("EPSG:%d" % epsg))  # the frames' grid: north up
+    dock.clear_points()
+    dsm = QgsRasterLayer(os.path.join(folder, "dsm.tif"), "dsm (hillshade)")
+    # Drawn as a hillshade (Layer Properties › Symbology): shapes to click on.
+    dsm.setRenderer(QgsHillshadeRenderer(dsm.dataProvider(), 1, 315.0, 45.0))
+    dsm.resampleFilter().setZoomedInResampler(QgsBilinearRasterResampler())
+    project.addMapLayer(dsm)
+    dock.open_folder(folder)
+    yield 1500
+    dock.set_ground(Ground.DEM, layer=dsm)
+    dock.set_calibration_file(None)
+    yield 2000
+    dock.raise_()
+    view, panel, canvas = photo_view(dock), dock.control.panel, iface.mapCanvas()
+    how_tab = use_tab(dock.results, "Control points")
+    yield 800
+    how_new = use_button(panel.new_button, dock.control.new_layer)
+    yield 1500
+    layer = dock.control.flow.layer
+    layer_path = layer.source().split("|")[0] if layer is not None else None
+    check("cp_layer", "A control-point layer made through the dock (New layer)",
+          layer is not None and os.path.dirname(layer_path) == folder
+          and os.path.isfile(layer_path),
+          "tab %s; New layer %s: %s; message %r" % (
+              how_tab, how_new, layer_path and os.path.basename(layer_path), dock.message))
+    if layer is None:
+        return
+    how_pick = use_button(panel.pick_button, lambda: dock.control.set_picking(True))
+    yield 600
+    picking = dock.control.picking and canvas.mapTool() is dock.control.tool
+    log("pick %s: picking %s" % (how_pick, picking))
+
+    paths = {os.path.splitext(os.path.basename(p))[0]: p for p in dock.session.paths}
+    held = paths[HELD_OUT]
+    before_held = held_out_error(dock, truth, held)
+    picks, seen, prediction = [], [], {}
+    default, room = None, []
+    for k, shot_name in enumerate(PICK_FRAMES):
+        path = paths[shot_name]
+        dock.open_photo(path)
+        yield 1800
+        order = PICK_FRACTIONS[2 * k:] + PICK_FRACTIONS[:2 * k]
+        fractions = [(fx * truth.width, fy * truth.height) for fx, fy in order]
+        cols, rows = zip(*fractions)
+        ground, ok = truth.ground(shot_name, cols, rows)
+        chosen = [(c, r, g) for c, r, g, o in zip(cols, rows, ground, ok) if o][:PICKS_PER_FRAME]
+        for j, (col, row, g) in enumerate(chosen):
+            n_before = len(dock.control.flow.points.rows())
+            map_first = k == len(PICK_FRAMES) - 1 and j == len(chosen) - 1
+            if map_first:
+                # The table seen as it opens; then the room a user makes for it.
+                default = table_measures(panel, "default")
+                yield from make_room(dock, room)
+                yield 500
+                # The map first: the crosshair in the photo says where the
+                # mapping in use puts it; then the photo, zoomed in.
+                centre_map(g[0], g[1], epsg)
+                yield 1500
+                click_map(g[0], g[1], epsg)
+                yield 1200
+                prediction["crosshair"] = view.crosshair
+                view.fit()
+                yield 300
+                zoom_photo_at(view, col, row)
+                yield 2500
+                shot("11_cp_picking", union_rect(canvas, dock))
+                click_pixel(view, col, row)
+                yield 1200
+            else:
+                view.fit()
+                yield 300
+                zoom_photo_at(view, col, row)
+                yield 2000
+                click_pixel(view, col, row)
+                yield 1000
+                prediction.setdefault("cross", dock.control.flow.items.predicted.isVisible())
+                centre_map(g[0], g[1], epsg)
+                yield 1500
+                click_map(g[0], g[1], epsg)
+                yield 1200
+            rows_now = dock.control.flow.points.rows()
+            made = len(rows_now) == n_before + 1
+            picks.append(made)
+            seen.append("%s (%.0f, %.0f) %s: %s" % (
+                shot_name[-4:], col, row, "map first" if map_first else "photo first",
+                "row made" if made else "no row (%r)" % dock.message))
+            log("control point %d: %s" % (len(picks), seen[-1]))
+    rows_now = dock.control.flow.points.rows()
+    pixel_err = []
+    for r in rows_now:
+        shot_name = os.path.splitext(r.photo)[0]
+        g, ok = truth.ground(shot_name, [r.col], [r.row])
+        if ok[0]:
+            pixel_err.append(((g[0][0] - r.x) ** 2 + (g[0][1] - r.y) ** 2) ** 0.5)
+    check("cp_rows", "Control points picked with clicks in the zoomed photo and on the map",
+          len(rows_now) == len(picks) >= 4 and all(picks),
+          "%d rows in %s from %d picks on %d frames: %s; each row's ground point %.2f m at "
+          "most from the truth of its pixel" % (
+              len(rows_now), os.path.basename(layer_path), len(picks), len(PICK_FRAMES),
+              "; ".join(seen), max(pixel_err) if pixel_err else float("nan")))
+    check("cp_prediction", "The prediction shown while picking (a cross on the map after a "
+          "photo click, a crosshair in the photo after a map click)",
+          bool(prediction.get("cross")) and prediction.get("crosshair") is not None,
+          "cross on the map after the first photo click: %s; crosshair after the map click: "
+          "%s" % (prediction.get("cross"), prediction.get("crosshair")))
+
+    # Calibrate: the dock's button; the points in view (the dock scales the
+    # residual vectors to the canvas).
+    xs, ys = [r.x for r in rows_now], [r.y for r in rows_now]
+    canvas.setExtent(QgsRectangle(min(xs), min(ys), max(xs), max(ys)).buffered(25.0))
+    canvas.refresh()
+    dock.control.set_picking(False)
+    view.fit()
+    yield 1500
+    rms_before = dock.control.flow.rms()
+    how_cal = use_button(panel.calibrate_button, dock.control.calibrate)
+    deadline = time.monotonic() + 180
+    while dock.control.last_rms is None and time.monotonic() < deadline \
+            and not panel.summary.isVisible():
+        yield 500
+    yield 2000
+    doc = dock.session.doc
+    written = [f for f in os.listdir(folder) if f.endswith(".json")]
+    check("cp_calibrated", "Calibrate through the dock writes a calibration and loads it",
+          bool(written) and doc is not None and dock.calibration_edit.text() != "",
+          "Calibrate %s; written %s; loaded: %s (%s method); summary %r" % (
+              how_cal, written, doc is not None, (doc or {}).get("method"),
+              panel.summary.text()))
+    rms = dock.control.last_rms
+    check("cp_rms", "The points' RMS before → after calibrating (after smaller)",
+          rms is not None and rms[1][2] > 0 and rms[1][0] < rms[0][0],
+          "before %s, after %s (m, px, n); before the click %s" % (
+              rms and ["%.2f" % v for v in rms[0]], rms and ["%.2f" % v for v in rms[1]],
+              ["%.2f" % v for v in rms_before]))
+    after_held = held_out_error(dock, truth, held)
+    check("cp_held_out", "The frame held out (%s) maps closer to the truth after it" % HELD_OUT,
+          None not in (before_held[0], after_held[0]) and after_held[0] < before_held[0],
+          "median pixel → ground error of a 9 × 7 pixel grid against the SfM truth on the "
+          "DSM: %.2f m before, %.2f m after (%d pixels)" % (
+              before_held[0] or float("nan"), after_held[0] or float("nan"), after_held[1]))
+    yield from scroll_table_right(panel.table)
+    wide = table_measures(panel, "calibrated")
+    default = default or wide
+    narrow_needs = panel.summary.heightForWidth(default["table"][0])
+    vectors = dock.control.flow.items.vectors.asGeometry()
+    lengths_px = sorted(part.length() / canvas.mapUnitsPerPixel()
+                        for part in vectors.asGeometryCollection()) if not vectors.isEmpty() \
+        else []
+    report["measures"]["cp_vectors_px"] = lengths_px
+    check("cp_table_default", "The Control points table shows its rows as the dock opens "
+          "(2 at least)", default["rows_seen"] >= min(default["rows"], 2),
+          "table %s px (viewport %d px tall): %.1f of its %d rows and the columns %s seen; "
+          "the summary needs %d px at that width" % (
+              default["table"], default["viewport_height"], default["rows_seen"],
+              default["rows"], "/".join(default["columns_seen"]), narrow_needs))
+    residual_columns = {"res m", "res px", "LOO m"}
+    check("cp_table", "After Calibrate the points' residuals and the whole summary can be seen "
+          "(the dock widened, the splitter and the table's scroll bar dragged)",
+          wide["rows_seen"] >= min(wide["rows"], 4)
+          and residual_columns <= set(wide["columns_seen"])
+          and wide["summary_height"] >= wide["summary_needs"],
+          "%s; table %s px: %.1f of %d rows, columns %s; summary %d px of the %d it needs; "
+          "residual vectors on the map %s px long" % (
+              "; ".join(room), wide["table"], wide["rows_seen"], wide["rows"],
+              "/".join(wide["columns_seen"]), wide["summary_height"], wide["summary_needs"],
+              ", ".join("%.0f" % v for v in lengths_px) or "none"))
+    shot("12_cp_calibrated", union_rect(canvas, dock))
+
+    # The photo on the map, over the DSM: a frame picked on, calibrated.
+    extent = QgsCoordinateTransform(dsm.crs(), canvas.mapSettings().destinationCrs(),
+                                    project).transformBoundingBox(dsm.extent())
+    canvas.setExtent(extent)
+    canvas.refresh()
+    dock.open_photo(paths[PICK_FRAMES[0]])
+    yield 1500
+    how_on = use_button(dock.bar.on_map_button, lambda: dock.bar.on_map_button.setChecked(True))
+    yield 2500
+    item = dock.photo_on_map
+    visible = item.isVisible() and canvas.extent().intersects(item.rect())
+    check("photo_on_map", "The photo on the map over the DSM (the switch in the dock's top row)",
+          dock.bar.on_map_button.isChecked() and visible,
+          "switch %s, checked %s; canvas item shown %s, its extent %s inside the canvas's" % (
+              how_on, dock.bar.on_map_button.isChecked(), item.isVisible(),
+              item.rect().toString(1)))
+    shot("13_photo_on_map", union_rect(canvas, dock))
+    use_button(dock.bar.on_map_button, lambda: dock.bar.on_map_button.setChecked(False))
+    yield 1000
+    yield from footprint_drawing(dock, paths[PICK_FRAMES[1]], truth, epsg)
+
+
+def footprint_drawing(dock, path, truth, epsg):
+    """The Footprints tab: a new layer, Draw on, two of the four corners
+    clicked on the map (their truth rays on a plane at the DSM's median
+    height: the top corners of a −60° frame fall beyond the small DSM)."""
+    import numpy as np
+
+    from directgeo.core.geometry import camera
+    panel, canvas = dock.footprints.panel, iface.mapCanvas()
+    dock.open_photo(path)
+    yield 1200
+    how_tab = use_tab(dock.results, "Footprints")
+    yield 800
+    use_button(panel.new_button, dock.footprints.new_layer)
+    yield 1500
+    use_button(panel.draw_button, lambda: dock.footprints.set_drawing(True))
+    yield 800
+    shot_name = os.path.splitext(os.path.basename(path))[0]
+    r, centre = truth.shots[shot_name]
+    c_utm = truth.enu_to_utm(centre)[0]
+    z0 = float(np.nanmedian(truth.dsm.heights))
+    w, h = truth.width, truth.height
+    corners = {"TL": (0.0, 0.0), "TR": (w, 0.0), "BR": (w, h), "BL": (0.0, h)}
+    rays = camera.pixel_to_ray(truth.intrinsics, np.array([c for c, _ in corners.values()]),
+                               np.array([rr for _, rr in corners.values()]))
+    far = truth.enu_to_utm(centre + 1000.0 * (rays @ r))
+    ground = {}
+    for name, f in zip(corners, far):
+        d = f - c_utm
+        t = (z0 - c_utm[2]) / d[2]
+        ground[name] = (c_utm + t * d)[:2] if t > 0 else None
+    xs = [g[0] for g in ground.values() if g is not None]
+    ys = [g[1] for g in ground.values() if g is not None]
+    canvas.setExtent(QgsRectangle(min(xs), min(ys), max(xs), max(ys)).buffered(15.0))
+    canvas.refresh()
+    yield 1500
+    clicked = []
+    for name in ("TL", "TR"):
+        if ground[name] is None:
+            break
+        click_map(ground[name][0], ground[name][1], epsg)
+        clicked.append(name)
+        yield 1000
+    view = photo_view(dock)
+    centre = view.mapToGlobal(view.rect().center())
+    subprocess.run(["xdotool", "mousemove", "--sync", str(centre.x()), str(centre.y()), "click",
+                    "5"], check=False, timeout=30)  # a notch out: the corner's marker inside
+    yield 800
+    marks, _ = view.control_marks
+    corner = view.image_to_view(*marks[0][:2]) if marks else None
+    report["measures"]["fp_marker_in_view"] = None if corner is None else [
+        corner.x(), corner.y(), view.width(), view.height()]
+    check("fp_drawing", "Footprint drawing: the next corner marked in the photo, the clicked "
+          "ones on the map",
+          len(dock.footprints.corners) == len(clicked) == 2 and bool(marks)
+          and marks[0][2] == "BR",
+          "tab %s; corners clicked %s, the dock holds %d; marked in the photo %s; summary %r"
+          % (how_tab, clicked, len(dock.footprints.corners), marks,
+             panel.summary.text()))
+    shot("14_footprint_drawing", union_rect(canvas, dock))
+    dock.footprints.set_drawing(False)
+    yield 500
 
 
 # -- the driver -------------------------------------------------------------------

@@ -44,6 +44,7 @@ from qgis.core import (
     QgsRasterLayer,
     QgsRectangle,
     QgsSymbol,
+    QgsVectorLayer,
     QgsWkbTypes,
 )
 from qgis.PyQt.QtCore import QPoint, QRect, Qt, QTimer
@@ -856,20 +857,120 @@ def centre_map(x, y, epsg, scale=MAP_SCALE):
     canvas.refresh()
 
 
+def show_grid_rect(rect, epsg):
+    """The canvas on ``rect`` of the grid ``epsg`` (whatever the canvas CRS)."""
+    canvas = iface.mapCanvas()
+    ct = QgsCoordinateTransform(QgsCoordinateReferenceSystem("EPSG:%d" % epsg),
+                                canvas.mapSettings().destinationCrs(), QgsProject.instance())
+    canvas.setExtent(ct.transformBoundingBox(rect))
+    canvas.refresh()
+
+
 def click_map(x, y, epsg):
     pos, _ = grid_to_screen(x, y, epsg)
     xclick(pos.x(), pos.y())
     return pos
 
 
-def shared_truth():
-    """The SfM truth of the P4RTK frames (tests/sfm_truth.py), or None."""
-    import sys
-    tests = os.path.join(ROOT, "tests")
-    if tests not in sys.path:
-        sys.path.insert(0, tests)
-    from sfm_truth import UTM_EPSG, SfmTruth
-    return SfmTruth(P4RTK), UTM_EPSG
+class SfmGround:
+    """The P4RTK frames' truth: the SfM cameras' rays on the DSM
+    (tests/sfm_truth.py); the image corners' on a level plane at the DSM's
+    median height (the top corners of a −60° frame fall beyond the DSM)."""
+
+    def __init__(self, folder):
+        import sys
+        tests = os.path.join(ROOT, "tests")
+        if tests not in sys.path:
+            sys.path.insert(0, tests)
+        from sfm_truth import UTM_EPSG, SfmTruth
+        self.sfm, self.epsg = SfmTruth(folder), UTM_EPSG
+
+    def size(self, shot):
+        return self.sfm.width, self.sfm.height
+
+    def ground(self, shot, col, row):
+        """Grid points (N, 3) of pixels of ``shot`` and an ok mask."""
+        return self.sfm.ground(shot, col, row)
+
+    def corners(self, shot):
+        """{TL, TR, BR, BL: grid (x, y) or None} of the image's corners."""
+        import numpy as np
+
+        from directgeo.core.geometry import camera
+        t = self.sfm
+        r, centre = t.shots[shot]
+        c_utm = t.enu_to_utm(centre)[0]
+        z0 = float(np.nanmedian(t.dsm.heights))
+        w, h = self.size(shot)
+        pixels = {"TL": (0.0, 0.0), "TR": (w, 0.0), "BR": (w, h), "BL": (0.0, h)}
+        rays = camera.pixel_to_ray(t.intrinsics, np.array([c for c, _ in pixels.values()]),
+                                   np.array([rr for _, rr in pixels.values()]))
+        out = {}
+        for name, far in zip(pixels, t.enu_to_utm(centre + 1000.0 * (rays @ r))):
+            d = far - c_utm
+            k = (z0 - c_utm[2]) / d[2]
+            out[name] = tuple((c_utm + k * d)[:2]) if k > 0 else None
+        return out
+
+
+class FootprintGround:
+    """The sample photos' truth without ../shared/data: each photo's
+    reference footprint (sample_data/paper/reference.geojson, the paper's
+    surveyed footprints) as the projective map of its image corners — what a
+    nadir photo of level ground is.  The polygon's vertex order is taken as
+    the one nearest the dock's metadata footprint."""
+
+    def __init__(self, dock, reference):
+        import numpy as np
+
+        self.epsg = dock.session.epsg
+        layer = QgsVectorLayer(reference, "reference", "ogr")
+        ct = QgsCoordinateTransform(layer.crs(), QgsCoordinateReferenceSystem(
+            "EPSG:%d" % self.epsg), QgsProject.instance())
+        self.h, self.sizes = {}, {}
+        for feature in layer.getFeatures():
+            path = dock.session.path_of(str(feature["photo"]))
+            geometry = feature.geometry()
+            if path is None or geometry.isEmpty():
+                continue
+            ring = (geometry.asMultiPolygon()[0][0] if geometry.isMultipart()
+                    else geometry.asPolygon()[0])[:4]
+            ground = np.array([[q.x(), q.y()] for q in (ct.transform(p) for p in ring)])
+            meta = dock.session.meta(path)
+            w, h = float(meta.width), float(meta.height)
+            image = np.array([[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]])
+            seen = [dock.session.pixel_point(path, c, rr) for c, rr in image]
+            seen = np.array([[p.x, p.y] if p is not None else [np.nan, np.nan] for p in seen])
+            orders = [np.roll(ground, k, axis=0) for k in range(4)]
+            orders += [np.roll(ground[::-1], k, axis=0) for k in range(4)]
+            best = min(orders, key=lambda g: np.nansum(np.hypot(*(g - seen).T)))
+            shot = os.path.splitext(os.path.basename(path))[0]
+            self.h[shot], self.sizes[shot] = homography(image, best), (w, h)
+
+    def size(self, shot):
+        return self.sizes[shot]
+
+    def ground(self, shot, col, row):
+        import numpy as np
+        q = np.column_stack([np.ravel(col), np.ravel(row), np.ones(np.size(col))]) @ self.h[shot].T
+        xy = q[:, :2] / q[:, 2:]
+        return np.column_stack([xy, np.full(len(xy), np.nan)]), np.isfinite(xy).all(axis=1)
+
+    def corners(self, shot):
+        w, h = self.size(shot)
+        names = ("TL", "TR", "BR", "BL")
+        g, _ = self.ground(shot, [0.0, w, w, 0.0], [0.0, 0.0, h, h])
+        return {n: tuple(p[:2]) for n, p in zip(names, g)}
+
+
+def homography(src, dst):
+    """The 3 × 3 projective map of four points ``src`` onto ``dst`` (DLT)."""
+    import numpy as np
+    a, b = [], []
+    for (x, y), (u, v) in zip(src, dst):
+        a += [[x, y, 1, 0, 0, 0, -u * x, -u * y], [0, 0, 0, x, y, 1, -v * x, -v * y]]
+        b += [u, v]
+    return np.append(np.linalg.solve(np.array(a), np.array(b)), 1.0).reshape(3, 3)
 
 
 def link_folder(source, names):
@@ -892,7 +993,9 @@ def held_out_error(dock, truth, path):
     truth, under the dock's mapping now (None when nothing could be had)."""
     import numpy as np
     shot = os.path.splitext(os.path.basename(path))[0]
-    col, row = truth.evaluation_pixels()
+    w, h = truth.size(shot)
+    col, row = (g.ravel() for g in np.meshgrid(np.linspace(0.05, 0.95, 9) * w,
+                                               np.linspace(0.05, 0.95, 7) * h))
     true_pts, ok_t = truth.ground(shot, col, row)
     xyz, ok, _ = dock.session.mapper(path).pixel_to_ground(col, row)
     good = np.asarray(ok) & ok_t
@@ -905,29 +1008,47 @@ def held_out_error(dock, truth, path):
 def calibrate_walkthrough(dock):
     """Issue 16's loop in the desktop: a control-point layer made in the
     dock, points picked with clicks in the zoomed photo and on the map (the
-    true ground of each pixel from the SfM truth), Calibrate, the photo on
-    the map; screenshots for README's "Calibrate your camera in QGIS"."""
-    if not (P4RTK and os.path.isdir(P4RTK)):
-        for key in ("cp_layer", "cp_rows", "cp_prediction", "cp_calibrated", "cp_rms",
-                    "cp_table_default", "cp_table", "cp_held_out", "photo_on_map", "fp_drawing"):
-            check(key, key, None, "../shared/data/p4rtk-oblique absent")
-        return
+    true ground of each pixel: the SfM truth of the P4RTK frames on their
+    DSM, else the sample photos' reference footprints), Calibrate, the photo
+    on the map, a footprint half drawn; screenshots for README's "Calibrate
+    your camera in QGIS"."""
     Ground = ground_enum()
-    truth, epsg = shared_truth()
-    folder = link_folder(P4RTK, [os.path.basename(p) for p in photos(P4RTK)] + ["dsm.tif"])
     project = QgsProject.instance()
-    project.setCrs(QgsCoordinateReferenceSystem("EPSG:%d" % epsg))  # the frames' grid: north up
     dock.clear_points()
-    dsm = QgsRasterLayer(os.path.join(folder, "dsm.tif"), "dsm (hillshade)")
-    # Drawn as a hillshade (Layer Properties › Symbology): shapes to click on.
-    dsm.setRenderer(QgsHillshadeRenderer(dsm.dataProvider(), 1, 315.0, 45.0))
-    dsm.resampleFilter().setZoomedInResampler(QgsBilinearRasterResampler())
-    project.addMapLayer(dsm)
+    real = bool(P4RTK and os.path.isdir(P4RTK))
+    source = P4RTK if real else SAMPLE
+    folder = link_folder(source, [os.path.basename(p) for p in photos(source)]
+                         + (["dsm.tif"] if real else ["reference.geojson"]))
     dock.open_folder(folder)
     yield 1500
-    dock.set_ground(Ground.DEM, layer=dsm)
     dock.set_calibration_file(None)
+    if real:
+        truth = SfmGround(P4RTK)
+        backdrop = QgsRasterLayer(os.path.join(folder, "dsm.tif"), "dsm (hillshade)")
+        # Drawn as a hillshade (Layer Properties › Symbology): shapes to click on.
+        backdrop.setRenderer(QgsHillshadeRenderer(backdrop.dataProvider(), 1, 315.0, 45.0))
+        backdrop.resampleFilter().setZoomedInResampler(QgsBilinearRasterResampler())
+        project.addMapLayer(backdrop)
+        dock.set_ground(Ground.DEM, layer=backdrop)
+        frames, held_out = PICK_FRAMES, HELD_OUT
+    else:
+        dock.set_ground(Ground.PLANE)
+        yield 1000
+        reference = os.path.join(folder, "reference.geojson")
+        truth = FootprintGround(dock, reference)
+        backdrop = QgsVectorLayer(reference, "reference footprints", "ogr")
+        project.addMapLayer(backdrop)
+        shots = sorted(truth.sizes)
+        frames, held_out = shots[:3], shots[-1]
+    epsg = truth.epsg
+    grid = QgsCoordinateReferenceSystem("EPSG:%d" % epsg)
+    project.setCrs(grid)  # the photos' grid: north up
     yield 2000
+    if project.crs() != grid:  # QGIS gave an empty project its first layer's CRS since
+        project.setCrs(grid)
+        yield 1000
+    log("walkthrough in %s: project CRS %s, canvas CRS %s" % (
+        folder, project.crs().authid(), iface.mapCanvas().mapSettings().destinationCrs().authid()))
     dock.raise_()
     view, panel, canvas = photo_view(dock), dock.control.panel, iface.mapCanvas()
     how_tab = use_tab(dock.results, "Control points")
@@ -949,22 +1070,23 @@ def calibrate_walkthrough(dock):
     log("pick %s: picking %s" % (how_pick, picking))
 
     paths = {os.path.splitext(os.path.basename(p))[0]: p for p in dock.session.paths}
-    held = paths[HELD_OUT]
+    held = paths[held_out]
     before_held = held_out_error(dock, truth, held)
     picks, seen, prediction = [], [], {}
     default, room = None, []
-    for k, shot_name in enumerate(PICK_FRAMES):
+    for k, shot_name in enumerate(frames):
         path = paths[shot_name]
         dock.open_photo(path)
         yield 1800
         order = PICK_FRACTIONS[2 * k:] + PICK_FRACTIONS[:2 * k]
-        fractions = [(fx * truth.width, fy * truth.height) for fx, fy in order]
+        width, height = truth.size(shot_name)
+        fractions = [(fx * width, fy * height) for fx, fy in order]
         cols, rows = zip(*fractions)
         ground, ok = truth.ground(shot_name, cols, rows)
         chosen = [(c, r, g) for c, r, g, o in zip(cols, rows, ground, ok) if o][:PICKS_PER_FRAME]
         for j, (col, row, g) in enumerate(chosen):
             n_before = len(dock.control.flow.points.rows())
-            map_first = k == len(PICK_FRAMES) - 1 and j == len(chosen) - 1
+            map_first = k == len(frames) - 1 and j == len(chosen) - 1
             if map_first:
                 # The table seen as it opens; then the room a user makes for it.
                 default = table_measures(panel, "default")
@@ -1014,7 +1136,7 @@ def calibrate_walkthrough(dock):
           len(rows_now) == len(picks) >= 4 and all(picks),
           "%d rows in %s from %d picks on %d frames: %s; each row's ground point %.2f m at "
           "most from the truth of its pixel" % (
-              len(rows_now), os.path.basename(layer_path), len(picks), len(PICK_FRAMES),
+              len(rows_now), os.path.basename(layer_path), len(picks), len(frames),
               "; ".join(seen), max(pixel_err) if pixel_err else float("nan")))
     check("cp_prediction", "The prediction shown while picking (a cross on the map after a "
           "photo click, a crosshair in the photo after a map click)",
@@ -1025,7 +1147,7 @@ def calibrate_walkthrough(dock):
     # Calibrate: the dock's button; the points in view (the dock scales the
     # residual vectors to the canvas).
     xs, ys = [r.x for r in rows_now], [r.y for r in rows_now]
-    canvas.setExtent(QgsRectangle(min(xs), min(ys), max(xs), max(ys)).buffered(25.0))
+    show_grid_rect(QgsRectangle(min(xs), min(ys), max(xs), max(ys)).buffered(25.0), epsg)
     canvas.refresh()
     dock.control.set_picking(False)
     view.fit()
@@ -1045,17 +1167,22 @@ def calibrate_walkthrough(dock):
               how_cal, written, doc is not None, (doc or {}).get("method"),
               panel.summary.text()))
     rms = dock.control.last_rms
+    # The sample's reference footprints are the paper's rectangles, not a
+    # pixel truth: what calibrating from them gives is told, not judged.
     check("cp_rms", "The points' RMS before → after calibrating (after smaller)",
-          rms is not None and rms[1][2] > 0 and rms[1][0] < rms[0][0],
+          (rms is not None and rms[1][2] > 0 and rms[1][0] < rms[0][0]) if real else None,
           "before %s, after %s (m, px, n); before the click %s" % (
               rms and ["%.2f" % v for v in rms[0]], rms and ["%.2f" % v for v in rms[1]],
               ["%.2f" % v for v in rms_before]))
     after_held = held_out_error(dock, truth, held)
-    check("cp_held_out", "The frame held out (%s) maps closer to the truth after it" % HELD_OUT,
-          None not in (before_held[0], after_held[0]) and after_held[0] < before_held[0],
-          "median pixel → ground error of a 9 × 7 pixel grid against the SfM truth on the "
-          "DSM: %.2f m before, %.2f m after (%d pixels)" % (
-              before_held[0] or float("nan"), after_held[0] or float("nan"), after_held[1]))
+    check("cp_held_out", "The frame held out (%s) maps closer to the truth after it" % held_out,
+          (None not in (before_held[0], after_held[0]) and after_held[0] < before_held[0])
+          if real else None,
+          "median pixel → ground error of a 9 × 7 pixel grid against %s: %.2f m before, "
+          "%.2f m after (%d pixels)" % (
+              "the SfM truth on the DSM" if real else "its reference footprint (the sample: "
+              "no pixel truth, not judged)", before_held[0] or float("nan"),
+              after_held[0] or float("nan"), after_held[1]))
     yield from scroll_table_right(panel.table)
     wide = table_measures(panel, "calibrated")
     default = default or wide
@@ -1085,11 +1212,11 @@ def calibrate_walkthrough(dock):
     shot("12_cp_calibrated", union_rect(canvas, dock))
 
     # The photo on the map, over the DSM: a frame picked on, calibrated.
-    extent = QgsCoordinateTransform(dsm.crs(), canvas.mapSettings().destinationCrs(),
-                                    project).transformBoundingBox(dsm.extent())
+    extent = QgsCoordinateTransform(backdrop.crs(), canvas.mapSettings().destinationCrs(),
+                                    project).transformBoundingBox(backdrop.extent())
     canvas.setExtent(extent)
     canvas.refresh()
-    dock.open_photo(paths[PICK_FRAMES[0]])
+    dock.open_photo(paths[frames[0]])
     yield 1500
     how_on = use_button(dock.bar.on_map_button, lambda: dock.bar.on_map_button.setChecked(True))
     yield 2500
@@ -1103,16 +1230,13 @@ def calibrate_walkthrough(dock):
     shot("13_photo_on_map", union_rect(canvas, dock))
     use_button(dock.bar.on_map_button, lambda: dock.bar.on_map_button.setChecked(False))
     yield 1000
-    yield from footprint_drawing(dock, paths[PICK_FRAMES[1]], truth, epsg)
+    yield from footprint_drawing(dock, paths[frames[1]], truth, epsg)
 
 
 def footprint_drawing(dock, path, truth, epsg):
     """The Footprints tab: a new layer, Draw on, two of the four corners
-    clicked on the map (their truth rays on a plane at the DSM's median
-    height: the top corners of a −60° frame fall beyond the small DSM)."""
-    import numpy as np
+    clicked on the map (where ``truth.corners`` puts them)."""
 
-    from directgeo.core.geometry import camera
     panel, canvas = dock.footprints.panel, iface.mapCanvas()
     dock.open_photo(path)
     yield 1200
@@ -1122,23 +1246,10 @@ def footprint_drawing(dock, path, truth, epsg):
     yield 1500
     use_button(panel.draw_button, lambda: dock.footprints.set_drawing(True))
     yield 800
-    shot_name = os.path.splitext(os.path.basename(path))[0]
-    r, centre = truth.shots[shot_name]
-    c_utm = truth.enu_to_utm(centre)[0]
-    z0 = float(np.nanmedian(truth.dsm.heights))
-    w, h = truth.width, truth.height
-    corners = {"TL": (0.0, 0.0), "TR": (w, 0.0), "BR": (w, h), "BL": (0.0, h)}
-    rays = camera.pixel_to_ray(truth.intrinsics, np.array([c for c, _ in corners.values()]),
-                               np.array([rr for _, rr in corners.values()]))
-    far = truth.enu_to_utm(centre + 1000.0 * (rays @ r))
-    ground = {}
-    for name, f in zip(corners, far):
-        d = f - c_utm
-        t = (z0 - c_utm[2]) / d[2]
-        ground[name] = (c_utm + t * d)[:2] if t > 0 else None
+    ground = truth.corners(os.path.splitext(os.path.basename(path))[0])
     xs = [g[0] for g in ground.values() if g is not None]
     ys = [g[1] for g in ground.values() if g is not None]
-    canvas.setExtent(QgsRectangle(min(xs), min(ys), max(xs), max(ys)).buffered(15.0))
+    show_grid_rect(QgsRectangle(min(xs), min(ys), max(xs), max(ys)).buffered(15.0), epsg)
     canvas.refresh()
     yield 1500
     clicked = []

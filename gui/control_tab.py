@@ -20,7 +20,7 @@ from .control_panel import ControlPanel
 from .map_point import canvas_to_grid
 from .map_tools import SnapClickTool
 
-VECTOR_SCREEN_FRACTION = 0.1   # the largest residual vector drawn this long on screen
+VECTOR_SCREEN_FRACTION = 0.15  # the largest residual vector drawn about this long on screen
 
 
 def _tr(text: str) -> str:
@@ -147,8 +147,8 @@ class ControlTab(QObject):
         return path
 
     def _exaggeration(self) -> float:
-        """A round factor that draws the largest residual about
-        VECTOR_SCREEN_FRACTION of the canvas width long."""
+        """A round factor (1, 2 or 5 × a power of ten) that draws the largest
+        residual 40–100 % of VECTOR_SCREEN_FRACTION of the canvas width long."""
         largest = max([m for m, _ in self.flow.residuals.values() if math.isfinite(m)],
                       default=0.0)
         if largest <= 0.0:
@@ -160,7 +160,8 @@ class ControlTab(QObject):
             return 1.0
         target = math.dist(*ends) * VECTOR_SCREEN_FRACTION
         raw = max(target / largest, 1.0)
-        return float(10 ** math.floor(math.log10(raw)))
+        decade = 10 ** math.floor(math.log10(raw))
+        return float(max(step * decade for step in (1, 2, 5) if step * decade <= raw))
 
     def shutdown(self):
         self.dock.canvas.mapToolSet.disconnect(self._on_map_tool)

@@ -105,8 +105,9 @@ class FootprintTab(QObject):
         self.tool = SnapClickTool(dock.canvas)
         self.tool.clicked.connect(self.map_click)
         self.band = QgsRubberBand(dock.canvas, compat.LINE_GEOMETRY)
-        self.band.setColor(QColor(255, 140, 0))
-        self.band.setWidth(2)
+        # Not the open photo's footprint orange: the two lie on each other.
+        self.band.setColor(QColor(230, 30, 200))
+        self.band.setWidth(3)
         self.last_parameters = None
         self.panel.layer_chosen.connect(self.set_layer)
         self.panel.new_button.clicked.connect(self.new_layer)

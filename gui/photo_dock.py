@@ -51,6 +51,7 @@ from .status_line import StatusLine
 from .wait import wait_cursor
 
 RESULTS_HEIGHT_LINES = 6   # the tabs under the photo: the tab bar and about four lines
+TABLE_SHARE = 0.45         # of the dock's height for the control points' table, while open
 
 
 class PhotoDock(QDockWidget):
@@ -85,6 +86,7 @@ class PhotoDock(QDockWidget):
         index = self.results.addTab(self.footprints.panel, self.tr("Footprints"))
         self.results.setTabToolTip(index, self.tr(
             "Reference footprints drawn on the map, corner by corner; calibrate from them"))
+        self.results.currentChanged.connect(self._fit_results)
         self._update_info()
         self.toggleViewAction().triggered.connect(self._on_view_action)
         project = QgsProject.instance()
@@ -166,7 +168,7 @@ class PhotoDock(QDockWidget):
         index = self.results.addTab(setup, self.tr("Setup"))
         self.results.setTabToolTip(index, self.tr("The calibration and the ground"))
 
-        splitter = QSplitter(Qt.Orientation.Vertical)
+        self.splitter = splitter = QSplitter(Qt.Orientation.Vertical)
         splitter.setChildrenCollapsible(False)
         splitter.addWidget(self.view)
         splitter.addWidget(self.results)
@@ -176,6 +178,15 @@ class PhotoDock(QDockWidget):
         splitter.setSizes([4 * lines, lines])
         layout.addWidget(splitter, 1)
         self.setWidget(root)
+
+    def _fit_results(self, _index):
+        """The control points' table gets TABLE_SHARE of the height while its
+        tab is open; the other tabs their few lines (the photo the rest)."""
+        total = sum(self.splitter.sizes())
+        lines = RESULTS_HEIGHT_LINES * self.fontMetrics().lineSpacing()
+        table = self.results.currentWidget() is self.control.panel
+        results = max(int(total * TABLE_SHARE), lines) if table else lines
+        self.splitter.setSizes([total - results, results])
 
     def _say(self, text: str, level: str = "info"):
         """Show a message in the status line (info, warning or error); "" empties it."""

@@ -44,6 +44,10 @@ class ResultsPanel(QTabWidget):
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setDocumentMode(True)
+        # Every tab in sight on a narrow dock: names elided (whole in the
+        # tooltips), no scroll arrows.
+        self.tabBar().setUsesScrollButtons(False)
+        self.setElideMode(Qt.TextElideMode.ElideRight)
         points = QWidget()
         layout = QVBoxLayout(points)
         layout.setContentsMargins(0, 2, 0, 0)
@@ -69,21 +73,22 @@ class ResultsPanel(QTabWidget):
         save_menu.addAction(self.save_memory_action)
         save_menu.addAction(self.save_gpkg_action)
         self.save_button.setMenu(save_menu)
-        # The buttons sit beside the tabs, always at hand, and take no row.
-        corner = QWidget()
-        buttons = QHBoxLayout(corner)
+        # The measurement's buttons: a row of small icons on the Points page only.
+        buttons = QHBoxLayout()
         buttons.setContentsMargins(0, 0, 0, 0)
         buttons.setSpacing(0)
         for button in (self.copy_button, self.close_button, self.undo_button,
                        self.clear_button, self.save_button):
             buttons.addWidget(button)
-        self.setCornerWidget(corner, Qt.Corner.TopRightCorner)
+        buttons.addStretch(1)
+        layout.addLayout(buttons)
         self.info = QTextBrowser()
         self.info.setOpenLinks(False)
         self.info.setMinimumHeight(3 * self.info.fontMetrics().lineSpacing())
         self.info.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Ignored)
         layout.addWidget(self.info, 1)
-        self.addTab(points, self.tr("Points"))
+        index = self.addTab(points, self.tr("Points"))
+        self.setTabToolTip(index, self.tr("The clicked points and their measurement"))
 
         here = QWidget()
         layout = QVBoxLayout(here)
@@ -100,6 +105,7 @@ class ResultsPanel(QTabWidget):
         layout.addWidget(self.here_label)
         layout.addWidget(self.here_list, 1)
         self.here_index = self.addTab(here, "")
+        self.setTabToolTip(self.here_index, self.tr("The photos that see the map point"))
         self.show_here([], has_target=False)
 
     def show_info(self, html: str, n_points: int, can_close: bool, has_target: bool):

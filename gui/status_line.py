@@ -1,6 +1,7 @@
 """The photo dock's status line: one message at a time, in a fixed place
 of a fixed height, so that nothing around it moves as messages come and
-go (a message longer than its lines is whole in the tooltip)."""
+go (a message longer than its lines is cut with "…" and whole in the
+tooltip)."""
 
 from qgis.PyQt.QtCore import Qt
 from qgis.PyQt.QtWidgets import QLabel, QSizePolicy
@@ -27,8 +28,20 @@ class StatusLine(QLabel):
     def say(self, text: str, level: str = "info"):
         self.message, self.level = text, level
         self.setStyleSheet("color: %s;" % COLOURS[level])
-        self.setText(text)
         self.setToolTip(text)
+        self._show()
+
+    def _show(self):
+        """The message cut with "…" to what LINES lines hold at this width
+        (wrapping leaves part of each line empty: a fifth is kept spare), so
+        that no sliver of a further line shows; whole in the tooltip."""
+        width = max(self.contentsRect().width(), 1)
+        self.setText(self.fontMetrics().elidedText(
+            self.message, Qt.TextElideMode.ElideRight, int(LINES * width * 0.8)))
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        self._show()
 
     def say_all(self, notes):
         """Several ``(text, level)`` notes in one message, at the level of

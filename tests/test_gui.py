@@ -872,7 +872,7 @@ def test_the_photo_gets_the_room_and_the_tabs_follow_the_last_action(dock, canva
     QApplication.processEvents()
     assert dock.view.height() >= 380
     hint = dock.minimumSizeHint()
-    assert hint.height() <= 360 and hint.width() <= 300
+    assert hint.height() <= 360 and hint.width() <= 330   # every tab in sight, elided
     click_photo(dock, 1000, 800)
     assert dock.results.currentIndex() == 0 and dock.points
     show_flight_area(canvas, drone)
@@ -886,6 +886,17 @@ def test_the_photo_gets_the_room_and_the_tabs_follow_the_last_action(dock, canva
     QApplication.processEvents()
     assert dock.message == "" and dock.view.height() == height
     assert dock.results.tabText(dock.results.here_index) == "Photos here"
+    # The control points' table gets room while its tab is open, then gives it back.
+    dock.results.setCurrentWidget(dock.control.panel)
+    assert dock.results.height() >= 0.4 * (dock.results.height() + dock.view.height())
+    dock.results.setCurrentIndex(0)
+    assert dock.view.height() >= 380
+    # A message longer than the status line's two lines is cut there, whole
+    # in the tooltip and in ``message``.
+    long = " ".join(["a long message"] * 40)
+    dock.status.say(long, "warning")
+    assert dock.status.text().endswith("…") and len(dock.status.text()) < len(long)
+    assert dock.message == long and dock.status.toolTip() == long
     # The ground row shows only the chosen mode's widget.
     row = dock.ground_chooser
     dock.set_ground(Ground.Z, z=12.0)

@@ -202,7 +202,10 @@ def layout_measures(dock, label):
     bar = main.statusBar()
     m["status_bar"] = rect_list(global_rect(bar))
     m["status_bar_on_screen"] = on_screen(bar)
-    m["buttons_on_screen"] = {t: on_screen(b) for t, b in dock_buttons(dock).items()}
+    # The measurement's buttons live on the Points tab: while another tab is
+    # in front they are where that tab's page is, the dock's results widget.
+    m["buttons_on_screen"] = {t: on_screen(b) if b.isVisible() else on_screen(dock.results)
+                              for t, b in dock_buttons(dock).items()}
     m["dock"] = rect_list(global_rect(dock))
     results = main.findChild(QDockWidget, "ResultsViewer")
     m["results_viewer"] = rect_list(global_rect(results)) if results is not None else None

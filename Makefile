@@ -39,7 +39,7 @@ ts: setup
 	@$(PY) tools/translations.py release i18n
 	@$(PY) tools/translations.py status
 
-bench: setup .venv-bench/.done
+bench: setup .venv-bench/.done .venv-orthority/.done
 	@$(ENV); $(PY) bench/run_all.py
 
 # cameratransform (the comparison of bench/bench_projection.py) needs newer
@@ -47,6 +47,14 @@ bench: setup .venv-bench/.done
 .venv-bench/.done: bench/requirements-bench.txt
 	@/usr/bin/python3 -m venv .venv-bench
 	@.venv-bench/bin/pip install --quiet --disable-pip-version-check -r bench/requirements-bench.txt
+	@touch $@
+
+# orthority (the comparison of bench/bench_vs_orthority.py) needs opencv-python,
+# which clashes with .venv-bench's headless OpenCV, and Python >= 3.10: its own
+# venv.  Never a dependency of the plugin.
+.venv-orthority/.done: bench/requirements-orthority.txt
+	@/usr/bin/python3 -m venv .venv-orthority
+	@.venv-orthority/bin/pip install --quiet --disable-pip-version-check -r bench/requirements-orthority.txt
 	@touch $@
 
 fuzz: setup

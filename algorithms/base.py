@@ -228,9 +228,9 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         photo folder (``list_photos`` applies it)."""
         self.add(QgsProcessingParameterString(
             self.PHOTO_PATTERN, self.tr("Photo name or pattern"), optional=True),
-            "Use only the photos whose file name matches: one name (with or without "
-            "extension, e.g. DJI_0012) or a pattern with * and ? (e.g. *_0012* or "
-            "DJI_00[1-3]*.JPG), case-insensitive. Empty: every photo of the folder.",
+            self.tr("Use only the photos whose file name matches: one name (with or without "
+                    "extension, e.g. DJI_0012) or a pattern with * and ? (e.g. *_0012* or "
+                    "DJI_00[1-3]*.JPG), case-insensitive. Empty: every photo of the folder."),
             advanced=True)
 
     def photo_paths(self, parameters, name, context, feedback):
@@ -397,63 +397,68 @@ class MappingAlgorithm(DirectGeoAlgorithm):
     PIXEL_SIGMA = "PIXEL_SIGMA"
     DEM_SIGMA = "DEM_SIGMA"
 
-    ALTITUDE_OPTIONS = ("Absolute altitude (as recorded)", "Take-off height + relative altitude")
-    YAW_OPTIONS = ("The calibration's (else gimbal yaw)", "Gimbal yaw", "Flight (aircraft) yaw")
+    ALTITUDE_OPTIONS = (
+        QT_TRANSLATE_NOOP("MappingAlgorithm", "Absolute altitude (as recorded)"),
+        QT_TRANSLATE_NOOP("MappingAlgorithm", "Take-off height + relative altitude"))
+    YAW_OPTIONS = (QT_TRANSLATE_NOOP("MappingAlgorithm", "The calibration's (else gimbal yaw)"),
+                   QT_TRANSLATE_NOOP("MappingAlgorithm", "Gimbal yaw"),
+                   QT_TRANSLATE_NOOP("MappingAlgorithm", "Flight (aircraft) yaw"))
 
     def add_photo_parameters(self, calibration=True, dem=True, target_crs=True):
         self.add(QgsProcessingParameterFile(
             self.PHOTOS, self.tr("Photos folder"),
             behavior=QgsProcessingParameterFile.Behavior.Folder),
-            "The folder of JPEG photos (a script may also give one photo's path). "
-            "PHOTO_PATTERN picks one photo or a subset.")
+            self.tr("The folder of JPEG photos (a script may also give one photo's path). "
+                    "PHOTO_PATTERN picks one photo or a subset."))
         if calibration:
             self.add(QgsProcessingParameterFile(
                 self.CALIBRATION, self.tr("Calibration file"), extension="json",
                 optional=True),
-                "A calibration file from 'Calibrate camera from reference photos'. Without "
-                "it the rigorous model uses the metadata as it is.")
+                self.tr("A calibration file from 'Calibrate camera from reference photos'. "
+                        "Without it the rigorous model uses the metadata as it is."))
         if dem:
             self.add(QgsProcessingParameterRasterLayer(
                 self.DEM, self.tr("DEM"), optional=True),
-                "A terrain or surface model (any CRS; heights in the vertical reference "
-                "of the photos' altitudes). Without it the ground is the horizontal plane "
-                "at the take-off height of each photo (absolute − relative altitude).")
+                self.tr("A terrain or surface model (any CRS; heights in the vertical reference "
+                        "of the photos' altitudes). Without it the ground is the horizontal plane "
+                        "at the take-off height of each photo (absolute − relative altitude)."))
         if target_crs:
             self.add(QgsProcessingParameterCrs(
                 self.TARGET_CRS, self.tr("Output CRS"), optional=True),
-                "CRS of the output layer. Default: the WGS 84 / UTM zone of the first "
-                "photo.")
+                self.tr("CRS of the output layer. Default: the WGS 84 / UTM zone of the first "
+                        "photo."))
         self.add(QgsProcessingParameterBoolean(
             self.RECURSIVE, self.tr("Include sub-folders"), defaultValue=False),
-            "Also use the photos of every sub-folder.", advanced=True)
+            self.tr("Also use the photos of every sub-folder."), advanced=True)
         self.add_photo_pattern()
         self.add(QgsProcessingParameterEnum(
             self.ALTITUDE, self.tr("Camera height"), options=[self.tr(o) for o in
                                                                self.ALTITUDE_OPTIONS],
             defaultValue=0),
-            "Absolute altitude as the drone wrote it (AbsoluteAltitude, else the GPS "
-            "altitude), or the take-off ground height "
-            "(TAKEOFF_Z; else the DEM under the photo with the lowest relative altitude) "
-            "plus the relative altitude, for a DEM in another vertical reference.",
+            self.tr("Absolute altitude as the drone wrote it (AbsoluteAltitude, else the GPS "
+                    "altitude), or the take-off ground height (TAKEOFF_Z; else the DEM under the "
+                    "photo with the lowest relative altitude) plus the relative altitude, for a "
+                    "DEM in another vertical reference."),
             advanced=True)
         self.add(QgsProcessingParameterNumber(
             self.TAKEOFF_Z, self.tr("Take-off ground height (m)"),
             type=QgsProcessingParameterNumber.Type.Double, optional=True),
-            "Ground height at the take-off point, for the take-off + relative mode.",
+            self.tr("Ground height at the take-off point, for the take-off + relative mode."),
             advanced=True)
         self.add(QgsProcessingParameterNumber(
             self.FLYING_HEIGHT, self.tr("Default flying height (m)"),
             type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, optional=True),
-            "The camera's height above the take-off ground, for photos whose metadata has "
-            "no relative altitude (older DJI cameras): used as their relative altitude, with "
-            "the take-off + relative mode (ALTITUDE, TAKEOFF_Z or a DEM).", advanced=True)
+            self.tr("The camera's height above the take-off ground, for photos "
+                    "whose metadata has no relative altitude (older DJI cameras): "
+                    "used as their relative altitude, with the take-off + relative "
+                    "mode (ALTITUDE, TAKEOFF_Z or a DEM)."), advanced=True)
         self.add(QgsProcessingParameterEnum(
             self.YAW_SOURCE, self.tr("Yaw angle"), options=[self.tr(o) for o in
                                                              self.YAW_OPTIONS],
             defaultValue=0),
-            "Which yaw the rigorous model uses: the calibration's choice (the gimbal's "
-            "without a calibration), the gimbal's "
-            "(GimbalYawDegree) or the aircraft's (FlightYawDegree).", advanced=True)
+            self.tr("Which yaw the rigorous model uses: the calibration's choice "
+                    "(the gimbal's without a calibration), the gimbal's "
+                    "(GimbalYawDegree) or the aircraft's (FlightYawDegree)."), advanced=True)
 
     def add_error_parameters(self, pixel: bool = True):
         """The advanced PIXEL_SIGMA and DEM_SIGMA of the error bars
@@ -463,15 +468,17 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                 self.PIXEL_SIGMA, self.tr("Pixel σ for error bars (px)"),
                 type=QgsProcessingParameterNumber.Type.Double, minValue=0.0,
                 defaultValue=mapping.ErrorSettings().pixel_sigma_px),
-                "How far a given pixel may be from the one meant (1 σ, pixels); default 0.5 "
-                "px, a point picked by eye on a sharp photo.", advanced=True)
+                self.tr("How far a given pixel may be from the one meant (1 σ, "
+                        "pixels); default 0.5 px, a point picked by eye on a sharp "
+                        "photo."), advanced=True)
         self.add(QgsProcessingParameterNumber(
             self.DEM_SIGMA, self.tr("DEM height σ for error bars (m)"),
             type=QgsProcessingParameterNumber.Type.Double, minValue=0.0,
             defaultValue=mapping.ErrorSettings().dem_sigma_m),
-            "The DEM's height error (1 σ, metres) in the error bars; default 1 m. Use your "
-            "DEM's stated accuracy (σ ≈ LE90 / 1.645): a drone survey's DSM 0.05–0.2 m, "
-            "Copernicus GLO-30 about 2.4 m, SRTM about 5–10 m.", advanced=True)
+            self.tr("The DEM's height error (1 σ, metres) in the error bars; "
+                    "default 1 m. Use your DEM's stated accuracy (σ ≈ LE90 / "
+                    "1.645): a drone survey's DSM 0.05–0.2 m, Copernicus GLO-30 "
+                    "about 2.4 m, SRTM about 5–10 m."), advanced=True)
 
     def error_settings(self, parameters, context) -> mapping.ErrorSettings:
         """The run's PIXEL_SIGMA and DEM_SIGMA (the defaults where absent)."""

@@ -34,30 +34,33 @@ class FootprintsAlgorithm(MappingAlgorithm):
     SKIPPED = "SKIPPED"
 
     NAME = "footprints"
-    DISPLAY_NAME = "Photo footprints"
-    GROUP = "Mapping"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("FootprintsAlgorithm", "Photo footprints")
+    GROUP = QT_TRANSLATE_NOOP("FootprintsAlgorithm", "Mapping")
     GROUP_ID = "mapping"
     ICON = "footprints.svg"
-    HELP = ("The ground outline of every photo, on the metadata ground plane or a DEM, with "
-            "the calibration's method (rigorous by default; the paper's method when the "
-            "calibration file says so, which also writes each photo's calibrated basis). "
-            "Ground sample distance at the image centre and area are in the output; an "
-            "edge whose rays leave the DEM (or meet no-data) goes on at the height where it "
-            "left it, an oblique photo's edge that sees the horizon is cut at the maximum "
-            "range; both are flagged 'clipped'. err_h95_max_m is the largest 95 % horizontal "
-            "error radius over the outline's vertices (README 'Error bars'; empty when a "
-            "vertex has none: clipped, grazing or at the horizon). Photos whose metadata "
-            "cannot give a camera model are named in the log and skipped.")
+    HELP = QT_TRANSLATE_NOOP("FootprintsAlgorithm",
+                             "The ground outline of every photo, on the metadata ground plane or a "
+                             "DEM, with the calibration's method (rigorous by default; the paper's "
+                             "method when the calibration file says so, which also writes each "
+                             "photo's calibrated basis). Ground sample distance at the image "
+                             "centre and area are in the output; an edge whose rays leave the DEM "
+                             "(or meet no-data) goes on at the height where it left it, an oblique "
+                             "photo's edge that sees the horizon is cut at the maximum range; both "
+                             "are flagged 'clipped'. err_h95_max_m is the largest 95 % horizontal "
+                             "error radius over the outline's vertices (README 'Error bars'; empty "
+                             "when a vertex has none: clipped, grazing or at the horizon). Photos "
+                             "whose metadata cannot give a camera model are named in the log and "
+                             "skipped.")
 
     def initAlgorithm(self, config=None):
         self.add_photo_parameters()
         self.add_max_range(mapping.DEFAULT_FOOTPRINT_RANGE_M,
-                           "Footprint edges whose rays reach farther (or above the horizon) "
-                           "are cut at this horizontal distance from the camera.")
+                           self.tr("Footprint edges whose rays reach farther (or above the "
+                                   "horizon) are cut at this horizontal distance from the camera."))
         self.add_error_parameters()
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Footprints"), QgsProcessing.SourceType.TypeVectorPolygon),
-            "Polygon layer, one feature per photo.")
+            self.tr("Polygon layer, one feature per photo."))
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Footprints written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 

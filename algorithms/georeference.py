@@ -44,39 +44,43 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
     SKIPPED = "SKIPPED"
 
     NAME = "georeference"
-    DISPLAY_NAME = "Georeferenced photos"
-    GROUP = "Mapping"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("GeoreferenceAlgorithm", "Georeferenced photos")
+    GROUP = QT_TRANSLATE_NOOP("GeoreferenceAlgorithm", "Mapping")
     GROUP_ID = "mapping"
     ICON = "georeference.svg"
-    HELP = ("Each photo as a GeoTIFF on the ground, in the photos' UTM zone, north up: every "
-            "cell of the output is mapped back into the photo (ground to pixel, lens "
-            "included, height from the DEM or the metadata ground plane) and sampled "
-            "bilinearly, so the photo lies in place under its footprint. Cells the photo does "
-            "not see are transparent (alpha band), and so, on a DEM, is ground hidden from the "
-            "camera behind higher ground (rigorous method). Tiled, DEFLATE-compressed, with "
-            "overviews; one file <photo name>.tif per photo (photos whose names differ only by "
-            "the extension or folder get the extension or folder in their file name).")
+    HELP = QT_TRANSLATE_NOOP("GeoreferenceAlgorithm",
+                             "Each photo as a GeoTIFF on the ground, in the photos' UTM zone, "
+                             "north up: every cell of the output is mapped back into the photo "
+                             "(ground to pixel, lens included, height from the DEM or the metadata "
+                             "ground plane) and sampled bilinearly, so the photo lies in place "
+                             "under its footprint. Cells the photo does not see are transparent "
+                             "(alpha band), and so, on a DEM, is ground hidden from the camera "
+                             "behind higher ground (rigorous method). Tiled, DEFLATE-compressed, "
+                             "with overviews; one file <photo name>.tif per photo (photos whose "
+                             "names differ only by the extension or folder get the extension or "
+                             "folder in their file name).")
 
     def initAlgorithm(self, config=None):
         self.add_photo_parameters(target_crs=False)
         self.add(QgsProcessingParameterNumber(
             self.GSD, self.tr("Cell size (m, 0 = the photo's own)"),
             type=QgsProcessingParameterNumber.Type.Double, minValue=0.0, defaultValue=0.0),
-            "Ground size of the output cells in metres; 0 uses each photo's ground sample "
-            "distance at its centre.")
+            self.tr("Ground size of the output cells in metres; 0 uses each photo's ground sample "
+                    "distance at its centre."))
         self.add(QgsProcessingParameterBoolean(
             self.MASK_HIDDEN, self.tr("Leave out ground hidden behind the DEM"),
             defaultValue=True),
-            "With a DEM, cells whose ground the camera cannot see because higher ground lies "
-            "in front of it (behind a hill, in an oblique photo) are transparent. Off, they "
-            "show what hides them: a second copy of the hill. The paper method's line model "
-            "knows no hiding.", advanced=True)
+            self.tr("With a DEM, cells whose ground the camera cannot see because "
+                    "higher ground lies in front of it (behind a hill, in an "
+                    "oblique photo) are transparent. Off, they show what hides "
+                    "them: a second copy of the hill. The paper method's line "
+                    "model knows no hiding."), advanced=True)
         self.add_max_range(mapping.DEFAULT_FOOTPRINT_RANGE_M,
-                           "Ground farther from the camera than this (oblique photos) is "
-                           "left out.")
+                           self.tr("Ground farther from the camera than this (oblique photos) is "
+                                   "left out."))
         self.add(QgsProcessingParameterFolderDestination(
             self.OUTPUT, self.tr("Output folder")),
-            "Folder for the GeoTIFFs (created if needed).")
+            self.tr("Folder for the GeoTIFFs (created if needed)."))
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("GeoTIFFs written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 

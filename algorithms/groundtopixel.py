@@ -16,6 +16,7 @@ from qgis.core import (
 from ..adapter import qgis_io, styles
 from ..adapter.fields import PIXEL_ERROR_FIELDS, PIXEL_FIELDS, finite_or_none, make_fields
 from ..core import mapping
+from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.io.photos import photo_key
 from .base import MappingAlgorithm
 
@@ -28,39 +29,42 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
     SKIPPED = "SKIPPED"
 
     NAME = "groundtopixel"
-    DISPLAY_NAME = "Ground to pixel"
-    GROUP = "Mapping"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("GroundToPixelAlgorithm", "Ground to pixel")
+    GROUP = QT_TRANSLATE_NOOP("GroundToPixelAlgorithm", "Mapping")
     GROUP_ID = "mapping"
     ICON = "groundtopixel.svg"
-    HELP = ("Where ground points are in the photos: per point and photo the pixel (col to "
-            "the right, row down from the photo's top-left corner, pixels of the full "
-            "photo), the range and whether the photo sees the point (on the image, in front "
-            "of the camera and, with a DEM, not hidden behind terrain). The point's height "
-            "comes from a 'z' field, else the geometry's Z, else the DEM, else each photo's "
-            "metadata ground plane. Without PHOTO_FIELD every photo that sees a point gets a "
-            "row (a point no photo sees gets one row with an empty photo); with it, the "
-            "named photo only. The exact inverse of 'Pixels to ground', lens included. "
-            "err_px95 is the radius (pixels) holding 95 % of where the point may really "
-            "appear, from the calibration's uncertainty (or the metadata's class) and, for "
-            "a height taken from the DEM, DEM_SIGMA (README 'Error bars'); empty under the "
-            "paper method and where it cannot be computed.")
+    HELP = QT_TRANSLATE_NOOP("GroundToPixelAlgorithm",
+                             "Where ground points are in the photos: per point and photo the pixel "
+                             "(col to the right, row down from the photo's top-left corner, pixels "
+                             "of the full photo), the range and whether the photo sees the point "
+                             "(on the image, in front of the camera and, with a DEM, not hidden "
+                             "behind terrain). The point's height comes from a 'z' field, else the "
+                             "geometry's Z, else the DEM, else each photo's metadata ground plane. "
+                             "Without PHOTO_FIELD every photo that sees a point gets a row (a "
+                             "point no photo sees gets one row with an empty photo); with it, the "
+                             "named photo only. The exact inverse of 'Pixels to ground', lens "
+                             "included. err_px95 is the radius (pixels) holding 95 % of where the "
+                             "point may really appear, from the calibration's uncertainty (or the "
+                             "metadata's class) and, for a height taken from the DEM, DEM_SIGMA "
+                             "(README 'Error bars'); empty under the paper method and where it "
+                             "cannot be computed.")
 
     def initAlgorithm(self, config=None):
         self.add(QgsProcessingParameterFeatureSource(
             self.INPUT, self.tr("Ground points"), [QgsProcessing.SourceType.TypeVectorPoint]),
-            "Points in any CRS; heights from a 'z' field, the geometry's Z, the DEM or the "
-            "metadata ground plane.")
+            self.tr("Points in any CRS; heights from a 'z' field, the geometry's Z, the DEM or "
+                    "the metadata ground plane."))
         self.add_photo_parameters(target_crs=False)
         self.add(QgsProcessingParameterField(
             self.PHOTO_FIELD, self.tr("Photo field"), parentLayerParameterName=self.INPUT,
             optional=True),
-            "Optional field naming, per point, the one photo to look in.")
+            self.tr("Optional field naming, per point, the one photo to look in."))
         self.add_error_parameters(pixel=False)
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Pixels"), QgsProcessing.SourceType.TypeVectorPoint),
-            "The input's fields with photo, col, row, range_m, visible and err_px95 "
-            "(same-named input fields are replaced), one feature per point and photo, the "
-            "input's geometry.")
+            self.tr("The input's fields with photo, col, row, range_m, visible and err_px95 "
+                    "(same-named input fields are replaced), one feature per point and photo, the "
+                    "input's geometry."))
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Features written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 

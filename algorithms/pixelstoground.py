@@ -30,6 +30,7 @@ from ..adapter.fields import (
 )
 from ..core import mapping
 from ..core.codes import Ground
+from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.geometry import geodesy, terrain
 from ..core.io.photos import index_by_key, photo_key
 from .base import MappingAlgorithm
@@ -43,59 +44,66 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
     COUNT = "COUNT"
     SKIPPED = "SKIPPED"
 
-    KNOWN_OPTIONS = ("Metadata ground plane", "DEM",
-                     "Fixed Z (formula 9)", "Fixed X (formula 7)", "Fixed Y (formula 8)")
+    KNOWN_OPTIONS = (QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "Metadata ground plane"),
+                     QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "DEM"),
+                     QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "Fixed Z (formula 9)"),
+                     QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "Fixed X (formula 7)"),
+                     QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "Fixed Y (formula 8)"))
 
     NAME = "pixelstoground"
-    DISPLAY_NAME = "Pixels to ground"
-    GROUP = "Mapping"
+    DISPLAY_NAME = QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "Pixels to ground")
+    GROUP = QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm", "Mapping")
     GROUP_ID = "mapping"
     ICON = "pixelstoground.svg"
-    HELP = ("Ground coordinates (x, y in the output CRS — the UTM zone of the photos unless "
-            "TARGET_CRS is given —, z and lat/lon) of pixels given as rows 'photo, col, row' "
-            "of a table, a layer or a CSV file. col goes right and row down from the photo's "
-            "top-left corner (the centre of the top-left pixel is 0.5, 0.5). The ground is "
-            "the metadata plane, a DEM, or a known Z, X or Y (the paper's formulas 9, 7, 8; "
-            "X and Y in the photos' UTM zone). A pixel outside the image or whose ray misses "
-            "the ground (above the horizon, off the DEM) is kept with an empty geometry and a "
-            "'flags' text; rows naming a photo that is not in the folder are skipped and "
-            "counted. Every point gets an error bar (README 'Error bars'): err_h95_m, the "
-            "radius holding 95 % of its horizontal error, the 95 % ellipse (err_major_m, "
-            "err_minor_m, err_azimuth_deg clockwise from the UTM grid's north) and on a DEM "
-            "err_z95_m, propagated from the calibration's uncertainty (or the metadata's "
-            "class without one), the pixel's σ (PIXEL_SIGMA) and the DEM's (DEM_SIGMA); "
-            "empty, with a flag, where the ray grazes the ground or nears the horizon.")
+    HELP = QT_TRANSLATE_NOOP("PixelsToGroundAlgorithm",
+                             "Ground coordinates (x, y in the output CRS — the UTM zone of the "
+                             "photos unless TARGET_CRS is given —, z and lat/lon) of pixels given "
+                             "as rows 'photo, col, row' of a table, a layer or a CSV file. col "
+                             "goes right and row down from the photo's top-left corner (the centre "
+                             "of the top-left pixel is 0.5, 0.5). The ground is the metadata "
+                             "plane, a DEM, or a known Z, X or Y (the paper's formulas 9, 7, 8; X "
+                             "and Y in the photos' UTM zone). A pixel outside the image or whose "
+                             "ray misses the ground (above the horizon, off the DEM) is kept with "
+                             "an empty geometry and a 'flags' text; rows naming a photo that is "
+                             "not in the folder are skipped and counted. Every point gets an error "
+                             "bar (README 'Error bars'): err_h95_m, the radius holding 95 % of its "
+                             "horizontal error, the 95 % ellipse (err_major_m, err_minor_m, "
+                             "err_azimuth_deg clockwise from the UTM grid's north) and on a DEM "
+                             "err_z95_m, propagated from the calibration's uncertainty (or the "
+                             "metadata's class without one), the pixel's σ (PIXEL_SIGMA) and the "
+                             "DEM's (DEM_SIGMA); empty, with a flag, where the ray grazes the "
+                             "ground or nears the horizon.")
 
     def initAlgorithm(self, config=None):
         self.add_photo_parameters(dem=False)
         self.add(QgsProcessingParameterFeatureSource(
             self.PIXELS, self.tr("Pixels"), [QgsProcessing.SourceType.TypeVector]),
-            "Table, layer or CSV file with the fields photo (file name, with or without "
-            "extension), col and row (pixels of the full-size photo).")
+            self.tr("Table, layer or CSV file with the fields photo (file name, with or without "
+                    "extension), col and row (pixels of the full-size photo)."))
         self.add(QgsProcessingParameterEnum(
             self.KNOWN, self.tr("Known ground"), options=[self.tr(o) for o in
                                                           self.KNOWN_OPTIONS],
             defaultValue=0),
-            "What is known of the ground point: the metadata ground plane (Z = absolute − "
-            "relative altitude, the take-off height), a DEM, or one "
-            "coordinate (Z, X or Y) given in VALUE.")
+            self.tr("What is known of the ground point: the metadata ground plane (Z = absolute − "
+                    "relative altitude, the take-off height), a DEM, or one coordinate (Z, X or "
+                    "Y) given in VALUE."))
         self.add(QgsProcessingParameterNumber(
             self.VALUE, self.tr("Known coordinate value (m)"),
             type=QgsProcessingParameterNumber.Type.Double, optional=True),
-            "The known Z (height), X (easting) or Y (northing), in metres in the photos' UTM "
-            "zone, for KNOWN 2, 3 or 4.")
+            self.tr("The known Z (height), X (easting) or Y (northing), in metres in the photos' "
+                    "UTM zone, for KNOWN 2, 3 or 4."))
         self.add(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM"), optional=True),
-                 "Terrain or surface model for KNOWN 1 (any CRS; heights in the vertical "
-                 "reference of the photos' altitudes).")
+                 self.tr("Terrain or surface model for KNOWN 1 (any CRS; heights in the vertical "
+                         "reference of the photos' altitudes)."))
         self.add_max_range(terrain.DEFAULT_MAX_RANGE_M,
-                           "Rays that do not meet the ground within this distance are "
-                           "flagged.")
+                           self.tr("Rays that do not meet the ground within this distance are "
+                                   "flagged."))
         self.add_error_parameters()
         self.add(QgsProcessingParameterFeatureSink(
             self.OUTPUT, self.tr("Ground points"), QgsProcessing.SourceType.TypeVectorPoint),
-            "Point layer: photo, col, row, x, y, z, lat, lon, range_m, method, flags, "
-            "err_h95_m, err_major_m, err_minor_m, err_azimuth_deg, err_z95_m and the input's "
-            "other fields.")
+            self.tr("Point layer: photo, col, row, x, y, z, lat, lon, range_m, method, flags, "
+                    "err_h95_m, err_major_m, err_minor_m, err_azimuth_deg, err_z95_m and the "
+                    "input's other fields."))
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Points written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Rows skipped")))
 

@@ -64,10 +64,11 @@ def error_text(p) -> str:
     """A point's error bar: "± 1.30 m (95 %)", with the vertical one on a
     DEM, or why there is none."""
     if p.err_h95_m is None:
-        return _tr("no error bar ({0})").format(p.flags or _tr("not computable"))
-    text = _tr("<b>± {0:.2f} m</b> (95 %, horizontal)").format(p.err_h95_m)
+        return translate("PhotoDock", "no error bar ({0})").format(
+            p.flags or translate("PhotoDock", "not computable"))
+    text = translate("PhotoDock", "<b>± {0:.2f} m</b> (95 %, horizontal)").format(p.err_h95_m)
     if p.err_z95_m is not None:
-        text += _tr(" · Z ± {0:.2f} m").format(p.err_z95_m)
+        text += translate("PhotoDock", " · Z ± {0:.2f} m").format(p.err_z95_m)
     return text
 
 

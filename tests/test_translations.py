@@ -12,13 +12,14 @@ import sys
 
 import pytest
 from conftest import ROOT
-from qgis.core import QgsSettings
+from qgis.core import QgsProcessingParameterEnum, QgsSettings
 from qgis.PyQt.QtCore import QCoreApplication, QTranslator
 
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 import translations  # noqa: E402  (tools/translations.py)
 
 import directgeo.plugin as plugin  # noqa: E402
+from directgeo.algorithms.provider import DirectGeoProvider  # noqa: E402
 
 RUSSIAN = os.path.join(ROOT, "i18n", "directgeo_ru.ts")
 # Sources whose Russian is the same text: names, units, symbols, file filters.
@@ -102,6 +103,41 @@ def test_translations_keep_the_fields():
     wrong = [(source, text) for (_, source), (text, finished) in read_ts(RUSSIAN).items()
              if finished and text and sorted(FIELD.findall(source)) != sorted(FIELD.findall(text))]
     assert not wrong
+
+
+def shown_strings(algorithm):
+    """What the Processing dialog and Toolbox show of an algorithm."""
+    algorithm.initAlgorithm()
+    shown = [algorithm.displayName(), algorithm.group()]
+    for parameter in algorithm.parameterDefinitions():
+        shown += [parameter.description(), parameter.help()]
+        if isinstance(parameter, QgsProcessingParameterEnum):
+            shown += parameter.options()
+    shown += [output.description() for output in algorithm.outputDefinitions()]
+    return [s for s in shown if s]
+
+
+@needs_tools
+def test_algorithm_strings_are_extracted(extracted):
+    """Each string an algorithm shows reaches tr() as a literal pylupdate5 sees
+    (a bare help text or an option list passed as a variable would not)."""
+    sources = {source for _, source in extracted}
+    for cls in DirectGeoProvider.ALGORITHMS:
+        hidden = [s for s in shown_strings(cls()) if s not in sources]
+        assert not hidden, (cls.__name__, hidden)
+
+
+@needs_tools
+def test_algorithms_speak_russian(russian):
+    translations_ = {text for text, finished in russian.values() if finished}
+    algorithm = DirectGeoProvider.ALGORITHMS[1]()
+    assert algorithm.displayName() == "Калибровка камеры по эталонным снимкам"
+    for cls in DirectGeoProvider.ALGORITHMS:
+        shown = shown_strings(cls())
+        english = [s for s in shown if s not in translations_ and s not in SAME_IN_RUSSIAN]
+        if KNOWN_UNTRANSLATED == 0:
+            assert not english, (cls.__name__, english)
+        assert "Параметры" in cls().shortHelpString()
 
 
 @needs_tools

@@ -108,9 +108,9 @@ def newest_zip():
     return zips[-1] if zips else None
 
 
-def make_profile(base: str, plugin_zip: str) -> str:
+def make_profile(base: str, plugin_zip: str, locale: str = "") -> str:
     """A throw-away profile ``trial`` under ``base`` with the plugin unzipped
-    and enabled (Processing too)."""
+    and enabled (Processing too), in QGIS's ``locale`` when given ("ru")."""
     profile = os.path.join(base, "profiles", "trial")
     plugins = os.path.join(profile, "python", "plugins")
     os.makedirs(plugins)
@@ -120,6 +120,8 @@ def make_profile(base: str, plugin_zip: str) -> str:
     with open(os.path.join(profile, "QGIS", "QGIS3.ini"), "w", encoding="utf-8") as f:
         f.write("[PythonPlugins]\ndirectgeo=true\nprocessing=true\n\n"
                 "[qgis]\ncheckVersion=false\nshowTips322=false\n")
+        if locale:
+            f.write("\n[locale]\noverrideFlag=true\nuserLocale=%s\n" % locale)
     return profile
 
 
@@ -153,7 +155,7 @@ def stop(proc):
         pass
 
 
-def run_size(width, height, plugin_zip, out_dir, full, shared, timeout_s, only=""):
+def run_size(width, height, plugin_zip, out_dir, full, shared, timeout_s, only="", locale=""):
     """One desktop session at width × height; returns the inside report."""
     tag = "%dx%d" % (width, height)
     base = tempfile.mkdtemp(prefix="directgeo-trial-")
@@ -163,7 +165,7 @@ def run_size(width, height, plugin_zip, out_dir, full, shared, timeout_s, only="
     log_path = os.path.join(out_dir, "%s.log" % tag)
     procs = []
     try:
-        make_profile(base, plugin_zip)
+        make_profile(base, plugin_zip, locale)
         with open(log_path, "w", encoding="utf-8") as log:
             xvfb, display = start_xvfb(width, height, log)
             procs.append(xvfb)
@@ -331,6 +333,9 @@ def main(argv=None):
     parser.add_argument("--walkthrough-only", action="store_true",
                         help="only the control-point walkthrough (a quicker run while "
                              "working on it; its checks only)")
+    parser.add_argument("--russian", action="store_true",
+                        help="only QGIS in Russian with the dock open on the sample photos "
+                             "(docs/russian_desktop.png with --update-docs); no checklist")
     parser.add_argument("--update-docs", action="store_true",
                         help="also write docs/photo_dock*.png from the screenshots")
     args = parser.parse_args(argv)
@@ -350,6 +355,23 @@ def main(argv=None):
     sizes = [tuple(int(v) for v in s.split("x")) for s in args.sizes.split(",")]
     print("desktop trial: %s, QGIS %s, shared data %s, output %s" % (
         os.path.relpath(plugin_zip, ROOT), qgis_version(), shared or "absent", out_dir))
+
+    if args.russian:
+        report = run_size(1280, 800, plugin_zip, out_dir, False, "", args.timeout, "russian",
+                          "ru")
+        shots = report.get("screenshots", {})
+        shot = shots.get("russian", {}).get("path")
+        toolbox = shots.get("russian_toolbox", {}).get("path")
+        print("Russian desktop: %s" % (shot or "no screenshot (see the log)"))
+        if shot and toolbox and args.update_docs:
+            # The right column of each: the dock, then the Toolbox's DirectGeo group.
+            target = os.path.join(DOCS, "russian_desktop.png")
+            subprocess.run(["convert", "(", shot, "-crop", "320x640+960+160", "+repage", ")",
+                            "(", toolbox, "-crop", "320x640+960+160", "+repage", ")",
+                            "+append", "-colors", "128", target], check=True)
+            print("docs: %s (%d KB)" % (os.path.relpath(target, ROOT),
+                                        os.path.getsize(target) // 1000))
+        return 0 if shot else 1
 
     reports = {}
     for i, (w, h) in enumerate(sizes):

@@ -69,6 +69,7 @@ SAMPLE = ENV["DIRECTGEO_TRIAL_SAMPLE"]
 SHARED = ENV.get("DIRECTGEO_TRIAL_SHARED", "")
 FULL = ENV.get("DIRECTGEO_TRIAL_FULL") == "1"
 ONLY_WALKTHROUGH = ENV.get("DIRECTGEO_TRIAL_ONLY") == "walkthrough"
+ONLY_RUSSIAN = ENV.get("DIRECTGEO_TRIAL_ONLY") == "russian"   # QGIS in Russian: one screenshot
 ROOT = ENV.get("DIRECTGEO_TRIAL_ROOT") or os.path.dirname(os.path.dirname(SAMPLE))
 P4RTK = os.path.join(SHARED, "p4rtk-oblique") if SHARED else ""
 P1 = os.path.join(SHARED, "p1-nadir") if SHARED else ""
@@ -261,6 +262,38 @@ def wait_dialog_log(dialog, seconds=120):
 
 
 # -- the scenario ---------------------------------------------------------------
+def russian(main):
+    """The dock opened (its action's text is Russian here: triggered, not
+    looked up) on the sample photos with a click, the Processing Toolbox's
+    DirectGeo group in view: the screenshot README shows."""
+    import qgis.utils
+
+    qgis.utils.plugins["directgeo"].dock_action.trigger()
+    yield 2500
+    dock = main.findChild(QDockWidget, "DirectGeoPhotoDock")
+    assert dock.open_folder(SAMPLE)
+    yield 2500
+    view = photo_view(dock)
+    p = view.mapToGlobal(view.rect().center())
+    xclick(p.x(), p.y())
+    yield 2000
+    shot("russian")
+    toolbox = main.findChild(QDockWidget, "ProcessingToolbox")
+    toolbox.raise_()
+    from qgis.PyQt.QtWidgets import QTreeView
+
+    for tree in toolbox.findChildren(QTreeView):   # the DirectGeo group opened, others shut
+        model = tree.model()
+        for row in range(model.rowCount()):
+            index = model.index(row, 0)
+            if model.data(index) == "DirectGeo":
+                tree.collapseAll()
+                tree.expandRecursively(index)
+                tree.scrollTo(index)
+    yield 1500
+    shot("russian_toolbox")
+
+
 def scenario():
     deadline = time.monotonic() + 90
     while not (plugins.get("directgeo") and plugins.get("processing")):
@@ -290,6 +323,9 @@ def scenario():
     yield 1500
     report["measures"]["before_dock_frame_height"] = main.frameGeometry().height()
     shot("00_start")
+    if ONLY_RUSSIAN:
+        yield from russian(main)
+        return
 
     how = use_toolbar("DirectGeo photo")
     yield 2500

@@ -3,18 +3,11 @@ are the layer's): where the mapping predicts a half-made point, the selected
 point, and the residual vectors after a calibration.  Given in a UTM grid
 ``epsg``, drawn in the canvas CRS."""
 
-from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
-    QgsCsException,
-    QgsGeometry,
-    QgsPointXY,
-    QgsProject,
-)
+from qgis.core import QgsCsException, QgsGeometry, QgsPointXY
 from qgis.gui import QgsRubberBand, QgsVertexMarker
 from qgis.PyQt.QtGui import QColor
 
-from ..adapter import compat
+from ..adapter import compat, qgis_io
 
 PREDICTED_COLOR = QColor(0, 200, 230)
 SELECTED_COLOR = QColor(255, 230, 0)
@@ -42,9 +35,8 @@ class ControlCanvas:
     def to_canvas(self, epsg, x, y):
         """A grid point in canvas coordinates, or None outside the canvas
         CRS's reach."""
-        ct = QgsCoordinateTransform(QgsCoordinateReferenceSystem("EPSG:%d" % epsg),
-                                    self.canvas.mapSettings().destinationCrs(),
-                                    QgsProject.instance().transformContext())
+        ct = qgis_io.transform(qgis_io.utm_crs(epsg), self.canvas.mapSettings().destinationCrs(),
+                               None)
         try:
             return ct.transform(QgsPointXY(float(x), float(y)))
         except QgsCsException:

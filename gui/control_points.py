@@ -20,8 +20,6 @@ from dataclasses import dataclass
 from typing import List, Optional
 
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
     QgsCsException,
     QgsFeature,
     QgsFeatureRequest,
@@ -32,7 +30,7 @@ from qgis.core import (
     QgsVectorLayer,
 )
 
-from ..adapter import compat
+from ..adapter import compat, qgis_io
 from ..adapter.fields import make_fields
 from ..adapter.messages import translate
 from ..adapter.styles import style_control_points
@@ -125,10 +123,8 @@ class ControlPoints:
     def __init__(self, layer: QgsVectorLayer, epsg: int):
         self.layer = layer
         self.epsg = epsg
-        context = QgsProject.instance().transformContext()
-        grid = QgsCoordinateReferenceSystem("EPSG:%d" % epsg)
-        self._to_layer = QgsCoordinateTransform(grid, layer.crs(), context)
-        self._to_grid = QgsCoordinateTransform(layer.crs(), grid, context)
+        self._to_layer = qgis_io.transform(qgis_io.utm_crs(epsg), layer.crs(), None)
+        self._to_grid = qgis_io.transform(layer.crs(), qgis_io.utm_crs(epsg), None)
 
     # -- reading -------------------------------------------------------------------
     def rows(self) -> List[ControlPoint]:

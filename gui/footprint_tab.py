@@ -13,21 +13,18 @@ replaces its polygon, in one edit command of the layer's buffer."""
 import os
 
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
     QgsFeature,
     QgsGeometry,
     QgsMapLayer,
     QgsMapLayerProxyModel,
     QgsPointXY,
-    QgsProject,
 )
 from qgis.gui import QgsMapLayerComboBox, QgsRubberBand
 from qgis.PyQt.QtCore import QObject, Qt, pyqtSignal
 from qgis.PyQt.QtGui import QColor, QKeySequence
 from qgis.PyQt.QtWidgets import QComboBox, QHBoxLayout, QLabel, QVBoxLayout, QWidget
 
-from ..adapter import compat
+from ..adapter import compat, qgis_io
 from ..adapter.compat import QShortcut
 from ..adapter.messages import translate, user_message
 from ..adapter.references import CORNER_NAMES
@@ -189,9 +186,8 @@ class FootprintTab(QObject):
         photo = os.path.basename(self.dock.current)
         feature = QgsFeature(self.layer.fields())
         geometry = QgsGeometry.fromPolygonXY([[QgsPointXY(x, y) for x, y in self.corners]])
-        geometry.transform(QgsCoordinateTransform(
-            QgsCoordinateReferenceSystem("EPSG:%d" % self.dock.session.epsg), self.layer.crs(),
-            QgsProject.instance().transformContext()))
+        geometry.transform(qgis_io.transform(qgis_io.utm_crs(self.dock.session.epsg),
+                                             self.layer.crs(), None))
         feature.setGeometry(geometry)
         feature.setAttribute(self.layer.fields().indexOf("photo"), photo)
         index = self.layer.fields().indexOf("corner_order")

@@ -14,18 +14,12 @@ corner); the mesh's ground points are in the session's UTM grid, kept in
 the canvas CRS for drawing."""
 
 import numpy as np
-from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
-    QgsCsException,
-    QgsPointXY,
-    QgsProject,
-    QgsRectangle,
-)
+from qgis.core import QgsCsException, QgsPointXY, QgsRectangle
 from qgis.gui import QgsMapCanvasItem
 from qgis.PyQt.QtCore import QPointF, QRectF
 from qgis.PyQt.QtGui import QPainterPath, QPolygonF, QTransform
 
+from ..adapter import qgis_io
 from ..core.errors import DirectGeoError
 
 MESH = 17          # nodes per side
@@ -71,9 +65,8 @@ class PhotoOnMap(QgsMapCanvasItem):
     def _reproject(self):
         if self._grid_nodes is None:
             return
-        ct = QgsCoordinateTransform(QgsCoordinateReferenceSystem("EPSG:%d" % self._epsg),
-                                    self._canvas.mapSettings().destinationCrs(),
-                                    QgsProject.instance().transformContext())
+        ct = qgis_io.transform(qgis_io.utm_crs(self._epsg),
+                               self._canvas.mapSettings().destinationCrs(), None)
         nodes = np.full(self._grid_nodes.shape, np.nan)
         for (i, j), _ in np.ndenumerate(self._grid_nodes[:, :, 0]):
             x, y = self._grid_nodes[i, j]

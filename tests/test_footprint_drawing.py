@@ -4,16 +4,17 @@ the map, into a layer that records the order they were drawn in — which
 
 import numpy as np
 import pytest
+import test_control_points
 import test_gui
 from qgis.core import QgsGeometry, QgsPointXY, QgsRectangle
-from test_control_points import REFERENCES, nadir_flight, write_flight
 from test_gui import click_canvas, to_canvas
 
 from directgeo.adapter.references import CORNER_NAMES
-from directgeo.core.codes import Ground
 
 pytestmark = pytest.mark.gui
 canvas, dock = test_gui.canvas, test_gui.dock   # the photo dock's fixtures
+nadir_dock = test_control_points.nadir_dock      # … on the accuracy bench's nadir flight
+REFERENCES = test_control_points.REFERENCES
 CORNER_NOISE_M = 0.3
 
 
@@ -32,13 +33,8 @@ def draw_footprint(dock, canvas, drone, path, shot, rng):
 
 
 def test_footprints_drawn_in_the_dock_calibrate_with_the_recorded_order(
-        dock, canvas, run_alg, feedback, tmp_path):
-    folder = tmp_path / "photos"
-    folder.mkdir()
-    drone = nadir_flight(folder)
-    paths = write_flight(drone, folder)
-    assert dock.open_folder(str(folder), open_first=False)
-    dock.set_ground(Ground.Z, z=drone.flight.ground_z)
+        nadir_dock, canvas, run_alg, feedback, tmp_path):
+    dock, drone, paths = nadir_dock
     layer = dock.footprints.new_layer()
     assert layer is not None
     dock.footprints.set_drawing(True)

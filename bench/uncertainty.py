@@ -13,9 +13,10 @@ and in README "Error bars"):
   principal point N(0, 20 px) per axis, k1 N(0, 0.01);
 - each photo's own attitude N(0, (0.5°, 0.5°, 1.0°)) about east, north, up
   (grid frame);
-- positions: RTK N(0, the σ the drone writes: 1, 1, 2 cm); GNSS a flight
-  bias and a per-photo noise, each N(0, σ/√2), σ = 2.1 m horizontal and
-  3.6 m vertical;
+- positions: RTK N(0, the σ the drone writes: 1, 1, 2 cm) and the flight's
+  base N(0, 1.06 m) per horizontal axis (its vertical cancels on the
+  metadata plane); GNSS a flight bias and a per-photo noise, each
+  N(0, σ/√2), σ = 2.1 m horizontal and 3.6 m vertical;
 - the DEM: the true one plus a constant N(0, 1 m) (DEM_SIGMA's default);
 - the pixel: the one asked for N(0, 0.5 px) from where the point is.
 
@@ -44,8 +45,9 @@ sources against the world.
 
 Cost: pixel → ground with and without the error fields, interleaved.
 
-Run: ``.venv/bin/python bench/uncertainty.py [--flights N]`` (part of
-``make bench``); exits non-zero when a virtual case misses its targets.
+Run: ``.venv/bin/python bench/uncertainty.py [--flights N] [--cases nadir,hills]``
+(part of ``make bench``); exits non-zero when a virtual case misses its
+targets.
 """
 
 import math
@@ -96,7 +98,9 @@ def draw_flight(case, seed):
                   true_pp=tuple(rng.normal(0.0, 20.0, 2)),
                   true_lens=(float(rng.normal(0.0, 0.01)), 0.0, 0.0, 0.0, 0.0), seed=seed)
     if case == "nadir":
-        flight = Flight(rtk=True, gps_noise_m=0.01, alt_noise_m=0.02, **common)
+        base = tuple(rng.normal(0.0, uncertainty.RTK_FRAME_HORIZONTAL_SIGMA_M, 2))
+        flight = Flight(rtk=True, gps_noise_m=0.01, gps_bias_m=base, alt_noise_m=0.02,
+                        **common)
         drone = make_flight(flight, height_agl=100.0, pitch=-90.0, lines=4, per_line=6,
                             spacing_m=60.0)
     else:
@@ -218,10 +222,10 @@ def figures(name, flight, photo, predicted, error):
     return text, met
 
 
-def virtual(flights, workers):
+def virtual(flights, workers, cases=("nadir", "hills")):
     lines, all_met = [], True
     with tempfile.TemporaryDirectory() as tmp:
-        for case in ("nadir", "hills"):
+        for case in cases:
             jobs = [(case, seed, tmp) for seed in range(flights)]
             with Pool(workers) as pool:
                 rows = [r for flight in pool.map(one_flight, jobs, chunksize=4) for r in flight]
@@ -306,9 +310,11 @@ def cost(n=200_000, repeats=5):
 def main():
     flights = int(sys.argv[sys.argv.index("--flights") + 1]) if "--flights" in sys.argv \
         else 200
+    cases = tuple(sys.argv[sys.argv.index("--cases") + 1].split(",")) if "--cases" in sys.argv \
+        else ("nadir", "hills")
     workers = 2
     start = time.time()
-    lines, met = virtual(flights, workers)
+    lines, met = virtual(flights, workers, cases)
     folder = os.path.join(benchpath.SHARED_DATA, "p4rtk-oblique")
     if os.path.isdir(folder):
         lines += p4rtk(folder)

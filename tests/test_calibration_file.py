@@ -1,6 +1,7 @@
 """The calibration file: atomic writes, validation with clear errors."""
 
 import json
+import math
 import os
 
 import pytest
@@ -314,6 +315,10 @@ def test_a_version_3_file_with_its_uncertainty_is_read(tmp_path):
      "uncertainty.photo_sigma.position_m[1]"),
     (lambda d: d["uncertainty"]["photo_sigma"].__setitem__("attitude_dof", -2),
      "uncertainty.photo_sigma.attitude_dof"),
+    (lambda d: d["uncertainty"]["photo_sigma"].__setitem__("tilt_dof", math.nan),
+     "uncertainty.photo_sigma.tilt_dof"),
+    (lambda d: d["uncertainty"]["photo_sigma"].__setitem__("heading_dof", "five"),
+     "uncertainty.photo_sigma.heading_dof"),
     (lambda d: d["uncertainty"].__setitem__("covariance", [1]), "uncertainty.covariance"),
     (lambda d: d.__setitem__("uncertainty", "none"), "uncertainty"),
     (lambda d: d["uncertainty"]["held_sensitivity"]["names"].__setitem__(0, "boresight_x_rad"),

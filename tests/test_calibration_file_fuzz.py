@@ -122,6 +122,7 @@ def uncertainties(draw):
                                            st.floats(0.0, 1.0), max_size=3)),
         "photo_sigma": {"attitude_rad": draw(st.lists(sigma, min_size=3, max_size=3)),
                         "attitude_dof": draw(dof),
+                        "tilt_dof": draw(dof), "heading_dof": draw(dof),
                         "position_m": draw(st.none() | st.lists(st.floats(0.0, 1e4),
                                                                 min_size=3, max_size=3)),
                         "position_dof": draw(dof)}}}
@@ -174,7 +175,7 @@ KEYS = ("format", "version", "method", "camera", "width", "height", "make", "mod
         "gimbal_follow", "time_offset_s", "reference_size", "view", "d", "s", "c", "tx_rad",
         "ty_rad", "photos", "rmse_m", "sigma", "notes", "uncertainty", "covariance", "names",
         "matrix", "held_sigma", "photo_sigma", "attitude_rad", "position_m", "attitude_dof",
-        "position_dof", "free", "", "\u0000", "k" * 300)
+        "tilt_dof", "heading_dof", "position_dof", "free", "", "\u0000", "k" * 300)
 
 
 def places(node, trail=()):

@@ -240,10 +240,14 @@ def test_metadata_classes_give_their_sources(tmp_path):
     rtk = photo(tmp_path, rtk_flag=50, rtk_std=(0.02, 0.03, 0.04))
     gps = dataclasses.replace(rtk, rtk_flag=16)
     on_dem = [uncertainty.metadata_error_model(m, "dewarp", False) for m in (rtk, gps)]
-    # RTK: the drone's σ (lon, lat, hgt), no common offset.
+    # RTK: the drone's σ (lon, lat, hgt) for the photo, its base's for the
+    # flight (horizontal; the vertical only off the metadata plane).
     np.testing.assert_allclose(on_dem[0].photo_sigma[3:], [0.03, 0.02, 0.04])
-    assert on_dem[0].parameter_cov[adjustment.NAMES.index("offset_east_m")][
-        adjustment.NAMES.index("offset_east_m")] == 0.0
+    offsets = [adjustment.NAMES.index(n) for n in adjustment.OFFSETS]   # east, north, up
+    np.testing.assert_allclose(np.sqrt(np.diag(on_dem[0].parameter_cov)[offsets]),
+                               [1.5 / math.sqrt(2.0), 1.5 / math.sqrt(2.0), 3.0])
+    on_plane = uncertainty.metadata_error_model(rtk, "dewarp", True)
+    assert on_plane.parameter_cov[offsets[2], offsets[2]] == 0.0
     # GNSS: the datasheet's σ in total, half the variance common, half the photo's.
     east = adjustment.NAMES.index("offset_east_m")
     total = on_dem[1].parameter_cov[east, east] + on_dem[1].photo_sigma[3] ** 2
@@ -314,7 +318,18 @@ def test_a_calibration_stores_its_uncertainty_and_old_files_propagate_metadata_s
     ground = mapping.GroundSpec(Ground.PLANE)
     mapper = mapping.mapper_for(metas[2], doc, ground, drone.epsg)
     calibrated = mapping.error_model(mapper, doc, ground)
-    assert calibrated.source == "calibration" and calibrated.photo_widening > 1.0
+    assert calibrated.source == "calibration"
+    # The tilt and the heading σ each come from the four photos (and the
+    # prior's one): their degrees of freedom split the pooled count, and
+    # each is widened by its own.
+    photo = doc["uncertainty"]["photo_sigma"]
+    assert photo["tilt_dof"] + photo["heading_dof"] == pytest.approx(photo["attitude_dof"])
+    assert calibrated.photo_dof[:2] == (photo["tilt_dof"], photo["heading_dof"])
+    widened = np.diag(calibrated.input_cov())[len(uncertainty.NAMES):][:3]
+    ratio = widened / np.square(calibrated.photo_sigma[:3])
+    np.testing.assert_allclose(ratio, [uncertainty.widening_factor(photo["tilt_dof"])] * 2
+                               + [uncertainty.widening_factor(photo["heading_dof"])])
+    assert ratio[2] > ratio[0] > 1.0
     old = cf.read_calibration(os.path.join(os.path.dirname(__file__), "fixtures",
                                            fx.FIXTURES["rigorous_v2"]))
     assert mapping.error_model(mapping.mapper_for(metas[2], old, ground, drone.epsg), old,
@@ -344,3 +359,40 @@ def test_the_paper_method_offers_the_radius_of_its_residuals():
     np.testing.assert_allclose(e.h95_m, radius)
     assert np.isnan(e.major_m).all() and np.isnan(e.z95_m).all()
     assert np.isnan(mapping.pixel_errors_px95(mapper, doc, ground, [[0.0, 0.0, 0.0]], [True]))
+
+
+def test_an_rtk_flights_held_offset_takes_what_the_references_said_of_it(tmp_path):
+    # An RTK nadir survey: the references in the ground's frame show no
+    # clear offset of the flight's base (adjustment.trusted_significance),
+    # so the offset is held — with the σ its fit gave it, which together
+    # with the base's a-priori σ bounds it tighter than the metadata alone.
+    import scenarios
+
+    result = scenarios.nadir_rtk_footprints(tmp_path)[-1]
+    assert not set(adjustment.OFFSETS) & set(result.free)
+    unc = result.to_doc()["uncertainty"]
+    held = unc["held_sigma"]
+    assert set(adjustment.OFFSETS) <= set(held)
+    # Horizontally the four footprints bound it to decimetres; its height
+    # trades with the focal over flat ground, and cancels on the metadata
+    # plane.
+    assert all(0.0 < held[n] < 0.5 for n in ("offset_east_m", "offset_north_m"))
+    photo_sigma = unc["photo_sigma"]
+    assert photo_sigma["tilt_dof"] + photo_sigma["heading_dof"] == pytest.approx(
+        photo_sigma["attitude_dof"])
+    # Nadir: the boresight about the optical axis is the heading's taker.
+    assert photo_sigma["heading_dof"] == pytest.approx(len(result.photos) + 1 - 1, abs=0.01)
+
+    meta = photo(tmp_path, rtk_flag=50, rtk_std=(0.01, 0.01, 0.02))
+    calibrated = uncertainty.calibration_error_model(meta, result.to_doc(), "dewarp", False)
+    prior = uncertainty.metadata_error_model(meta, "dewarp", False)
+    east = adjustment.NAMES.index("offset_east_m")
+    combined = 1.0 / math.sqrt(1.0 / held["offset_east_m"] ** 2
+                               + 1.0 / uncertainty.RTK_FRAME_HORIZONTAL_SIGMA_M ** 2)
+    # Only the offset's own variance is compared: the transfer through the
+    # held sensitivity adds nothing to the held parameter's diagonal.
+    assert calibrated.parameter_cov[east, east] == pytest.approx(combined ** 2, rel=1e-9)
+    assert calibrated.parameter_cov[east, east] < prior.parameter_cov[east, east]
+    on_plane = uncertainty.calibration_error_model(meta, result.to_doc(), "dewarp", True)
+    up = adjustment.NAMES.index("offset_up_m")
+    assert on_plane.parameter_cov[up, up] == 0.0

@@ -457,7 +457,7 @@ class _Check:
         if photo.get("position_m") is not None:
             self.vector(photo["position_m"], "uncertainty.photo_sigma.position_m",
                         [_MAX_POSITION_SIGMA_M] * 3, lowest=0.0)
-        for key in ("attitude_dof", "position_dof"):
+        for key in ("attitude_dof", "tilt_dof", "heading_dof", "position_dof"):
             if photo.get(key) is not None:
                 self.number(photo[key], "uncertainty.photo_sigma." + key, 0.0, _MAX_DOF)
 

@@ -730,8 +730,8 @@ NO_INFORMATION = 1e-9  # a parameter's data precision below this: the data say n
 
 # The shared parameters that take a part of the photos' own attitude errors,
 # and of their position errors (scale_dof).
-ATTITUDE_PARAMETERS = ("boresight_x_rad", "boresight_y_rad", "boresight_z_rad",
-                       "level_east_rad", "level_north_rad", "gimbal_follow")
+BORESIGHTS = ("boresight_x_rad", "boresight_y_rad", "boresight_z_rad")
+ATTITUDE_PARAMETERS = BORESIGHTS + ("level_east_rad", "level_north_rad", "gimbal_follow")
 POSITION_PARAMETERS = OFFSETS + ("time_offset_s",)
 
 
@@ -753,6 +753,31 @@ def scale_dof(problem: Problem, free, group, estimate_position) -> float:
             return math.inf
         takers = POSITION_PARAMETERS
     return 3 * (photos + PRIOR_DOF) - sum(bool(free[_COLUMN[name]]) for name in takers)
+
+
+def attitude_dof_split(problem: Problem, free) -> tuple:
+    """``scale_dof`` of the attitude split into its two variance components
+    as error propagation sees them (core.rigorous.uncertainty): the tilt —
+    two angles per reference photo and per PRIOR_DOF — and the heading —
+    one angle per photo and per PRIOR_DOF —, each less the free shared
+    parameters that take a part of it.  A level tilt or the gimbal follow
+    takes a tilt; a boresight turns the camera about one of its own axes,
+    a unit vector a in east-north-up whose rotation is a_e·(about east) +
+    a_n·(about north) + a_u·(about up): it takes a_u² of a heading and the
+    rest of a tilt (boresight_z_rad all of the heading on a nadir camera;
+    sin² of the depression of an oblique one's; a_u averaged over the
+    observations).  (tilt, heading); their sum is ``scale_dof``'s."""
+    photos = int(problem.observed.sum()) + PRIOR_DOF
+    up_share = np.mean(np.square(problem.R[:, 2, :]), axis=0)   # per camera axis x, y, z
+    heading = tilt = 0.0
+    for name in ATTITUDE_PARAMETERS:
+        if not free[_COLUMN[name]]:
+            continue
+        axis = BORESIGHTS.index(name) if name in BORESIGHTS else None
+        share = 0.0 if axis is None else float(up_share[axis])
+        heading += share
+        tilt += 1.0 - share
+    return 2 * photos - tilt, photos - heading
 
 
 def bias_test(problem: Problem, solution: Solution, free, group, nu=math.inf) -> tuple:

@@ -66,10 +66,12 @@ from .adjustment import (
     ATTITUDE_PRIOR_RAD,
     FLIGHT_BIASES,
     NAMES,
+    OFFSETS,
     POSITION_PARAMETERS,
     RTK_FIXED,
     SCALE,
     Problem,
+    attitude_dof_split,
     bias_test,
     free_resection,
     held_sensitivity,
@@ -526,7 +528,8 @@ def _uncertainty(metas, problem, solution, free, held_sigma) -> Optional[dict]:
         estimate_position, problem.observed,
         scale_dof(problem, free, attitude, estimate_position),
         scale_dof(problem, free, position, estimate_position),
-        [n for n, f in zip(NAMES, free) if not f], sensitivity)
+        [n for n, f in zip(NAMES, free) if not f], sensitivity,
+        attitude_dof_split(problem, free))
 
 
 def _nothing_learnt_reason(misfit) -> str:
@@ -864,8 +867,9 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     estimate_position = np.array([m.rtk_flag != RTK_FIXED for m in metas])
     significance = trusted_significance(metas)
     free = allowed.copy()
+    dropped_sigma = np.full(len(NAMES), np.nan)
     sol = _fit_determined(problem, free, np.zeros(len(NAMES)), photo_sigma, None, 3,
-                          estimate_position, significance, feedback)
+                          estimate_position, significance, feedback, dropped_sigma)
     drop = np.zeros(len(NAMES), dtype=bool)
     tested_sigma = np.full(len(NAMES), np.nan)
     tested_sigma[free] = np.sqrt(np.clip(np.diag(sol.cov), 0.0, None)) * SCALE[free]
@@ -886,18 +890,25 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     if drop.any():
         free = allowed & ~drop
         sol = _fit_determined(problem, free, np.where(drop, 0.0, sol.p), sol.photo_sigma,
-                              sol.e, 1, estimate_position, significance, feedback)
+                              sol.e, 1, estimate_position, significance, feedback,
+                              dropped_sigma)
     held = {NAMES[k]: float(tested_sigma[k]) for k in np.nonzero(drop)[0]
             if np.isfinite(tested_sigma[k])}
+    # An RTK flight's offset held because the references did not show it
+    # clearly (adjustment.trusted_significance): the σ they gave it.
+    for k in (NAMES.index(n) for n in OFFSETS):
+        if not free[k] and allowed[k] and significance[k] > 0 and np.isfinite(dropped_sigma[k]):
+            held[NAMES[k]] = float(dropped_sigma[k])
     return sol, free, held
 
 
 def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
-                    significance, feedback):
+                    significance, feedback, dropped_sigma):
     """Solve, then hold fixed the worst determined parameter (``free`` is
     changed in place) and solve again, until all left are determined.  The
     first solve estimates the variance components in ``rounds``, the
-    others refine them in one."""
+    others refine them in one.  ``dropped_sigma`` (len(NAMES), physical
+    units) gets the σ each parameter had in the fit that held it."""
     while True:
         if _canceled(feedback):
             raise CalibrationError(QT_TRANSLATE_NOOP("core", "cancelled"))
@@ -908,6 +919,8 @@ def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
         drop = worst_determined(sol.cov, free, sol.p, significance)
         if drop is None:
             return sol
+        column = int(np.sum(free[:drop]))
+        dropped_sigma[drop] = math.sqrt(max(float(sol.cov[column, column]), 0.0)) * SCALE[drop]
         free[drop] = False
         p = sol.p.copy()
         p[drop] = 0.0

@@ -134,6 +134,17 @@ BORESIGHT_SIGMA_RAD = 0.3 * DEG
 # 2008: 9 m horizontal, 15 m vertical at 95 %) → 3.6 m.
 GNSS_HORIZONTAL_SIGMA_M = 2.1
 GNSS_VERTICAL_SIGMA_M = 3.6
+# An RTK fix is centimetres from its base, but the flight is only as far
+# from the ground's frame as its base is: a mobile base set up on an
+# unsurveyed point takes its own single-point fix (DJI D-RTK 2
+# specifications: 1.5 m RMS horizontal → 1.06 m per axis, 3.0 m RMS
+# vertical), and a base or network in a plate-fixed national frame is off
+# a global (ITRF/WGS 84) DEM by the plate's drift since the frame's epoch
+# (ETRS89: 2.5 cm a year since 1989).  The metadata cannot say which: the
+# base's specification is the flight's common position error (a calibration
+# on references in the ground's frame measures it).
+RTK_FRAME_HORIZONTAL_SIGMA_M = 1.5 / math.sqrt(2.0)
+RTK_FRAME_VERTICAL_SIGMA_M = 3.0
 # The camera's height above the take-off ground (the metadata plane's
 # Z = absolute − relative altitude: a bias of the absolute altitude moves
 # both and cancels): DJI's hovering accuracy, vertical ±0.5 m with GNSS
@@ -174,14 +185,19 @@ class ErrorModel:
     units (rad, focal fraction, m, px, k1, fraction, s) — the shared
     parameters' covariance; ``photo_sigma`` (6,) the σ of the photo's own
     errors (rad about east, north, up; m east, north, up) and
-    ``photo_widening`` a factor on their variance (the few-degrees-of-freedom
-    widening of a σ estimated from few photos); ``pixel_sigma_px``;
+    ``photo_dof`` (3,) the degrees of freedom each of their variance
+    components — the tilt (east and north), the heading, the position — was
+    estimated with (``math.inf``: known, e.g. a-priori σ), each component's
+    variance widened by ``widening_factor`` of its own degrees of freedom
+    (the tilt's and the heading's σ are estimated apart, from a few photos
+    each: one pooled count would overstate what each is known to);
+    ``pixel_sigma_px``;
     ``ground_sigma_m`` the σ of the ground's height; ``source`` says where
     the σ came from ("calibration" or "metadata")."""
 
     parameter_cov: np.ndarray
     photo_sigma: np.ndarray
-    photo_widening: float = 1.0
+    photo_dof: tuple = (math.inf, math.inf, math.inf)
     pixel_sigma_px: float = DEFAULT_PIXEL_SIGMA_PX
     ground_sigma_m: float = 0.0
     source: str = "metadata"
@@ -191,7 +207,9 @@ class ErrorModel:
         k = len(COLUMNS)
         cov = np.zeros((k, k))
         cov[:_P, :_P] = self.parameter_cov
-        cov[_P:_E, _P:_E] = np.diag(np.square(self.photo_sigma) * self.photo_widening)
+        tilt, heading, position = (widening_factor(v) for v in self.photo_dof)
+        widening = np.array([tilt, tilt, heading, position, position, position])
+        cov[_P:_E, _P:_E] = np.diag(np.square(self.photo_sigma) * widening)
         cov[_PIXEL, _PIXEL] = cov[_PIXEL + 1, _PIXEL + 1] = self.pixel_sigma_px ** 2
         cov[_GROUND, _GROUND] = self.ground_sigma_m ** 2
         return cov
@@ -206,14 +224,14 @@ def prior_parameter_sigma(meta, interior_source: str, on_metadata_plane: bool,
                           level_tilt: bool) -> np.ndarray:
     """The a-priori σ (len(NAMES),) of the shared parameters for a photo of
     this metadata class: what a parameter no calibration determined may be
-    off by.  The position offset is the flight's common GNSS error; for an
-    RTK fix it is in the photo's own σ (``metadata_sigma``), so zero here;
-    on the metadata plane its vertical part cancels (the plane moves with
-    the camera)."""
+    off by.  The position offset is the flight's common GNSS error — for an
+    RTK fix its base's (RTK_FRAME_*_SIGMA_M); on the metadata plane its
+    vertical part cancels (the plane moves with the camera)."""
     focal, principal, k1 = interior_sigma(interior_source)
     rtk = meta.rtk_flag == adjustment.RTK_FIXED
-    horizontal = 0.0 if rtk else GNSS_HORIZONTAL_SIGMA_M
-    vertical = 0.0 if rtk or on_metadata_plane else GNSS_VERTICAL_SIGMA_M
+    horizontal = RTK_FRAME_HORIZONTAL_SIGMA_M if rtk else GNSS_HORIZONTAL_SIGMA_M
+    vertical = 0.0 if on_metadata_plane else (
+        RTK_FRAME_VERTICAL_SIGMA_M if rtk else GNSS_VERTICAL_SIGMA_M)
     values = {"boresight_x_rad": BORESIGHT_SIGMA_RAD, "boresight_y_rad": BORESIGHT_SIGMA_RAD,
               "boresight_z_rad": BORESIGHT_SIGMA_RAD, "focal_scale": focal,
               "offset_east_m": horizontal, "offset_north_m": horizontal,
@@ -256,8 +274,8 @@ def metadata_error_model(meta, interior_source: str, on_metadata_plane: bool,
         sigma[[NAMES.index(n) for n in adjustment.OFFSETS]] /= math.sqrt(2.0)
         split = np.array([True, True, not on_metadata_plane])
         photo[3:] = np.where(split, photo[3:] / math.sqrt(2.0), photo[3:])
-    return ErrorModel(np.diag(sigma ** 2), photo, 1.0, pixel_sigma_px, ground_sigma_m,
-                      "metadata")
+    return ErrorModel(np.diag(sigma ** 2), photo, (math.inf,) * 3, pixel_sigma_px,
+                      ground_sigma_m, "metadata")
 
 
 def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_plane: bool,
@@ -279,9 +297,20 @@ def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_p
         return metadata_error_model(meta, interior_source, on_metadata_plane, pixel_sigma_px,
                                     ground_sigma_m)
     sigma = prior_parameter_sigma(meta, interior_source, on_metadata_plane, level_tilt=True)
+    flat = ~np.isfinite(adjustment.PRIOR_SIGMA)
     for name, value in unc.get("held_sigma", {}).items():
         if name in NAMES:
-            sigma[NAMES.index(name)] = float(value)
+            k = NAMES.index(name)
+            # A flight bias's σ was fitted against its prior already; a
+            # parameter without one in the fit (an RTK flight's offset, held
+            # because the references showed none clearly) combines what the
+            # data said with the a-priori σ (zero stays zero: an error that
+            # cancels, the vertical on the metadata plane).
+            if not flat[k]:
+                sigma[k] = float(value)
+            elif sigma[k] > 0.0:
+                sigma[k] = 1.0 / math.sqrt(1.0 / max(float(value), 1e-12) ** 2
+                                           + 1.0 / sigma[k] ** 2)
     names = list(unc["covariance"]["names"])
     idx = [NAMES.index(n) for n in names]
     # A held parameter off by h leaves the fitted ones off by K·h (the fit
@@ -300,6 +329,17 @@ def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_p
     cov[np.ix_(idx, idx)] += np.asarray(unc["covariance"]["matrix"], dtype=float)
     photo = unc["photo_sigma"]
     attitude = np.asarray(photo["attitude_rad"], dtype=float)
+    # The tilt is one variance component (the attitude reference's roll and
+    # pitch errors are of one kind — the sources give one σ for both — and a
+    # gimbal's heading turns them into east and north alike): the two axes'
+    # estimates pooled, their degrees of freedom added.  Files without the
+    # split (``tilt_dof``, ``heading_dof``) give the pooled ``attitude_dof``
+    # to each.
+    tilt = math.sqrt(0.5 * (attitude[0] ** 2 + attitude[1] ** 2))
+    attitude = np.array([tilt, tilt, attitude[2]])
+    pooled = _dof(photo.get("attitude_dof"))
+    tilt_dof, heading_dof = (pooled if math.isinf(pooled) or photo.get(key) is None
+                             else _dof(photo[key]) for key in ("tilt_dof", "heading_dof"))
     if meta.rtk_flag == adjustment.RTK_FIXED or photo.get("position_m") is None:
         position = metadata_photo_sigma(meta, False)[3:]
         position_dof = math.inf
@@ -308,10 +348,9 @@ def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_p
         position_dof = _dof(photo.get("position_dof"))
     if on_metadata_plane:
         position = np.array([position[0], position[1], RELATIVE_ALTITUDE_SIGMA_M])
-    widening = max(widening_factor(_dof(photo.get("attitude_dof"))),
-                   widening_factor(position_dof))
-    return ErrorModel(cov, np.concatenate([attitude, position]), widening, pixel_sigma_px,
-                      ground_sigma_m, "calibration")
+    return ErrorModel(cov, np.concatenate([attitude, position]),
+                      (tilt_dof, heading_dof, position_dof), pixel_sigma_px, ground_sigma_m,
+                      "calibration")
 
 
 def _dof(value) -> float:
@@ -607,7 +646,8 @@ def pixel_cov_of_ground_points(model, correction, meta, errors: ErrorModel, col,
 def uncertainty_doc(solution_cov_phys: np.ndarray, free_names, held_sigma: dict,
                     photo_sigma: np.ndarray, estimate_position: np.ndarray, used: np.ndarray,
                     attitude_dof: float, position_dof: float, held_names=(),
-                    sensitivity: Optional[np.ndarray] = None) -> dict:
+                    sensitivity: Optional[np.ndarray] = None,
+                    attitude_split=(math.inf, math.inf)) -> dict:
     """What the calibration file stores for propagation (version 3):
     ``covariance`` of the fitted parameters (``names`` as ``free``, matrix in
     physical units), ``held_sigma`` (σ of held flight biases the fit
@@ -615,7 +655,8 @@ def uncertainty_doc(solution_cov_phys: np.ndarray, free_names, held_sigma: dict,
     the fitted parameters, columns ``names`` the held ones), ``photo_sigma``
     (the photos' own attitude σ, rad; the estimated GNSS position σ, m, or
     None when every photo had an RTK fix; the degrees of freedom of each,
-    None for known).
+    None for known, and the attitude's split into the tilt's and the
+    heading's, ``attitude_split`` = adjustment.attitude_dof_split).
 
     The photos' σ are the calibration's REML estimates with the a-priori σ
     counted as adjustment.PRIOR_DOF photos — the adjustment's own a-priori
@@ -647,6 +688,8 @@ def uncertainty_doc(solution_cov_phys: np.ndarray, free_names, held_sigma: dict,
         "photo_sigma": {
             "attitude_rad": [float(v) for v in attitude],
             "attitude_dof": None if math.isinf(attitude_dof) else float(attitude_dof),
+            "tilt_dof": None if math.isinf(attitude_split[0]) else float(attitude_split[0]),
+            "heading_dof": None if math.isinf(attitude_split[1]) else float(attitude_split[1]),
             "position_m": None if position is None else [float(v) for v in position],
             "position_dof": None if position is None or math.isinf(position_dof)
             else float(position_dof)},

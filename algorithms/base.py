@@ -581,3 +581,53 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                 skipped += 1
                 feedback.reportError(skip_text(meta, internal_error(meta.photo)), False)
         return skipped
+
+    def map_photos_batched(self, setup: MappingSetup, feedback, prepare, work,
+                           chunk_size: int, start=10.0, span=90.0, on_cancel=None) -> int:
+        """``map_photos`` for work that is cheaper for many photos at once:
+        per chunk of ``chunk_size`` photos, their mappers, then
+        ``prepare(mappers)`` once (one item per mapper), then ``work(meta,
+        mapper, item)`` photo by photo.  Skips, cancel (asked once per
+        photo, as there) and "Skipped <photo>: <reason>" lines (in the
+        photos' order, whichever step refused the photo) are
+        ``map_photos``'s; progress about 200 times in a run.  Returns how
+        many photos were skipped."""
+        metas = setup.metas
+        n = max(len(metas), 1)
+        step = max(n // 200, 1)
+        skipped = 0
+        for first in range(0, len(metas), chunk_size):
+            chunk = metas[first:first + chunk_size]
+            mappers, reasons = [], []
+            for meta in chunk:
+                mapper = reason = None
+                try:
+                    mapper = setup.mapper(meta)
+                except DirectGeoError as err:
+                    reason = user_message(err)
+                except Exception:  # a bug: this photo ends, the run goes on
+                    reason = internal_error(meta.photo)
+                mappers.append(mapper)
+                reasons.append(reason)
+            items = iter(prepare([m for m in mappers if m is not None]))
+            for k, (meta, mapper, reason) in enumerate(zip(chunk, mappers, reasons), first):
+                if feedback.isCanceled():
+                    raise on_cancel() if on_cancel else QgsProcessingException(
+                        self.tr("Cancelled."))
+                if k % step == 0:
+                    feedback.setProgress(start + span * k / n)
+                if mapper is not None:
+                    item = next(items)
+                    try:
+                        work(meta, mapper, item)
+                    except DirectGeoError as err:
+                        reason = user_message(err)
+                    except QgsProcessingException:
+                        raise
+                    except Exception:  # a bug: this photo ends, the run goes on
+                        reason = internal_error(meta.photo)
+                if reason is not None:
+                    skipped += 1
+                    feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, reason),
+                                         False)
+        return skipped

@@ -7,7 +7,6 @@ from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
     QgsGeometry,
-    QgsPointXY,
     QgsProcessing,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
@@ -22,10 +21,28 @@ from ..adapter.fields import (
     make_fields,
     qdatetime,
 )
-from ..core import mapping
+from ..core import footprints, mapping
 from ..core.codes import Method
 from ..core.errors import QT_TRANSLATE_NOOP, ModelError
 from .base import MappingAlgorithm
+
+# Photos mapped at once (core.footprints), and features written at once.
+CHUNK_PHOTOS = footprints.CHUNK_PHOTOS
+# Well-known binary of a 2-D polygon with one ring: byte order (little
+# endian), type 3, one ring, its point count, then x, y per point.
+_WKB_POLYGON = np.array([1], dtype="u1").tobytes() + np.array([3, 1], dtype="<u4").tobytes()
+
+
+def polygon(vertices) -> QgsGeometry:
+    """The closed ring through ``vertices`` (K, 2+) as a polygon, built
+    from its WKB (one call instead of a QgsPointXY per vertex)."""
+    ring = np.empty((len(vertices) + 1, 2), dtype="<f8")
+    ring[:-1] = vertices[:, :2]
+    ring[-1] = ring[0]
+    geometry = QgsGeometry()
+    geometry.fromWkb(_WKB_POLYGON + np.array([len(ring)], dtype="<u4").tobytes()
+                     + ring.tobytes())
+    return geometry
 
 
 class FootprintsAlgorithm(MappingAlgorithm):
@@ -76,17 +93,23 @@ class FootprintsAlgorithm(MappingAlgorithm):
         to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
         written = []
 
-        def footprint(meta, mapper):
-            vertices, clipped = mapper.footprint(max_range)
+        def feature(meta, mapper, batched):
+            """The photo's feature, from its ``core.footprints.Footprint``
+            or, where that is None, from the per-photo path."""
+            if batched is None:
+                vertices, clipped = mapper.footprint(max_range)
+            else:
+                vertices, clipped = batched.vertices, batched.clipped
             if not np.isfinite(vertices).all():
                 raise ModelError(QT_TRANSLATE_NOOP("core", "its footprint misses the ground"))
-            ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
-            geometry = QgsGeometry.fromPolygonXY([ring + ring[:1]])
+            geometry = polygon(vertices)
             area = geometry.area()
-            if not (math.isfinite(area) and qgis_io.transform_geometry(geometry, to_target)):
+            # Without a transform every vertex is the finite one just checked.
+            if not (math.isfinite(area) and (to_target.isShortCircuited() or
+                                             qgis_io.transform_geometry(geometry, to_target))):
                 raise ModelError(QT_TRANSLATE_NOOP(
                     "core", "its footprint has no finite coordinates in the output CRS"))
-            gsd = mapper.gsd_m()
+            gsd = mapper.gsd_m() if batched is None else batched.gsd_m
             feature = QgsFeature(fields)
             feature.setGeometry(geometry)
             cam = mapper.position
@@ -96,16 +119,32 @@ class FootprintsAlgorithm(MappingAlgorithm):
                       "clipped" if clipped else None, float(cam[0]), float(cam[1]),
                       float(cam[2]), meta.path,
                       mapping.footprint_error_max_m(mapper, setup.doc, setup.ground, settings,
-                                                    max_range_m=max_range)]
+                                                    max_range_m=max_range)
+                      if batched is None else batched.error_max_m]
             if paper:
                 basis = mapper.attributes()
                 values += [basis.get(name) for name, _ in PAPER_BASIS_FIELDS]
             feature.setAttributes([finite_or_none(v) for v in values])
-            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
             written.append(meta.photo)
+            return feature
 
-        skipped = self.skipped + self.map_photos(
-            setup, feedback, footprint, on_cancel=lambda: self.cancelled(sink, dest_id))
+        features = []
+
+        def add(meta, mapper, batched):
+            features.append(feature(meta, mapper, batched))
+            if len(features) == CHUNK_PHOTOS:
+                flush()
+
+        def flush():
+            sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
+            features.clear()
+
+        skipped = self.skipped + self.map_photos_batched(
+            setup, feedback,
+            lambda mappers: footprints.footprints(mappers, setup.doc, setup.ground, settings,
+                                                  max_range),
+            add, CHUNK_PHOTOS, on_cancel=lambda: self.cancelled(sink, dest_id))
+        flush()
         count = len(written)
         feedback.pushInfo(self.tr("{0} footprints, {1} photos skipped").format(count, skipped))
         styles.style_on_load(self, context, dest_id, "fill", styles.FOOTPRINT)

@@ -135,14 +135,14 @@ def test_a_bug_in_one_photo_ends_that_photo_with_one_line_and_logs_its_traceback
     folder.mkdir()
     for name in ("a.jpg", "b.jpg", "c.jpg"):
         write_photo(folder / name, PhotoSpec())
-    real = mapping.RigorousMapper.footprint
+    real = mapping.RigorousMapper.__init__
 
-    def broken_for_b(self, *args, **kwargs):  # a planted bug, as a real one would be
-        if self.meta.photo == "b.jpg":
+    def broken_for_b(self, meta, *args, **kwargs):  # a planted bug, as a real one would be
+        if meta.photo == "b.jpg":
             raise ZeroDivisionError("planted")
-        return real(self, *args, **kwargs)
+        real(self, meta, *args, **kwargs)
 
-    monkeypatch.setattr(mapping.RigorousMapper, "footprint", broken_for_b)
+    monkeypatch.setattr(mapping.RigorousMapper, "__init__", broken_for_b)
     feedback = RecordingFeedback()
     result = run_alg("footprints", {"PHOTOS": str(folder), "OUTPUT": "memory:"}, feedback)
     assert (result["COUNT"], result["SKIPPED"]) == (2, 1)

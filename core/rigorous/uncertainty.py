@@ -491,6 +491,105 @@ def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
     return Propagation(points, ok, jac, cov, flags)
 
 
+def propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m, col, row,
+                              max_range_m=terrain.DEFAULT_MAX_RANGE_M) -> np.ndarray:
+    """``propagate``'s covariances (N, P, 3, 3) of the same pixels (col,
+    row) (P,) of N photos of one camera (``models`` sharing one
+    ``Intrinsics`` and ``correction``, made from ``metas``), each on its own
+    level plane z = ``ground_z_m`` (N,), under the input covariances
+    ``input_covs`` (N, K, K) (``ErrorModel.input_cov``): NaN where
+    ``propagate`` gives none.  The same arithmetic as ``_ground_jacobian``
+    and ``propagate`` photo by photo, as arrays over the photos — the pixel's
+    undistortion and its Jacobian once for all — so each photo's result is
+    that of ``propagate`` to rounding (tests/test_footprints_batch.py); a
+    footprint's outline of a thousand photos costs what a few photos did."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return _propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m,
+                                          col, row, max_range_m)
+
+
+def _propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m, col, row,
+                               max_range_m):
+    col = np.ravel(np.asarray(col, dtype=float))
+    row = np.ravel(np.asarray(row, dtype=float))
+    intr = models[0].intrinsics
+    n_photos, n_pts = len(models), len(col)
+    R = np.stack([m.R_enu_from_cam for m in models])              # (N, 3, 3)
+    position = np.stack([m.position for m in models])             # (N, 3)
+    z_m = np.asarray(ground_z_m, dtype=float)
+    # The pixels' undistorted image points: as projection._cast_on_plane and
+    # _ground_jacobian make them (the same call, so the same numbers).
+    xd = (col - intr.cx) / intr.fx
+    yd = (row - intr.cy) / intr.fy
+    x, y = camera.undistort(intr, xd, yd, use_table=False)
+    u = np.column_stack([x, y, np.ones(n_pts)])                   # (P, 3)
+    # The ground points (projection._cast_on_plane): unit rays, plane hit.
+    inv_norm = 1.0 / np.sqrt(x * x + y * y + 1.0)
+    unit_rays = np.einsum("nkj,pj->npk", R, u) * inv_norm[None, :, None]
+    dz = unit_rays[..., 2]
+    rng = (z_m[:, None] - position[:, None, 2]) / dz
+    ok = (dz < -1e-12) & (rng >= 0.0) & (rng <= max_range_m)
+    rng = np.where(ok, rng, np.nan)
+    points = position[:, None, :] + unit_rays * rng[..., None]   # (N, P, 3)
+    # _ground_jacobian on a level plane: the normal is (0, 0, 1).
+    w = np.einsum("nkj,pj->npk", R, u)                            # R·u, (N, P, 3)
+    nw = w[..., 2]
+    offset = points - position[:, None, :]
+    t = np.einsum("npi,npi->np", offset, w) / np.einsum("npi,npi->np", w, w)
+    sin_incidence = np.abs(nw) / np.linalg.norm(w, axis=-1)
+    r2 = x * x + y * y
+    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
+    radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+    dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
+    j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
+    j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
+    j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
+    det = j11 * j22 - j12 * j12
+    inv = np.empty((n_pts, 2, 2))
+    inv[:, 0, 0], inv[:, 0, 1], inv[:, 1, 0], inv[:, 1, 1] = j22, -j12, -j12, j11
+    inv /= det[:, None, None]
+    s1 = correction.focal_scale
+    ref = correction.reference_size
+    scale_col = intr.width / ref[0] if ref else 1.0
+    scale_row = intr.height / ref[1] if ref else 1.0
+    dd = np.zeros((n_pts, 2, 6))
+    dd[:, 0, 0], dd[:, 1, 0] = -xd / s1, -yd / s1
+    dd[:, 0, 1] = -scale_col / intr.fx
+    dd[:, 1, 2] = -scale_row / intr.fy
+    dd[:, 0, 3] = 1.0 / intr.fx
+    dd[:, 1, 4] = 1.0 / intr.fy
+    dd[:, 0, 5], dd[:, 1, 5] = -x * r2, -y * r2
+    k = len(COLUMNS)
+    dw = np.zeros((n_photos, n_pts, 3, k))
+    dw[..., _INTERIOR] = np.einsum("nij,pjk->npik", R[:, :, :2], inv @ dd)
+    dw[..., _BORESIGHT] = np.einsum("nkij,pj->npik", R[:, None] @ _SKEW_AXES[None], u)
+    motion = [_motion(m.flight_yaw, m.flight_pitch, m.flight_roll, m.speed_ned,
+                      model.convergence_deg) for m, model in zip(metas, models)]
+    grid = np.empty((n_photos, 6, 3, 3))
+    grid[:, :2] = _SKEW_AXES[:2]
+    grid[:, 2] = [_skew(beta) for beta, _ in motion]
+    grid[:, 3:] = _SKEW_AXES
+    dw[..., _GRID] = np.einsum("nkij,npj->npik", grid, w)
+    shift = np.zeros((n_photos, 3, k))
+    shift[:, :, _SHIFT] = np.eye(3)[None, :, [0, 1, 2, 0, 0, 1, 2]]
+    shift[:, :, _SHIFT[3]] = [velocity for _, velocity in motion]
+    # (I − w·nᵀ/(n·w))·v for every column v of dC + t·dw (n = (0, 0, 1)).
+    jac = shift[:, None] + t[..., None, None] * dw
+    jac -= (w / nw[..., None])[..., None] * jac[..., 2, None, :]
+    jac[..., _GROUND] = w / nw[..., None]
+    # propagate: the covariance, then no bar where the linear one would lie.
+    jac = np.where(ok[..., None, None] & np.isfinite(jac), jac, 0.0)
+    cov = (jac @ np.asarray(input_covs, dtype=float)[:, None]) @ np.swapaxes(jac, -1, -2)
+    unit = np.where(ok[..., None], offset / rng[..., None], 0.0)
+    range_sigma = np.sqrt(np.einsum("npi,npij,npj->np", unit, np.nan_to_num(cov), unit))
+    slope_unknown = ok & ~np.isfinite(sin_incidence)
+    grazing = ok & ~slope_unknown & (sin_incidence < math.sin(math.radians(GRAZING_MIN_DEG)))
+    nonlinear = ok & ~slope_unknown & ~grazing & ~(range_sigma <= MAX_RELATIVE_RANGE_ERROR * rng)
+    overflow = ok & ~np.all(np.isfinite(cov.reshape(n_photos, n_pts, -1)), axis=-1)
+    cov[~ok | slope_unknown | grazing | nonlinear | overflow] = np.nan
+    return cov
+
+
 # -- summaries -----------------------------------------------------------------
 @dataclass
 class ErrorSummary:

@@ -561,15 +561,21 @@ def _propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m
     dd[:, 0, 5], dd[:, 1, 5] = -x * r2, -y * r2
     k = len(COLUMNS)
     dw = np.zeros((n_photos, n_pts, 3, k))
-    dw[..., _INTERIOR] = np.einsum("nij,pjk->npik", R[:, :, :2], inv @ dd)
-    dw[..., _BORESIGHT] = np.einsum("nkij,pj->npik", R[:, None] @ _SKEW_AXES[None], u)
+    dw[..., _INTERIOR] = R[:, None, :, :2] @ (inv @ dd)[None]
+    dw[..., _BORESIGHT] = R[:, None] @ np.einsum("kij,pj->pik", _SKEW_AXES, u)[None]
     motion = [_motion(m.flight_yaw, m.flight_pitch, m.flight_roll, m.speed_ned,
                       model.convergence_deg) for m, model in zip(metas, models)]
-    grid = np.empty((n_photos, 6, 3, 3))
-    grid[:, :2] = _SKEW_AXES[:2]
-    grid[:, 2] = [_skew(beta) for beta, _ in motion]
-    grid[:, 3:] = _SKEW_AXES
-    dw[..., _GRID] = np.einsum("nkij,npj->npik", grid, w)
+    # [a]×·w for the grid-frame axes a (east, north, the body lean β, east,
+    # north, up), written out as cross products.
+    beta = np.array([b for b, _ in motion])[:, None, :]
+    w0, w1, w2 = w[..., 0], w[..., 1], w[..., 2]
+    zero = np.zeros_like(w0)
+    lean = np.stack([beta[..., 1] * w2 - beta[..., 2] * w1, beta[..., 2] * w0 - beta[..., 0] * w2,
+                     beta[..., 0] * w1 - beta[..., 1] * w0], -1)
+    east = np.stack([zero, -w2, w1], -1)
+    north = np.stack([w2, zero, -w0], -1)
+    dw[..., _GRID] = np.stack([east, north, lean, east, north, np.stack([-w1, w0, zero], -1)],
+                              -1)
     shift = np.zeros((n_photos, 3, k))
     shift[:, :, _SHIFT] = np.eye(3)[None, :, [0, 1, 2, 0, 0, 1, 2]]
     shift[:, :, _SHIFT[3]] = [velocity for _, velocity in motion]

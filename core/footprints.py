@@ -22,10 +22,11 @@ from . import mapping
 from .geometry import camera, terrain
 from .rigorous import projection, uncertainty
 
-# Photos cast at once: the error propagation's Jacobians of a chunk (32
-# pixels × 3 × 23 columns × 8 bytes each, and a few temporaries) stay
-# within some tens of megabytes.
-CHUNK_PHOTOS = 256
+# Photos cast at once: enough that numpy's per-call overhead is spread
+# thin, few enough that the error propagation's Jacobians (32 pixels × 3 ×
+# 23 columns × 8 bytes per photo, and their temporaries) stay in the CPU's
+# cache — 64 photos took a quarter less time per photo than 256.
+CHUNK_PHOTOS = 64
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,8 @@ from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.geometry.camera import intrinsics_from_metadata
 from .base import DirectGeoAlgorithm
 
+BATCH = 256  # features added to the sink at once
+
 
 def metadata_attributes(meta):
     """The attribute values of a photo's feature, in PHOTO_FIELDS order (None = NULL;
@@ -88,16 +90,21 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
             QgsCoordinateReferenceSystem("EPSG:4326"))
         feedback.pushInfo(self.tr("Reading {0} photos").format(len(paths)))
         count = 0
+        features = []  # added to the sink a batch at a time: fewer calls into QGIS
         # Cancelled (or failed): the boundary discards the half-written layer.
         for meta in self.read_photos(paths, feedback):
             feature = QgsFeature(fields)
             if meta.lat is not None and meta.lon is not None:
                 feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon, meta.lat)))
             feature.setAttributes(metadata_attributes(meta))
-            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
+            features.append(feature)
+            if len(features) == BATCH:
+                sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
+                features = []
             count += 1
             if meta.warnings:
                 feedback.pushWarning("{0}: {1}".format(meta.photo, "; ".join(meta.warnings)))
+        sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
         feedback.pushInfo(self.tr("{0} photos read, {1} skipped").format(count, self.skipped))
         styles.style_on_load(self, context, dest_id, "camera", styles.CAMERA)
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: self.skipped}

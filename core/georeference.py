@@ -242,7 +242,9 @@ class DepthMap:
             col, row = np.where(fine, col, 0.0), np.where(fine, row, 0.0)
         j = _low_node(col, self.step_col, farthest.shape[1])
         i = _low_node(row, self.step_row, farthest.shape[0])
-        limit = farthest[i, j]
+        i *= farthest.shape[1]
+        i += j
+        limit = farthest.ravel().take(i)  # a 1-D take: faster than farthest[i, j]
         limit += np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
         with np.errstate(invalid="ignore"):
             return fine & (range_m > limit)
@@ -251,9 +253,11 @@ class DepthMap:
 def _low_node(position, step, cells):
     """Index of the cell of nodes (``cells`` of them, ``step`` apart) that a
     position lies in, the last one for the far edge and beyond."""
-    f = position * (1.0 / step)
-    np.clip(f, 0, cells, out=f)  # a new array: ``position`` stays
-    return np.minimum(f.astype(np.intp), cells - 1)
+    f = position * (1.0 / step)  # a new array: ``position`` stays
+    np.maximum(f, 0.0, out=f)  # two ufuncs: np.clip is several times slower
+    i = f.astype(np.intp)
+    np.minimum(i, cells - 1, out=i)
+    return i
 
 
 def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
@@ -340,13 +344,16 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
     else:
         c, r, ok, range_m, may_hide = _interpolated(mapper, surface, grid, rows, cols, node_r,
                                                     node_c, width, height, depth)
-    # Flat indices in the block of rows (all columns) of the valid cells.
+    # Flat indices in the block of rows (all columns) of the valid cells:
+    # those of ``ok`` placed in the block's full width (no division).
     k = np.flatnonzero(ok)
-    c, r = c.ravel()[k], r.ravel()[k]
-    index = k // len(cols)
-    index *= grid.cols - len(cols)
-    index += k
-    index += c0
+    c, r = c.ravel().take(k), r.ravel().take(k)
+    if len(cols) == grid.cols:
+        index = k
+    else:
+        wide = np.zeros((len(rows), grid.cols), dtype=bool)
+        wide[:, c0:c1] = ok
+        index = np.flatnonzero(wide)
     if need_range and index.size:
         test = np.flatnonzero(may_hide.ravel()[k])
         hidden = test[depth.hides(c[test], r[test], range_m.ravel()[k[test]])]
@@ -646,9 +653,10 @@ def _fixed(position, n):
     sample centre below, and the fixed-point fraction to the next (0 … 64,
     uint64); clamped to the edge samples."""
     one = 1 << FRACTION_BITS
-    f = np.asarray(position, dtype=np.float32) * np.float32(one)  # to 1/500 of a 64th
+    f = np.multiply(position, np.float32(one), dtype=np.float32)  # to 1/500 of a 64th
     f -= np.float32(one // 2)
-    np.clip(f, 0.0, (n - 1.0) * one, out=f)
+    np.maximum(f, np.float32(0.0), out=f)  # two ufuncs: np.clip is several times slower
+    np.minimum(f, np.float32((n - 1.0) * one), out=f)
     q = np.rint(f, out=f).astype(np.int64)
     low = q >> FRACTION_BITS
     np.minimum(low, max(n - 2, 0), out=low)

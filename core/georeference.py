@@ -296,6 +296,10 @@ RANGE_MARGIN_M = 0.05
 # (255 · 64 · 64 < 2²¹).
 FRACTION_BITS = 6
 LANE_BITS = 21
+# Cells sampled at once: the dozen arrays of a chunk stay in the CPU's
+# cache (a pass over the cells of a whole block streams megabytes through
+# memory and takes two to three times as long).
+SAMPLE_CHUNK = 32768
 GOOD, OUT, EXACT = 0, 1, 2  # how the cells of a block are mapped
 
 
@@ -598,37 +602,80 @@ def _bilinear_blocks(v, rows, cols, node_r, node_c):
     return out
 
 
+# The packed image is stored in tiles of TILE × TILE pixels, each with the
+# next row and column of pixels (TILE + 1 square), so a pixel's 2 × 2
+# bilinear neighbourhood lies in its tile and nearby cells read nearby
+# memory: a grid's row of cells crosses the photo's rows at an angle, and
+# in row-major order each of its samples would touch another row of the
+# photo (a cache miss each).
+TILE = 32
+
+
+@dataclass(frozen=True)
+class PackedBands:
+    """Up to three bands of an image for ``sample``: per pixel one uint64,
+    band b of the group in bits [21·b, 21·b + 8), in tiles (``TILE``);
+    ``height`` × ``width`` the image's pixels."""
+
+    tiles: np.ndarray  # flat: tile (i // TILE, j // TILE), then its (TILE + 1)² pixels
+    count: int
+    height: int
+    width: int
+
+    @property
+    def tiles_across(self) -> int:
+        return -(-self.width // TILE)
+
+
 def packed(image: np.ndarray):
-    """An image (bands, H, W) uint8 as a list of (H, W) uint64, one per three
-    bands, band b of a group in bits [21·b, 21·b + 8): the form ``sample``
-    reads."""
+    """An image (bands, H, W) uint8 as a list of ``PackedBands``, one per
+    three bands: the form ``sample`` reads."""
+    _, height, width = image.shape
+    down, across = -(-height // TILE), -(-width // TILE)
+    side = TILE + 1
     groups = []
     for first in range(0, image.shape[0], 3):
         group = image[first:first + 3]
-        out = np.empty(image.shape[1:], dtype=np.uint64)
-        for r in range(0, image.shape[1], 64):  # a few rows at a time, in the cache
-            part = out[r:r + 64]
-            part[...] = group[0, r:r + 64]
-            for b in range(1, group.shape[0]):
-                part |= group[b, r:r + 64].astype(np.uint64) << np.uint64(LANE_BITS * b)
-        groups.append((out, group.shape[0]))
+        tiles = np.empty((down, across, side, side), dtype=np.uint64)
+        for b in range(group.shape[0]):
+            # The band with a margin of zeros, seen as overlapping tiles.
+            padded = np.zeros((down * TILE + 1, across * TILE + 1), dtype=np.uint8)
+            padded[:height, :width] = group[b]
+            rs, cs = padded.strides
+            view = np.lib.stride_tricks.as_strided(
+                padded, (down, across, side, side), (TILE * rs, TILE * cs, rs, cs),
+                writeable=False)
+            for r in range(down):  # a row of tiles at a time, in the cache
+                if b == 0:
+                    tiles[r] = view[r]
+                else:
+                    tiles[r] |= view[r].astype(np.uint64) << np.uint64(LANE_BITS * b)
+        groups.append(PackedBands(tiles.ravel(), group.shape[0], height, width))
     return groups
 
 
-def sample(pixels: np.ndarray, bands: int, col, row):
-    """Bilinear samples (bands, N) uint8 of a ``packed`` image at pixel
-    coordinates of that image (flat arrays, on the image: 0 ≤ col ≤ W, 0 ≤
-    row ≤ H), positions rounded to 1/64 px and values to the nearest
-    integer; half a pixel at the border is the edge pixel's value."""
-    height, width = pixels.shape
+def _lanes(pixels: PackedBands, col, row):
+    """The bilinear sums of ``sample``, rounded: per position a uint64 whose
+    lane b (``LANE_BITS``) holds band b's value · 64 · 64."""
     one = 1 << FRACTION_BITS
-    j0, tj = _fixed(col, width)
-    i0, ti = _fixed(row, height)
-    flat = pixels.ravel()
-    k = i0 * width
+    j0, tj = _fixed(col, pixels.width)
+    i0, ti = _fixed(row, pixels.height)
+    side = TILE + 1
+    shift = TILE.bit_length() - 1
+    # Flat index of (i0, j0) in the tiles: tile (i0 >> shift, j0 >> shift),
+    # then (i0 mod TILE, j0 mod TILE) in it, as i0·side + j0 plus a jump per
+    # tile passed down and across.
+    k = i0 * side
     k += j0
-    step_c = 1 if width > 1 else 0
-    step_r = width if height > 1 else 0
+    i0 >>= shift
+    i0 *= pixels.tiles_across * side * side - TILE * side
+    k += i0
+    j0 >>= shift
+    j0 *= side * side - TILE
+    k += j0
+    step_c = 1 if pixels.width > 1 else 0
+    step_r = side if pixels.height > 1 else 0
+    flat = pixels.tiles
     sj = np.uint64(one) - tj
     top = flat.take(k) * sj
     top += flat.take(k + step_c) * tj
@@ -638,13 +685,27 @@ def sample(pixels: np.ndarray, bands: int, col, row):
     top *= np.uint64(one) - ti
     bottom *= ti
     top += bottom
-    # Round each lane (+ half of 64 · 64; no lane overflows into the next),
-    # then each band is its lane shifted down: the byte cast drops the rest.
+    # Round each lane (+ half of 64 · 64; no lane overflows into the next).
     half = one * one // 2
-    top += np.uint64(sum(half << (LANE_BITS * b) for b in range(bands)))
-    out = np.empty((bands, top.size), dtype=np.uint8)
-    for b in range(bands):
-        out[b] = top >> np.uint64(LANE_BITS * b + 2 * FRACTION_BITS)
+    top += np.uint64(sum(half << (LANE_BITS * b) for b in range(pixels.count)))
+    return top
+
+
+def _lane_shift(band: int):
+    """The shift that brings band ``band``'s byte of ``_lanes`` down: the
+    byte cast then drops the rest."""
+    return np.uint64(LANE_BITS * band + 2 * FRACTION_BITS)
+
+
+def sample(pixels: PackedBands, col, row):
+    """Bilinear samples (bands, N) uint8 of a ``packed`` image at pixel
+    coordinates of that image (flat arrays, on the image: 0 ≤ col ≤ W, 0 ≤
+    row ≤ H), positions rounded to 1/64 px and values to the nearest
+    integer; half a pixel at the border is the edge pixel's value."""
+    top = _lanes(pixels, col, row)
+    out = np.empty((pixels.count, top.size), dtype=np.uint8)
+    for b in range(pixels.count):
+        out[b] = top >> _lane_shift(b)
     return out
 
 
@@ -677,14 +738,19 @@ def georeferenced_rows(mapper, surface, pixels: np.ndarray, bands: int, grid: Gr
     cells = np.zeros((bands + 1, row_end - row_start, grid.cols), dtype=np.uint8)
     if index.size:
         width, height = mapper.image_size
-        shape = pixels[0][0].shape
+        shape = (pixels[0].height, pixels[0].width)
         if shape != (height, width):
             col = col * (shape[1] / width)
             row = row * (shape[0] / height)
         flat = cells.reshape(bands + 1, -1)
-        first = 0
-        for group, count in pixels:
-            flat[first:first + count, index] = sample(group, count, col, row)
-            first += count
-        flat[bands, index] = 255
+        for start in range(0, index.size, SAMPLE_CHUNK):
+            part = slice(start, start + SAMPLE_CHUNK)
+            at = index[part]
+            first = 0
+            for group in pixels:
+                top = _lanes(group, col[part], row[part])
+                for b in range(group.count):  # 1-D scatters: a 2-D one is many times slower
+                    flat[first + b][at] = top >> _lane_shift(b)
+                first += group.count
+        flat[bands][index] = 255
     return cells

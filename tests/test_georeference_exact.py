@@ -156,11 +156,11 @@ def test_fixed_point_sampling_matches_float_bilinear():
     image = np.stack([120 + 100 * np.sin(c / 7.0) * np.cos(r / 5.0), 2.5 * c + 3.0 * r,
                       255 - 4.0 * r]).round().astype(np.uint8)
     slope = max(np.abs(np.diff(image.astype(float), axis=a)).max() for a in (1, 2))
-    (pixels, bands), = georeference.packed(image)
+    pixels, = georeference.packed(image)
     rng = np.random.default_rng(1)
     col = np.concatenate([rng.uniform(0.0, 50.0, 20000), [0.0, 50.0, 0.5, 49.5, 0.25]])
     row = np.concatenate([rng.uniform(0.0, 40.0, 20000), [0.0, 40.0, 0.5, 39.5, 39.9]])
-    got = georeference.sample(pixels, bands, col, row).astype(float)
+    got = georeference.sample(pixels, col, row).astype(float)
     want = bilinear(image, col, row)
     assert np.abs(got - want).max() <= 0.5 + slope / 2 ** (georeference.FRACTION_BITS + 1)
     assert np.abs(got - want).mean() < 0.3  # rounded, not truncated
@@ -170,9 +170,9 @@ def test_four_bands_sample_in_two_groups():
     rng = np.random.default_rng(2)
     image = rng.integers(0, 256, (4, 9, 11)).astype(np.uint8)
     groups = georeference.packed(image)
-    assert [count for _, count in groups] == [3, 1]
+    assert [group.count for group in groups] == [3, 1]
     col, row = rng.uniform(0, 11, 200), rng.uniform(0, 9, 200)
-    got = np.concatenate([georeference.sample(p, n, col, row) for p, n in groups])
+    got = np.concatenate([georeference.sample(group, col, row) for group in groups])
     want = bilinear(image, col, row)
     # Random grey levels: up to 255 per pixel, 2 per 1/128 px of rounding.
     assert np.abs(got - want).max() <= 0.5 + 255 / 2 ** (georeference.FRACTION_BITS + 1)

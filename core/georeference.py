@@ -24,7 +24,8 @@ from typing import Optional
 import numpy as np
 
 from .errors import QT_TRANSLATE_NOOP, GroundError
-from .geometry import terrain
+from .geometry import camera, terrain
+from .rigorous import projection
 
 
 @dataclass(frozen=True)
@@ -339,6 +340,9 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
         quad_r = np.floor((surface.y0 - grid.y0 + (rows + 0.5) * grid.gsd_m) / surface.dy - 0.5)
     node_r = _nodes(rows, step, quad_r)
     node_c = _nodes(cols, step, quad_c)
+    model = _pinhole(mapper)
+    if model is not None and step >= 2 and len(node_r) >= 2 and len(node_c) >= 2:
+        return _projective(model, surface, grid, rows, cols, node_r, node_c, depth)
     need_range = depth is not None
     if step < 2 or len(node_r) < 2 or len(node_c) < 2:
         exact = _exact(mapper, surface, grid, *np.meshgrid(rows, cols, indexing="ij"))
@@ -366,6 +370,103 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
             seen[hidden] = False
             index, c, r = index[seen], c[seen], r[seen]
     return index, c, r
+
+
+def _pinhole(mapper):
+    """The rigorous ``PhotoModel`` whose pinhole and lens are ``mapper``'s
+    ``project`` (``mapping.RigorousMapper``), else None (the paper's model)."""
+    model = getattr(mapper, "model", None)
+    return model if isinstance(model, projection.PhotoModel) else None
+
+
+# Cells mapped at once by ``_projective``: its two dozen arrays stay in the
+# CPU's cache.
+PROJECTIVE_CHUNK = 32768
+
+
+def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
+    """``_sources`` through a pinhole: each cell's camera-frame coordinates
+    interpolated bilinearly from the nodes, then divided and put through
+    the lens cell by cell.  Between nodes the ground is bilinear in the
+    cell's column and row (a plane, or one quad of the DEM: ``_nodes``
+    puts nodes on both sides of every quad edge), and so is its
+    camera-frame position (the ground point less the camera centre, turned
+    by a fixed rotation): the interpolation reproduces it, to rounding,
+    wherever the mapping bends after the division and the lens; each
+    cell's pixel is the exact mapping's (to 1e-9 px).  The validity is the
+    exact one too: ground under the cell (a finite height), in front of the
+    camera within the lens model, on the image and (``depth``) not hidden."""
+    intr = model.intrinsics
+    r_cam = model.R_enu_from_cam
+    centre = model.position
+    x_nodes = grid.x0 + (node_c + 0.5) * grid.gsd_m - centre[0]
+    y_nodes = grid.y0 - (node_r + 0.5) * grid.gsd_m - centre[1]
+    z_nodes = surface.height(*np.meshgrid(x_nodes + centre[0], y_nodes + centre[1]))
+    z_nodes = z_nodes - centre[2]
+    # cam = R_enu_from_camᵀ (X − C): component k = Σ_i (X − C)_i R[i, k].
+    j_lo, j_hi, t_c = _between(node_c, cols)
+    i_lo, i_hi, t_r = _between(node_r, rows)
+    along = []  # per component, the node rows interpolated to every column
+    for k in range(3):
+        v = x_nodes[None, :] * r_cam[0, k] + y_nodes[:, None] * r_cam[1, k]
+        v = v + z_nodes * r_cam[2, k]
+        lo = v[:, j_lo]
+        along.append(lo + (v[:, j_hi] - lo) * t_c)
+    width, height = intr.width, intr.height
+    n_cols = len(cols)
+    c0 = int(cols[0])
+    per_chunk = max(PROJECTIVE_CHUNK // n_cols, 1)
+    indices, col_parts, row_parts = [], [], []
+    wide = np.zeros((min(per_chunk, len(rows)), grid.cols), dtype=bool)
+    for a in range(0, len(rows), per_chunk):
+        b = min(a + per_chunk, len(rows))
+        t = t_r[a:b, None]
+        cam = []
+        for k in range(3):
+            lo = along[k][i_lo[a:b]]
+            v = along[k][i_hi[a:b]]
+            v -= lo
+            v *= t
+            v += lo
+            cam.append(v)
+        with np.errstate(invalid="ignore"):
+            col, row, ok = camera.components_to_pixel(intr, *cam)
+            ok &= col >= 0
+            ok &= col <= width
+            ok &= row >= 0
+            ok &= row <= height
+        k = np.flatnonzero(ok)
+        if not k.size:
+            continue
+        col, row = col.ravel().take(k), row.ravel().take(k)
+        # Flat indices in the block of rows: ``ok`` placed in its full width.
+        part = wide[:b - a]
+        part[:, c0:c0 + n_cols] = ok
+        index = np.flatnonzero(part)
+        index += (rows[a] - rows[0]) * grid.cols
+        if depth is not None:
+            range_m = np.sqrt(sum(v.ravel().take(k) ** 2 for v in cam))
+            seen = ~depth.hides(col, row, range_m)
+            index, col, row = index[seen], col[seen], row[seen]
+        indices.append(index)
+        col_parts.append(col)
+        row_parts.append(row)
+    if not indices:
+        return np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
+    return np.concatenate(indices), np.concatenate(col_parts), np.concatenate(row_parts)
+
+
+def _between(nodes, cells):
+    """For consecutive ``cells`` among sorted ``nodes`` (the first and the
+    last cell are nodes): the nodes below and above each cell and its
+    fraction of the way.  A cell on a node has that node for both (fraction
+    0), so a missing value at the next node (no DEM data there) never
+    reaches it."""
+    lo = np.searchsorted(nodes, cells, side="right") - 1
+    on_node = nodes[lo] == cells
+    hi = np.where(on_node, lo, lo + 1)  # off a node, a node follows: the last cell is one
+    t = (cells - nodes[lo]) / np.where(on_node, 1, nodes[hi] - nodes[lo])
+    return lo, hi, t
 
 
 def _on_image(col, row, width, height):

@@ -445,11 +445,17 @@ def ray_to_pixel(intr: Intrinsics, ray):
     mirrored or folded point).
     """
     ray = np.asarray(ray, dtype=float)
-    z = ray[..., 2]
+    return components_to_pixel(intr, ray[..., 0], ray[..., 1], ray[..., 2])
+
+
+def components_to_pixel(intr: Intrinsics, x_cam, y_cam, z_cam):
+    """``ray_to_pixel`` of directions given as their three camera-frame
+    components (arrays of one shape)."""
+    z = z_cam
     valid = z > 1e-12
     safe_z = np.where(valid, z, 1.0)
-    x = ray[..., 0] / safe_z
-    y = ray[..., 1] / safe_z
+    x = x_cam / safe_z
+    y = y_cam / safe_z
     r_fold = intr.fold_radius
     if math.isfinite(r_fold):
         valid &= x * x + y * y < r_fold * r_fold

@@ -21,13 +21,18 @@ from ..core.geometry import terrain
 from ..core.io import photos
 from .base import MappingAlgorithm
 
-# Rows per block: a row of tiles, and a multiple of the coarsest overview's
-# factor (32), so each block's overviews are whole rows of theirs.
+# Rows per block: half a row of tiles, and a multiple of the coarsest
+# overview's factor (32), so each block's overviews are whole rows of theirs.
 BLOCK_ROWS = 256
 # DEFLATE at level 1 with the horizontal predictor: 5× faster to write than
-# the default level 6, files about 10 % larger (libdeflate).
+# the default level 6, files about 10 % larger (libdeflate); 512-pixel tiles
+# (as orthority writes): a quarter fewer seconds compressing than 256.
 CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "ZLEVEL=1",
-                  "BIGTIFF=IF_SAFER", "BLOCKXSIZE=256", "BLOCKYSIZE=256", "NUM_THREADS=ALL_CPUS"]
+                  "BIGTIFF=IF_SAFER", "BLOCKXSIZE=512", "BLOCKYSIZE=512", "NUM_THREADS=ALL_CPUS"]
+# Overviews halve the grid while its smaller side keeps this many cells
+# (orthority's rule, 256), down to the coarsest factor 32.
+OVERVIEW_MIN_CELLS = 256
+OVERVIEW_FACTORS = (2, 4, 8, 16, 32)
 # Points per image edge of the outline that bounds, on a DEM, where cells
 # can have ground (``georeference.seen_extent``).
 SEEN_PER_EDGE = 32
@@ -150,7 +155,8 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         order, straight into the GeoTIFF (GDAL compresses on its own
         threads meanwhile), with overviews averaged from each block as it
         comes: memory holds a few blocks, whatever the grid's size."""
-        levels = [f for f in (2, 4, 8, 16, 32) if min(grid.cols, grid.rows) // f >= 64]
+        levels = [f for f in OVERVIEW_FACTORS
+                  if min(grid.cols, grid.rows) // f >= OVERVIEW_MIN_CELLS]
         partial = target + ".part"
         options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
                                     "ALPHA=YES"]

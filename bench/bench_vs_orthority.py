@@ -55,7 +55,8 @@ def load():
 
 
 def timed(command, env=None, cwd=None):
-    """Run a command: (wall seconds, peak RSS MB, CompletedProcess-like output)."""
+    """Run a command: (wall seconds, peak RSS MB, CPU seconds: user + system,
+    all its threads)."""
     start = time.perf_counter()
     proc = subprocess.Popen(command, env=env, cwd=cwd, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT)
@@ -66,7 +67,7 @@ def timed(command, env=None, cwd=None):
     proc.stdout.close()
     if proc.returncode:
         sys.exit("%s failed:\n%s" % (command[0], out.decode(errors="replace")[-3000:]))
-    return elapsed, usage.ru_maxrss / 1024.0
+    return elapsed, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
 
 
 def qgis_env():
@@ -295,21 +296,24 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         ours, theirs, ours_tif, theirs_tif = georeference_race(tmp, pairs)
         a = agreement(ours_tif, theirs_tif)
-        t_ours = statistics.median(t for t, _ in ours)
-        t_theirs = statistics.median(t for t, _ in theirs)
+        t_ours = statistics.median(t for t, _, _ in ours)
+        t_theirs = statistics.median(t for t, _, _ in theirs)
         ratio = t_theirs / t_ours
         ours_cells = a["ours_size"][0] * a["ours_size"][1]
         theirs_cells = a["theirs_size"][0] * a["theirs_size"][1]
         print("orthorectify 100_0005_0018 on dsm.tif, %.4f m cells, bilinear, DEFLATE, "
               "overviews; whole processes, %d alternating runs each, medians:" % (CELL_M, pairs))
-        print("  DirectGeo (qgis_process georeference): %.2f s (%s), peak RSS %.0f MB, "
+        # CPU seconds (all threads): what a loaded machine shares out.
+        print("  DirectGeo (qgis_process georeference): %.2f s (%s), CPU %.2f s, peak RSS %.0f MB, "
               "%d × %d cells, %.0f ns per cell"
-              % (t_ours, ", ".join("%.2f" % t for t, _ in ours), max(m for _, m in ours),
+              % (t_ours, ", ".join("%.2f" % t for t, _, _ in ours),
+                 statistics.median(c for _, _, c in ours), max(m for _, m, _ in ours),
                  *a["ours_size"], 1e9 * t_ours / ours_cells))
-        print("  orthority 0.7.0 (oty exif):            %.2f s (%s), peak RSS %.0f MB, "
+        print("  orthority 0.7.0 (oty exif):            %.2f s (%s), CPU %.2f s, peak RSS %.0f MB, "
               "%d × %d cells, %.0f ns per cell"
-              % (t_theirs, ", ".join("%.2f" % t for t, _ in theirs),
-                 max(m for _, m in theirs), *a["theirs_size"], 1e9 * t_theirs / theirs_cells))
+              % (t_theirs, ", ".join("%.2f" % t for t, _, _ in theirs),
+                 statistics.median(c for _, _, c in theirs), max(m for _, m, _ in theirs),
+                 *a["theirs_size"], 1e9 * t_theirs / theirs_cells))
         status = ("ok, stretch met" if ratio >= STRETCH_RATIO else "ok" if ratio >= TARGET_RATIO
                   else "BELOW TARGET")
         print("  DirectGeo %.2f× faster than orthority; target ≥ %.2f× (stretch %.1f×): %s"

@@ -71,6 +71,30 @@ def scene(tmp_path_factory):
     return mapper, dem, grid
 
 
+class WithoutPinhole:
+    """A rigorous mapper seen through the ``Mapper`` protocol alone (no
+    ``model``): georeference maps it as it maps the paper's model, by the
+    checked interpolation of ``project``."""
+
+    def __init__(self, mapper):
+        self._mapper = mapper
+        self.surface = mapper.surface
+        self.terrain_hides = mapper.terrain_hides
+        self.position = mapper.position
+        self.image_size = mapper.image_size
+
+    def project(self, points):
+        return self._mapper.project(points)
+
+    def pixel_to_ground(self, col, row, max_range_m):
+        return self._mapper.pixel_to_ground(col, row, max_range_m)
+
+
+# Through the pinhole each cell is mapped exactly (to rounding); through
+# ``project`` alone, within the tolerance of the checked interpolation.
+PATHS = {"pinhole": 1e-6, "checked": georeference.SOURCE_TOLERANCE_PX - FOLD_PX}
+
+
 def test_the_grid_trimmed_to_the_seen_ground_keeps_every_valid_cell(scene):
     mapper, dem, grid = scene
     vertices, _ = mapper.footprint(1000.0)
@@ -100,14 +124,16 @@ def exact(mapper, dem, grid, r0, r1):
     return [a.reshape(r.shape) for a in (col, row, valid, range_m)]
 
 
-def test_each_cell_samples_within_a_twentieth_of_a_pixel_of_the_exact_mapping(scene):
-    mapper, dem, grid = scene
+@pytest.mark.parametrize("path", sorted(PATHS))
+def test_each_cell_samples_within_a_twentieth_of_a_pixel_of_the_exact_mapping(scene, path):
+    exact_mapper, dem, grid = scene
+    mapper = exact_mapper if path == "pinhole" else WithoutPinhole(exact_mapper)
     assert grid.cols * grid.rows > 1_000_000  # blocks of every kind, many DEM steps
     worst, cells, interpolated = 0.0, 0, 0
     for r0 in range(0, grid.rows, georeference.NODE_STEP_CELLS * 16):
         r1 = min(r0 + georeference.NODE_STEP_CELLS * 16, grid.rows)
         col, row, valid = georeference.source_pixels(mapper, dem, grid, r0, r1)
-        e_col, e_row, e_valid, _ = exact(mapper, dem, grid, r0, r1)
+        e_col, e_row, e_valid, _ = exact(exact_mapper, dem, grid, r0, r1)
         np.testing.assert_array_equal(valid, e_valid)
         err = np.hypot(col - e_col, row - e_row)[valid]
         if err.size:
@@ -115,18 +141,21 @@ def test_each_cell_samples_within_a_twentieth_of_a_pixel_of_the_exact_mapping(sc
             interpolated += int((err > 0).sum())
         cells += int(valid.sum())
     assert cells > 300_000
-    assert interpolated > 0.5 * cells  # the shortcut is taken, not only the exact path
-    assert worst + FOLD_PX <= georeference.SOURCE_TOLERANCE_PX
+    if path == "checked":
+        assert interpolated > 0.5 * cells  # interpolated, not only mapped cell by cell
+    assert worst <= PATHS[path]
 
 
-def test_hidden_ground_is_masked_as_the_exact_pixels_say(scene):
-    mapper, dem, grid = scene
+@pytest.mark.parametrize("path", sorted(PATHS))
+def test_hidden_ground_is_masked_as_the_exact_pixels_say(scene, path):
+    exact_mapper, dem, grid = scene
+    mapper = exact_mapper if path == "pinhole" else WithoutPinhole(exact_mapper)
     depth = georeference.DepthMap(mapper, 1000.0)
     hidden_cells, differ = 0, 0
     for r0 in range(0, grid.rows, 256):
         r1 = min(r0 + 256, grid.rows)
         _, _, valid = georeference.source_pixels(mapper, dem, grid, r0, r1, depth=depth)
-        e_col, e_row, e_valid, e_range = exact(mapper, dem, grid, r0, r1)
+        e_col, e_row, e_valid, e_range = exact(exact_mapper, dem, grid, r0, r1)
         hides = depth.hides(np.where(e_valid, e_col, np.nan), np.where(e_valid, e_row, np.nan),
                             e_range)
         expect = e_valid & ~hides

@@ -301,8 +301,9 @@ def _newton(intr, xd, yd, x, y, iterations, tol):
     early when every step is below ``tol``.  Returns (x, y, size of each
     point's last step, |dx| + |dy|)."""
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
-    x = np.array(x, dtype=float)
-    y = np.array(y, dtype=float)
+    # Updated in place: the callers' starts are arrays of their own.
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
     # Far outside the lens model's range the iteration diverges and may
     # overflow: such points end as no inverse (``undistort``'s checks).
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
@@ -355,7 +356,8 @@ def _newton_steps(x, y, xd, yd, k1, k2, k3, p1, p2, iterations, tol):
         dy /= det
         x -= dx
         y -= dy
-        step = np.abs(dx) + np.abs(dy)
+        step = np.abs(dx, out=dx)
+        step += np.abs(dy, out=dy)
         if tol and np.all(step < tol):
             break
     return x, y, step
@@ -392,8 +394,9 @@ class UndistortionTable:
         fy = (yd - self.ys[0]) * (1.0 / self.step[1])
         nx, ny = len(self.xs) - 1, len(self.ys) - 1
         covered = (fx >= 0) & (fx <= nx) & (fy >= 0) & (fy <= ny)
-        i = np.clip(fx, 0, nx - 1).astype(np.intp)
-        j = np.clip(fy, 0, ny - 1).astype(np.intp)
+        # Two ufuncs each: np.clip is several times slower.
+        i = np.minimum(np.maximum(fx, 0), nx - 1).astype(np.intp)
+        j = np.minimum(np.maximum(fy, 0), ny - 1).astype(np.intp)
         tx = fx - i
         ty = fy - j
         g = np.take(self.coefficients, j * nx + i, axis=1)

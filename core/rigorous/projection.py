@@ -191,6 +191,19 @@ CHUNK_PIXELS = 65536
 THREADS = max(min(os.cpu_count() or 1, 4), 1)
 
 
+def _threads() -> int:
+    """Threads for casting on a plane: ``THREADS`` while a core is idle
+    beside this one, else one.  On a busy machine a second thread finds no
+    core of its own and only adds its overhead (bench/bench_vs_orthority.py
+    at a load of 8 on 2 cores: 0.26 s on two threads, 0.21 s on one)."""
+    load = getattr(os, "getloadavg", None)  # Unix only
+    try:
+        busy = load is not None and load()[0] > (os.cpu_count() or 1) - 1
+    except OSError:  # no load average on this system
+        busy = False
+    return 1 if busy else THREADS
+
+
 def pixel_to_ground(model: PhotoModel, col, row, ground,
                     max_range_m: float = terrain.DEFAULT_MAX_RANGE_M):
     """Ground points of pixels: ``(points (N, 3), ok (N,), range_m (N,))``.
@@ -203,9 +216,11 @@ def pixel_to_ground(model: PhotoModel, col, row, ground,
     row = np.ravel(np.asarray(row, dtype=float))
     n = col.size
     use_table = n >= camera.TABLE_MIN_POINTS
-    if n <= CHUNK_PIXELS or THREADS == 1:
+    plane = isinstance(ground, terrain.Plane)
+    threads = _threads() if plane else THREADS
+    if n <= CHUNK_PIXELS or (threads == 1 and not plane):
         return _cast(model, col, row, ground, max_range_m, use_table)
-    chunk = CHUNK_PIXELS if isinstance(ground, terrain.Plane) else -(-n // THREADS)
+    chunk = CHUNK_PIXELS if plane else -(-n // THREADS)
     points, ok, range_m = np.empty((n, 3)), np.empty(n, dtype=bool), np.empty(n)
     intr = model.intrinsics
     if intr.has_distortion:  # built once, before the threads share them
@@ -216,8 +231,12 @@ def pixel_to_ground(model: PhotoModel, col, row, ground,
         points[part], ok[part], range_m[part] = _cast(model, col[part], row[part], ground,
                                                       max_range_m, use_table)
 
-    with ThreadPoolExecutor(THREADS) as pool:
-        list(pool.map(cast, range(0, n, chunk)))
+    if threads == 1:  # still in chunks: they stay in the cache
+        for start in range(0, n, chunk):
+            cast(start)
+    else:
+        with ThreadPoolExecutor(threads) as pool:
+            list(pool.map(cast, range(0, n, chunk)))
     return points, ok, range_m
 
 

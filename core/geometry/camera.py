@@ -459,12 +459,43 @@ def components_to_pixel(intr: Intrinsics, x_cam, y_cam, z_cam):
     safe_z = np.where(valid, z, 1.0)
     x = x_cam / safe_z
     y = y_cam / safe_z
+    # ``distort`` in place, its operations in its order (the same bits):
+    # a resampled photo puts every cell through here.
+    xx = x * x
+    r2 = y * y
+    r2 += xx
     r_fold = intr.fold_radius
     if math.isfinite(r_fold):
-        valid &= x * x + y * y < r_fold * r_fold
-    xd, yd = distort(intr, x, y)
-    col = np.where(valid, intr.cx + intr.fx * xd, np.nan)
-    row = np.where(valid, intr.cy + intr.fy * yd, np.nan)
+        valid &= r2 < r_fold * r_fold
+    radial = r2 * intr.k3
+    radial += intr.k2
+    radial *= r2
+    radial += intr.k1
+    radial *= r2
+    radial += 1.0
+    xd = x * radial
+    term = x * (2.0 * intr.p1)
+    term *= y
+    xd += term
+    np.multiply(xx, 2.0, out=term)
+    term += r2
+    term *= intr.p2
+    xd += term
+    yd = y * radial
+    np.multiply(y, y, out=term)
+    term *= 2.0
+    term += r2
+    term *= intr.p1
+    yd += term
+    np.multiply(x, 2.0 * intr.p2, out=term)
+    term *= y
+    yd += term
+    xd *= intr.fx
+    xd += intr.cx
+    yd *= intr.fy
+    yd += intr.cy
+    col = np.where(valid, xd, np.nan)
+    row = np.where(valid, yd, np.nan)
     return col, row, valid
 
 

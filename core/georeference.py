@@ -342,7 +342,7 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
     node_c = _nodes(cols, step, quad_c)
     model = _pinhole(mapper)
     if model is not None and step >= 2 and len(node_r) >= 2 and len(node_c) >= 2:
-        return _projective(model, surface, grid, rows, cols, node_r, node_c, depth)
+        return _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
     need_range = depth is not None
     if step < 2 or len(node_r) < 2 or len(node_c) < 2:
         exact = _exact(mapper, surface, grid, *np.meshgrid(rows, cols, indexing="ij"))
@@ -382,9 +382,13 @@ def _pinhole(mapper):
 # Cells mapped at once by ``_projective``: its two dozen arrays stay in the
 # CPU's cache.
 PROJECTIVE_CHUNK = 32768
+# ``_projective`` works in single precision (pixels to 1/1000 px, half the
+# memory traffic of double); a cell this close to the image's edge is
+# mapped again exactly to tell whether it is on the image.
+EDGE_PX = 0.01
 
 
-def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
+def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth):
     """``_sources`` through a pinhole: each cell's camera-frame coordinates
     interpolated bilinearly from the nodes, then divided and put through
     the lens cell by cell.  Between nodes the ground is bilinear in the
@@ -392,10 +396,12 @@ def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
     puts nodes on both sides of every quad edge), and so is its
     camera-frame position (the ground point less the camera centre, turned
     by a fixed rotation): the interpolation reproduces it, to rounding,
-    wherever the mapping bends after the division and the lens; each
-    cell's pixel is the exact mapping's (to 1e-9 px).  The validity is the
-    exact one too: ground under the cell (a finite height), in front of the
-    camera within the lens model, on the image and (``depth``) not hidden."""
+    wherever the mapping bends after the division and the lens.  In single
+    precision each cell's pixel is the exact mapping's to about 1/1000 px.
+    The validity is the exact one: ground under the cell (a finite height),
+    in front of the camera within the lens model, on the image (cells
+    within ``EDGE_PX`` of its edge mapped exactly) and (``depth``) not
+    hidden."""
     intr = model.intrinsics
     r_cam = model.R_enu_from_cam
     centre = model.position
@@ -411,7 +417,7 @@ def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
         v = x_nodes[None, :] * r_cam[0, k] + y_nodes[:, None] * r_cam[1, k]
         v = v + z_nodes * r_cam[2, k]
         lo = v[:, j_lo]
-        along.append(lo + (v[:, j_hi] - lo) * t_c)
+        along.append((lo + (v[:, j_hi] - lo) * t_c).astype(np.float32))
     width, height = intr.width, intr.height
     n_cols = len(cols)
     c0 = int(cols[0])
@@ -420,7 +426,7 @@ def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
     wide = np.zeros((min(per_chunk, len(rows)), grid.cols), dtype=bool)
     for a in range(0, len(rows), per_chunk):
         b = min(a + per_chunk, len(rows))
-        t = t_r[a:b, None]
+        t = t_r[a:b, None].astype(np.float32)
         cam = []
         for k in range(3):
             lo = along[k][i_lo[a:b]]
@@ -431,10 +437,10 @@ def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
             cam.append(v)
         with np.errstate(invalid="ignore"):
             col, row, ok = camera.components_to_pixel(intr, *cam)
-            ok &= col >= 0
-            ok &= col <= width
-            ok &= row >= 0
-            ok &= row <= height
+            ok &= col >= -EDGE_PX
+            ok &= col <= width + EDGE_PX
+            ok &= row >= -EDGE_PX
+            ok &= row <= height + EDGE_PX
         k = np.flatnonzero(ok)
         if not k.size:
             continue
@@ -444,16 +450,39 @@ def _projective(model, surface, grid, rows, cols, node_r, node_c, depth):
         part[:, c0:c0 + n_cols] = ok
         index = np.flatnonzero(part)
         index += (rows[a] - rows[0]) * grid.cols
+        keep = _exact_at_the_edge(mapper, surface, grid, rows[a], cols[0], n_cols, k, col, row)
         if depth is not None:
             range_m = np.sqrt(sum(v.ravel().take(k) ** 2 for v in cam))
             seen = ~depth.hides(col, row, range_m)
-            index, col, row = index[seen], col[seen], row[seen]
+            keep = seen if keep is None else keep & seen
+        if keep is not None:
+            index, col, row = index[keep], col[keep], row[keep]
         indices.append(index)
         col_parts.append(col)
         row_parts.append(row)
     if not indices:
         return np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
     return np.concatenate(indices), np.concatenate(col_parts), np.concatenate(row_parts)
+
+
+def _exact_at_the_edge(mapper, surface, grid, row0, col0, n_cols, k, col, row):
+    """Cells ``k`` (flat in a chunk of ``n_cols`` columns from grid cell
+    (row0, col0)) at pixels (col, row) in single precision: those within
+    ``EDGE_PX`` of the image's edge mapped exactly (``col`` and ``row``
+    updated); which stay on the image (None: all)."""
+    width, height = mapper.image_size
+    edge = np.minimum(col, row)
+    np.minimum(edge, width - col, out=edge)
+    np.minimum(edge, height - row, out=edge)
+    doubt = np.flatnonzero(edge < EDGE_PX)
+    if not doubt.size:
+        return None
+    r, c = np.divmod(k[doubt], n_cols)
+    e_col, e_row, e_ok, _ = _exact(mapper, surface, grid, r + row0, c + col0)
+    col[doubt], row[doubt] = e_col, e_row
+    keep = np.ones(k.size, dtype=bool)
+    keep[doubt] = e_ok & _on_image(e_col, e_row, width, height)
+    return keep
 
 
 def _between(nodes, cells):

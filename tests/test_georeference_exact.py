@@ -90,9 +90,10 @@ class WithoutPinhole:
         return self._mapper.pixel_to_ground(col, row, max_range_m)
 
 
-# Through the pinhole each cell is mapped exactly (to rounding); through
+# Through the pinhole each cell is mapped exactly (to single precision:
+# 1/1000 px); through
 # ``project`` alone, within the tolerance of the checked interpolation.
-PATHS = {"pinhole": 1e-6, "checked": georeference.SOURCE_TOLERANCE_PX - FOLD_PX}
+PATHS = {"pinhole": 0.005, "checked": georeference.SOURCE_TOLERANCE_PX - FOLD_PX}
 
 
 def test_the_grid_trimmed_to_the_seen_ground_keeps_every_valid_cell(scene):

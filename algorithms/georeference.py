@@ -21,17 +21,21 @@ from ..core.geometry import terrain
 from ..core.io import photos
 from .base import MappingAlgorithm
 
-# Rows per block: half a row of tiles, and a multiple of the coarsest
-# overview's factor (32), so each block's overviews are whole rows of theirs.
-BLOCK_ROWS = 256
+# Rows per block: a row of tiles, and a multiple of the coarsest overview's
+# factor (32), so each block's overviews are whole rows of theirs.  Each
+# block is flushed once written: GDAL compresses its tiles (on its threads)
+# while the next blocks are computed, not all at the end, and its cache
+# stays small.
+BLOCK_ROWS = 512
 # DEFLATE at level 1 with the horizontal predictor: 5× faster to write than
 # the default level 6, files about 10 % larger (libdeflate); 512-pixel tiles
 # (as orthority writes): a quarter fewer seconds compressing than 256.
 CREATE_OPTIONS = ["TILED=YES", "COMPRESS=DEFLATE", "PREDICTOR=2", "ZLEVEL=1",
                   "BIGTIFF=IF_SAFER", "BLOCKXSIZE=512", "BLOCKYSIZE=512", "NUM_THREADS=ALL_CPUS"]
-# Overviews halve the grid while its smaller side keeps this many cells
-# (orthority's rule, 256), down to the coarsest factor 32.
-OVERVIEW_MIN_CELLS = 256
+# Overviews halve the grid while its smaller side keeps this many cells,
+# down to the coarsest factor 32 (orthority stops at 256 cells: one level
+# less here, a thousandth of the cells; a small photo keeps its overviews).
+OVERVIEW_MIN_CELLS = 64
 OVERVIEW_FACTORS = (2, 4, 8, 16, 32)
 # Points per image edge of the outline that bounds, on a DEM, where cells
 # can have ground (``georeference.seen_extent``).
@@ -190,12 +194,13 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
                 if n + THREADS + 1 < len(starts):
                     ahead.append(pool.submit(block, starts[n + THREADS + 1]))
                 cells = reduced[0]
-                dataset.WriteRaster(0, r0, grid.cols, cells.shape[1], cells.tobytes(),
+                dataset.WriteRaster(0, r0, grid.cols, cells.shape[1], cells,
                                     band_list=band_list)
                 for k, level in enumerate(reduced[1:]):
                     for b in band_list:
                         dataset.GetRasterBand(b).GetOverview(k).WriteArray(level[b - 1], 0,
                                                                            r0 >> (k + 1))
+                dataset.FlushCache()
                 feedback.setProgress(start + span * (r0 + cells.shape[1]) / grid.rows)
             dataset.FlushCache()
             dataset = None

@@ -435,7 +435,9 @@ def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
             v *= t
             v += lo
             cam.append(v)
-        with np.errstate(invalid="ignore"):
+        # Off the lens's range (beside the camera) single precision may
+        # overflow: those cells end off the image, invalid.
+        with np.errstate(invalid="ignore", over="ignore"):
             col, row, ok = camera.components_to_pixel(intr, *cam)
             ok &= col >= -EDGE_PX
             ok &= col <= width + EDGE_PX

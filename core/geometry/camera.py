@@ -356,8 +356,7 @@ def _newton_steps(x, y, xd, yd, k1, k2, k3, p1, p2, iterations, tol):
         dy /= det
         x -= dx
         y -= dy
-        step = np.abs(dx, out=dx)
-        step += np.abs(dy, out=dy)
+        step = np.abs(dx) + np.abs(dy)
         if tol and np.all(step < tol):
             break
     return x, y, step

@@ -6,7 +6,8 @@ P4RTK frame 100_0005_0018 of ../shared/data/p4rtk-oblique (issue 20).
    ``qgis_process run directgeo:georeference`` against
    ``oty exif --dem … --res 0.0443 -i bilinear -cm deflate``.  The runs
    alternate (DirectGeo, orthority, DirectGeo, …) and the medians are
-   compared; printed: wall times, peak RSS, time per output cell, the ratio,
+   compared; printed: wall times, CPU seconds (all threads: what a loaded
+   machine shares out), peak RSS, time per output cell, the ratio,
    and how the two orthophotos agree (their offset on the ground in metres
    by phase correlation, their valid cells and the cells both cover).
    Targets: DirectGeo ≥ 1.25× faster (1.5× the stretch).

@@ -24,7 +24,8 @@ from typing import Optional
 import numpy as np
 
 from .errors import QT_TRANSLATE_NOOP, GroundError
-from .geometry import terrain
+from .geometry import camera, terrain
+from .rigorous import projection
 
 
 @dataclass(frozen=True)
@@ -242,7 +243,9 @@ class DepthMap:
             col, row = np.where(fine, col, 0.0), np.where(fine, row, 0.0)
         j = _low_node(col, self.step_col, farthest.shape[1])
         i = _low_node(row, self.step_row, farthest.shape[0])
-        limit = farthest[i, j]
+        i *= farthest.shape[1]
+        i += j
+        limit = farthest.ravel().take(i)  # a 1-D take: faster than farthest[i, j]
         limit += np.maximum(self.tolerance_m, self.relative_tolerance * range_m)
         with np.errstate(invalid="ignore"):
             return fine & (range_m > limit)
@@ -251,9 +254,11 @@ class DepthMap:
 def _low_node(position, step, cells):
     """Index of the cell of nodes (``cells`` of them, ``step`` apart) that a
     position lies in, the last one for the far edge and beyond."""
-    f = position * (1.0 / step)
-    np.clip(f, 0, cells, out=f)  # a new array: ``position`` stays
-    return np.minimum(f.astype(np.intp), cells - 1)
+    f = position * (1.0 / step)  # a new array: ``position`` stays
+    np.maximum(f, 0.0, out=f)  # two ufuncs: np.clip is several times slower
+    i = f.astype(np.intp)
+    np.minimum(i, cells - 1, out=i)
+    return i
 
 
 def depth_map_for(mapper, surface, max_range_m: float) -> Optional[DepthMap]:
@@ -292,6 +297,10 @@ RANGE_MARGIN_M = 0.05
 # (255 · 64 · 64 < 2²¹).
 FRACTION_BITS = 6
 LANE_BITS = 21
+# Cells sampled at once: the dozen arrays of a chunk stay in the CPU's
+# cache (a pass over the cells of a whole block streams megabytes through
+# memory and takes two to three times as long).
+SAMPLE_CHUNK = 32768
 GOOD, OUT, EXACT = 0, 1, 2  # how the cells of a block are mapped
 
 
@@ -331,6 +340,9 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
         quad_r = np.floor((surface.y0 - grid.y0 + (rows + 0.5) * grid.gsd_m) / surface.dy - 0.5)
     node_r = _nodes(rows, step, quad_r)
     node_c = _nodes(cols, step, quad_c)
+    model = _pinhole(mapper)
+    if model is not None and step >= 2 and len(node_r) >= 2 and len(node_c) >= 2:
+        return _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
     need_range = depth is not None
     if step < 2 or len(node_r) < 2 or len(node_c) < 2:
         exact = _exact(mapper, surface, grid, *np.meshgrid(rows, cols, indexing="ij"))
@@ -340,13 +352,16 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
     else:
         c, r, ok, range_m, may_hide = _interpolated(mapper, surface, grid, rows, cols, node_r,
                                                     node_c, width, height, depth)
-    # Flat indices in the block of rows (all columns) of the valid cells.
+    # Flat indices in the block of rows (all columns) of the valid cells:
+    # those of ``ok`` placed in the block's full width (no division).
     k = np.flatnonzero(ok)
-    c, r = c.ravel()[k], r.ravel()[k]
-    index = k // len(cols)
-    index *= grid.cols - len(cols)
-    index += k
-    index += c0
+    c, r = c.ravel().take(k), r.ravel().take(k)
+    if len(cols) == grid.cols:
+        index = k
+    else:
+        wide = np.zeros((len(rows), grid.cols), dtype=bool)
+        wide[:, c0:c1] = ok
+        index = np.flatnonzero(wide)
     if need_range and index.size:
         test = np.flatnonzero(may_hide.ravel()[k])
         hidden = test[depth.hides(c[test], r[test], range_m.ravel()[k[test]])]
@@ -355,6 +370,134 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
             seen[hidden] = False
             index, c, r = index[seen], c[seen], r[seen]
     return index, c, r
+
+
+def _pinhole(mapper):
+    """The rigorous ``PhotoModel`` whose pinhole and lens are ``mapper``'s
+    ``project`` (``mapping.RigorousMapper``), else None (the paper's model)."""
+    model = getattr(mapper, "model", None)
+    return model if isinstance(model, projection.PhotoModel) else None
+
+
+# Cells mapped at once by ``_projective``: its two dozen arrays stay in the
+# CPU's cache.
+PROJECTIVE_CHUNK = 32768
+# ``_projective`` works in single precision (pixels to 1/1000 px, half the
+# memory traffic of double); a cell this close to the image's edge is
+# mapped again exactly to tell whether it is on the image.
+EDGE_PX = 0.01
+
+
+def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth):
+    """``_sources`` through a pinhole: each cell's camera-frame coordinates
+    interpolated bilinearly from the nodes, then divided and put through
+    the lens cell by cell.  Between nodes the ground is bilinear in the
+    cell's column and row (a plane, or one quad of the DEM: ``_nodes``
+    puts nodes on both sides of every quad edge), and so is its
+    camera-frame position (the ground point less the camera centre, turned
+    by a fixed rotation): the interpolation reproduces it, to rounding,
+    wherever the mapping bends after the division and the lens.  In single
+    precision each cell's pixel is the exact mapping's to about 1/1000 px.
+    The validity is the exact one: ground under the cell (a finite height),
+    in front of the camera within the lens model, on the image (cells
+    within ``EDGE_PX`` of its edge mapped exactly) and (``depth``) not
+    hidden."""
+    intr = model.intrinsics
+    r_cam = model.R_enu_from_cam
+    centre = model.position
+    x_nodes = grid.x0 + (node_c + 0.5) * grid.gsd_m - centre[0]
+    y_nodes = grid.y0 - (node_r + 0.5) * grid.gsd_m - centre[1]
+    z_nodes = surface.height(*np.meshgrid(x_nodes + centre[0], y_nodes + centre[1]))
+    z_nodes = z_nodes - centre[2]
+    # cam = R_enu_from_camᵀ (X − C): component k = Σ_i (X − C)_i R[i, k].
+    j_lo, j_hi, t_c = _between(node_c, cols)
+    i_lo, i_hi, t_r = _between(node_r, rows)
+    along = []  # per component, the node rows interpolated to every column
+    for k in range(3):
+        v = x_nodes[None, :] * r_cam[0, k] + y_nodes[:, None] * r_cam[1, k]
+        v = v + z_nodes * r_cam[2, k]
+        lo = v[:, j_lo]
+        along.append((lo + (v[:, j_hi] - lo) * t_c).astype(np.float32))
+    width, height = intr.width, intr.height
+    n_cols = len(cols)
+    c0 = int(cols[0])
+    per_chunk = max(PROJECTIVE_CHUNK // n_cols, 1)
+    indices, col_parts, row_parts = [], [], []
+    wide = np.zeros((min(per_chunk, len(rows)), grid.cols), dtype=bool)
+    for a in range(0, len(rows), per_chunk):
+        b = min(a + per_chunk, len(rows))
+        t = t_r[a:b, None].astype(np.float32)
+        cam = []
+        for k in range(3):
+            lo = along[k][i_lo[a:b]]
+            v = along[k][i_hi[a:b]]
+            v -= lo
+            v *= t
+            v += lo
+            cam.append(v)
+        # Off the lens's range (beside the camera) single precision may
+        # overflow: those cells end off the image, invalid.
+        with np.errstate(invalid="ignore", over="ignore"):
+            col, row, ok = camera.components_to_pixel(intr, *cam)
+            ok &= col >= -EDGE_PX
+            ok &= col <= width + EDGE_PX
+            ok &= row >= -EDGE_PX
+            ok &= row <= height + EDGE_PX
+        k = np.flatnonzero(ok)
+        if not k.size:
+            continue
+        col, row = col.ravel().take(k), row.ravel().take(k)
+        # Flat indices in the block of rows: ``ok`` placed in its full width.
+        part = wide[:b - a]
+        part[:, c0:c0 + n_cols] = ok
+        index = np.flatnonzero(part)
+        index += (rows[a] - rows[0]) * grid.cols
+        keep = _exact_at_the_edge(mapper, surface, grid, rows[a], cols[0], n_cols, k, col, row)
+        if depth is not None:
+            range_m = np.sqrt(sum(v.ravel().take(k) ** 2 for v in cam))
+            seen = ~depth.hides(col, row, range_m)
+            keep = seen if keep is None else keep & seen
+        if keep is not None:
+            index, col, row = index[keep], col[keep], row[keep]
+        indices.append(index)
+        col_parts.append(col)
+        row_parts.append(row)
+    if not indices:
+        return np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
+    return np.concatenate(indices), np.concatenate(col_parts), np.concatenate(row_parts)
+
+
+def _exact_at_the_edge(mapper, surface, grid, row0, col0, n_cols, k, col, row):
+    """Cells ``k`` (flat in a chunk of ``n_cols`` columns from grid cell
+    (row0, col0)) at pixels (col, row) in single precision: those within
+    ``EDGE_PX`` of the image's edge mapped exactly (``col`` and ``row``
+    updated); which stay on the image (None: all)."""
+    width, height = mapper.image_size
+    edge = np.minimum(col, row)
+    np.minimum(edge, width - col, out=edge)
+    np.minimum(edge, height - row, out=edge)
+    doubt = np.flatnonzero(edge < EDGE_PX)
+    if not doubt.size:
+        return None
+    r, c = np.divmod(k[doubt], n_cols)
+    e_col, e_row, e_ok, _ = _exact(mapper, surface, grid, r + row0, c + col0)
+    col[doubt], row[doubt] = e_col, e_row
+    keep = np.ones(k.size, dtype=bool)
+    keep[doubt] = e_ok & _on_image(e_col, e_row, width, height)
+    return keep
+
+
+def _between(nodes, cells):
+    """For consecutive ``cells`` among sorted ``nodes`` (the first and the
+    last cell are nodes): the nodes below and above each cell and its
+    fraction of the way.  A cell on a node has that node for both (fraction
+    0), so a missing value at the next node (no DEM data there) never
+    reaches it."""
+    lo = np.searchsorted(nodes, cells, side="right") - 1
+    on_node = nodes[lo] == cells
+    hi = np.where(on_node, lo, lo + 1)  # off a node, a node follows: the last cell is one
+    t = (cells - nodes[lo]) / np.where(on_node, 1, nodes[hi] - nodes[lo])
+    return lo, hi, t
 
 
 def _on_image(col, row, width, height):
@@ -591,37 +734,80 @@ def _bilinear_blocks(v, rows, cols, node_r, node_c):
     return out
 
 
+# The packed image is stored in tiles of TILE × TILE pixels, each with the
+# next row and column of pixels (TILE + 1 square), so a pixel's 2 × 2
+# bilinear neighbourhood lies in its tile and nearby cells read nearby
+# memory: a grid's row of cells crosses the photo's rows at an angle, and
+# in row-major order each of its samples would touch another row of the
+# photo (a cache miss each).
+TILE = 32
+
+
+@dataclass(frozen=True)
+class PackedBands:
+    """Up to three bands of an image for ``sample``: per pixel one uint64,
+    band b of the group in bits [21·b, 21·b + 8), in tiles (``TILE``);
+    ``height`` × ``width`` the image's pixels."""
+
+    tiles: np.ndarray  # flat: tile (i // TILE, j // TILE), then its (TILE + 1)² pixels
+    count: int
+    height: int
+    width: int
+
+    @property
+    def tiles_across(self) -> int:
+        return -(-self.width // TILE)
+
+
 def packed(image: np.ndarray):
-    """An image (bands, H, W) uint8 as a list of (H, W) uint64, one per three
-    bands, band b of a group in bits [21·b, 21·b + 8): the form ``sample``
-    reads."""
+    """An image (bands, H, W) uint8 as a list of ``PackedBands``, one per
+    three bands: the form ``sample`` reads."""
+    _, height, width = image.shape
+    down, across = -(-height // TILE), -(-width // TILE)
+    side = TILE + 1
     groups = []
     for first in range(0, image.shape[0], 3):
         group = image[first:first + 3]
-        out = np.empty(image.shape[1:], dtype=np.uint64)
-        for r in range(0, image.shape[1], 64):  # a few rows at a time, in the cache
-            part = out[r:r + 64]
-            part[...] = group[0, r:r + 64]
-            for b in range(1, group.shape[0]):
-                part |= group[b, r:r + 64].astype(np.uint64) << np.uint64(LANE_BITS * b)
-        groups.append((out, group.shape[0]))
+        tiles = np.empty((down, across, side, side), dtype=np.uint64)
+        for b in range(group.shape[0]):
+            # The band with a margin of zeros, seen as overlapping tiles.
+            padded = np.zeros((down * TILE + 1, across * TILE + 1), dtype=np.uint8)
+            padded[:height, :width] = group[b]
+            rs, cs = padded.strides
+            view = np.lib.stride_tricks.as_strided(
+                padded, (down, across, side, side), (TILE * rs, TILE * cs, rs, cs),
+                writeable=False)
+            for r in range(down):  # a row of tiles at a time, in the cache
+                if b == 0:
+                    tiles[r] = view[r]
+                else:
+                    tiles[r] |= view[r].astype(np.uint64) << np.uint64(LANE_BITS * b)
+        groups.append(PackedBands(tiles.ravel(), group.shape[0], height, width))
     return groups
 
 
-def sample(pixels: np.ndarray, bands: int, col, row):
-    """Bilinear samples (bands, N) uint8 of a ``packed`` image at pixel
-    coordinates of that image (flat arrays, on the image: 0 ≤ col ≤ W, 0 ≤
-    row ≤ H), positions rounded to 1/64 px and values to the nearest
-    integer; half a pixel at the border is the edge pixel's value."""
-    height, width = pixels.shape
+def _lanes(pixels: PackedBands, col, row):
+    """The bilinear sums of ``sample``, rounded: per position a uint64 whose
+    lane b (``LANE_BITS``) holds band b's value · 64 · 64."""
     one = 1 << FRACTION_BITS
-    j0, tj = _fixed(col, width)
-    i0, ti = _fixed(row, height)
-    flat = pixels.ravel()
-    k = i0 * width
+    j0, tj = _fixed(col, pixels.width)
+    i0, ti = _fixed(row, pixels.height)
+    side = TILE + 1
+    shift = TILE.bit_length() - 1
+    # Flat index of (i0, j0) in the tiles: tile (i0 >> shift, j0 >> shift),
+    # then (i0 mod TILE, j0 mod TILE) in it, as i0·side + j0 plus a jump per
+    # tile passed down and across.
+    k = i0 * side
     k += j0
-    step_c = 1 if width > 1 else 0
-    step_r = width if height > 1 else 0
+    i0 >>= shift
+    i0 *= pixels.tiles_across * side * side - TILE * side
+    k += i0
+    j0 >>= shift
+    j0 *= side * side - TILE
+    k += j0
+    step_c = 1 if pixels.width > 1 else 0
+    step_r = side if pixels.height > 1 else 0
+    flat = pixels.tiles
     sj = np.uint64(one) - tj
     top = flat.take(k) * sj
     top += flat.take(k + step_c) * tj
@@ -631,13 +817,27 @@ def sample(pixels: np.ndarray, bands: int, col, row):
     top *= np.uint64(one) - ti
     bottom *= ti
     top += bottom
-    # Round each lane (+ half of 64 · 64; no lane overflows into the next),
-    # then each band is its lane shifted down: the byte cast drops the rest.
+    # Round each lane (+ half of 64 · 64; no lane overflows into the next).
     half = one * one // 2
-    top += np.uint64(sum(half << (LANE_BITS * b) for b in range(bands)))
-    out = np.empty((bands, top.size), dtype=np.uint8)
-    for b in range(bands):
-        out[b] = top >> np.uint64(LANE_BITS * b + 2 * FRACTION_BITS)
+    top += np.uint64(sum(half << (LANE_BITS * b) for b in range(pixels.count)))
+    return top
+
+
+def _lane_shift(band: int):
+    """The shift that brings band ``band``'s byte of ``_lanes`` down: the
+    byte cast then drops the rest."""
+    return np.uint64(LANE_BITS * band + 2 * FRACTION_BITS)
+
+
+def sample(pixels: PackedBands, col, row):
+    """Bilinear samples (bands, N) uint8 of a ``packed`` image at pixel
+    coordinates of that image (flat arrays, on the image: 0 ≤ col ≤ W, 0 ≤
+    row ≤ H), positions rounded to 1/64 px and values to the nearest
+    integer; half a pixel at the border is the edge pixel's value."""
+    top = _lanes(pixels, col, row)
+    out = np.empty((pixels.count, top.size), dtype=np.uint8)
+    for b in range(pixels.count):
+        out[b] = top >> _lane_shift(b)
     return out
 
 
@@ -646,9 +846,10 @@ def _fixed(position, n):
     sample centre below, and the fixed-point fraction to the next (0 … 64,
     uint64); clamped to the edge samples."""
     one = 1 << FRACTION_BITS
-    f = np.asarray(position, dtype=np.float32) * np.float32(one)  # to 1/500 of a 64th
+    f = np.multiply(position, np.float32(one), dtype=np.float32)  # to 1/500 of a 64th
     f -= np.float32(one // 2)
-    np.clip(f, 0.0, (n - 1.0) * one, out=f)
+    np.maximum(f, np.float32(0.0), out=f)  # two ufuncs: np.clip is several times slower
+    np.minimum(f, np.float32((n - 1.0) * one), out=f)
     q = np.rint(f, out=f).astype(np.int64)
     low = q >> FRACTION_BITS
     np.minimum(low, max(n - 2, 0), out=low)
@@ -669,14 +870,19 @@ def georeferenced_rows(mapper, surface, pixels: np.ndarray, bands: int, grid: Gr
     cells = np.zeros((bands + 1, row_end - row_start, grid.cols), dtype=np.uint8)
     if index.size:
         width, height = mapper.image_size
-        shape = pixels[0][0].shape
+        shape = (pixels[0].height, pixels[0].width)
         if shape != (height, width):
             col = col * (shape[1] / width)
             row = row * (shape[0] / height)
         flat = cells.reshape(bands + 1, -1)
-        first = 0
-        for group, count in pixels:
-            flat[first:first + count, index] = sample(group, count, col, row)
-            first += count
-        flat[bands, index] = 255
+        for start in range(0, index.size, SAMPLE_CHUNK):
+            part = slice(start, start + SAMPLE_CHUNK)
+            at = index[part]
+            first = 0
+            for group in pixels:
+                top = _lanes(group, col[part], row[part])
+                for b in range(group.count):  # 1-D scatters: a 2-D one is many times slower
+                    flat[first + b][at] = top >> _lane_shift(b)
+                first += group.count
+        flat[bands][index] = 255
     return cells

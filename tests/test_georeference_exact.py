@@ -71,6 +71,31 @@ def scene(tmp_path_factory):
     return mapper, dem, grid
 
 
+class WithoutPinhole:
+    """A rigorous mapper seen through the ``Mapper`` protocol alone (no
+    ``model``): georeference maps it as it maps the paper's model, by the
+    checked interpolation of ``project``."""
+
+    def __init__(self, mapper):
+        self._mapper = mapper
+        self.surface = mapper.surface
+        self.terrain_hides = mapper.terrain_hides
+        self.position = mapper.position
+        self.image_size = mapper.image_size
+
+    def project(self, points):
+        return self._mapper.project(points)
+
+    def pixel_to_ground(self, col, row, max_range_m):
+        return self._mapper.pixel_to_ground(col, row, max_range_m)
+
+
+# Through the pinhole each cell is mapped exactly (to single precision:
+# 1/1000 px); through
+# ``project`` alone, within the tolerance of the checked interpolation.
+PATHS = {"pinhole": 0.005, "checked": georeference.SOURCE_TOLERANCE_PX - FOLD_PX}
+
+
 def test_the_grid_trimmed_to_the_seen_ground_keeps_every_valid_cell(scene):
     mapper, dem, grid = scene
     vertices, _ = mapper.footprint(1000.0)
@@ -100,14 +125,16 @@ def exact(mapper, dem, grid, r0, r1):
     return [a.reshape(r.shape) for a in (col, row, valid, range_m)]
 
 
-def test_each_cell_samples_within_a_twentieth_of_a_pixel_of_the_exact_mapping(scene):
-    mapper, dem, grid = scene
+@pytest.mark.parametrize("path", sorted(PATHS))
+def test_each_cell_samples_within_a_twentieth_of_a_pixel_of_the_exact_mapping(scene, path):
+    exact_mapper, dem, grid = scene
+    mapper = exact_mapper if path == "pinhole" else WithoutPinhole(exact_mapper)
     assert grid.cols * grid.rows > 1_000_000  # blocks of every kind, many DEM steps
     worst, cells, interpolated = 0.0, 0, 0
     for r0 in range(0, grid.rows, georeference.NODE_STEP_CELLS * 16):
         r1 = min(r0 + georeference.NODE_STEP_CELLS * 16, grid.rows)
         col, row, valid = georeference.source_pixels(mapper, dem, grid, r0, r1)
-        e_col, e_row, e_valid, _ = exact(mapper, dem, grid, r0, r1)
+        e_col, e_row, e_valid, _ = exact(exact_mapper, dem, grid, r0, r1)
         np.testing.assert_array_equal(valid, e_valid)
         err = np.hypot(col - e_col, row - e_row)[valid]
         if err.size:
@@ -115,18 +142,21 @@ def test_each_cell_samples_within_a_twentieth_of_a_pixel_of_the_exact_mapping(sc
             interpolated += int((err > 0).sum())
         cells += int(valid.sum())
     assert cells > 300_000
-    assert interpolated > 0.5 * cells  # the shortcut is taken, not only the exact path
-    assert worst + FOLD_PX <= georeference.SOURCE_TOLERANCE_PX
+    if path == "checked":
+        assert interpolated > 0.5 * cells  # interpolated, not only mapped cell by cell
+    assert worst <= PATHS[path]
 
 
-def test_hidden_ground_is_masked_as_the_exact_pixels_say(scene):
-    mapper, dem, grid = scene
+@pytest.mark.parametrize("path", sorted(PATHS))
+def test_hidden_ground_is_masked_as_the_exact_pixels_say(scene, path):
+    exact_mapper, dem, grid = scene
+    mapper = exact_mapper if path == "pinhole" else WithoutPinhole(exact_mapper)
     depth = georeference.DepthMap(mapper, 1000.0)
     hidden_cells, differ = 0, 0
     for r0 in range(0, grid.rows, 256):
         r1 = min(r0 + 256, grid.rows)
         _, _, valid = georeference.source_pixels(mapper, dem, grid, r0, r1, depth=depth)
-        e_col, e_row, e_valid, e_range = exact(mapper, dem, grid, r0, r1)
+        e_col, e_row, e_valid, e_range = exact(exact_mapper, dem, grid, r0, r1)
         hides = depth.hides(np.where(e_valid, e_col, np.nan), np.where(e_valid, e_row, np.nan),
                             e_range)
         expect = e_valid & ~hides
@@ -156,11 +186,11 @@ def test_fixed_point_sampling_matches_float_bilinear():
     image = np.stack([120 + 100 * np.sin(c / 7.0) * np.cos(r / 5.0), 2.5 * c + 3.0 * r,
                       255 - 4.0 * r]).round().astype(np.uint8)
     slope = max(np.abs(np.diff(image.astype(float), axis=a)).max() for a in (1, 2))
-    (pixels, bands), = georeference.packed(image)
+    pixels, = georeference.packed(image)
     rng = np.random.default_rng(1)
     col = np.concatenate([rng.uniform(0.0, 50.0, 20000), [0.0, 50.0, 0.5, 49.5, 0.25]])
     row = np.concatenate([rng.uniform(0.0, 40.0, 20000), [0.0, 40.0, 0.5, 39.5, 39.9]])
-    got = georeference.sample(pixels, bands, col, row).astype(float)
+    got = georeference.sample(pixels, col, row).astype(float)
     want = bilinear(image, col, row)
     assert np.abs(got - want).max() <= 0.5 + slope / 2 ** (georeference.FRACTION_BITS + 1)
     assert np.abs(got - want).mean() < 0.3  # rounded, not truncated
@@ -170,9 +200,9 @@ def test_four_bands_sample_in_two_groups():
     rng = np.random.default_rng(2)
     image = rng.integers(0, 256, (4, 9, 11)).astype(np.uint8)
     groups = georeference.packed(image)
-    assert [count for _, count in groups] == [3, 1]
+    assert [group.count for group in groups] == [3, 1]
     col, row = rng.uniform(0, 11, 200), rng.uniform(0, 9, 200)
-    got = np.concatenate([georeference.sample(p, n, col, row) for p, n in groups])
+    got = np.concatenate([georeference.sample(group, col, row) for group in groups])
     want = bilinear(image, col, row)
     # Random grey levels: up to 255 per pixel, 2 per 1/128 px of rounding.
     assert np.abs(got - want).max() <= 0.5 + 255 / 2 ** (georeference.FRACTION_BITS + 1)

@@ -301,8 +301,9 @@ def _newton(intr, xd, yd, x, y, iterations, tol):
     early when every step is below ``tol``.  Returns (x, y, size of each
     point's last step, |dx| + |dy|)."""
     k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
-    x = np.array(x, dtype=float)
-    y = np.array(y, dtype=float)
+    # Updated in place: the callers' starts are arrays of their own.
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
     # Far outside the lens model's range the iteration diverges and may
     # overflow: such points end as no inverse (``undistort``'s checks).
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
@@ -392,8 +393,9 @@ class UndistortionTable:
         fy = (yd - self.ys[0]) * (1.0 / self.step[1])
         nx, ny = len(self.xs) - 1, len(self.ys) - 1
         covered = (fx >= 0) & (fx <= nx) & (fy >= 0) & (fy <= ny)
-        i = np.clip(fx, 0, nx - 1).astype(np.intp)
-        j = np.clip(fy, 0, ny - 1).astype(np.intp)
+        # Two ufuncs each: np.clip is several times slower.
+        i = np.minimum(np.maximum(fx, 0), nx - 1).astype(np.intp)
+        j = np.minimum(np.maximum(fy, 0), ny - 1).astype(np.intp)
         tx = fx - i
         ty = fy - j
         g = np.take(self.coefficients, j * nx + i, axis=1)
@@ -445,17 +447,54 @@ def ray_to_pixel(intr: Intrinsics, ray):
     mirrored or folded point).
     """
     ray = np.asarray(ray, dtype=float)
-    z = ray[..., 2]
+    return components_to_pixel(intr, ray[..., 0], ray[..., 1], ray[..., 2])
+
+
+def components_to_pixel(intr: Intrinsics, x_cam, y_cam, z_cam):
+    """``ray_to_pixel`` of directions given as their three camera-frame
+    components (arrays of one shape)."""
+    z = z_cam
     valid = z > 1e-12
     safe_z = np.where(valid, z, 1.0)
-    x = ray[..., 0] / safe_z
-    y = ray[..., 1] / safe_z
+    x = x_cam / safe_z
+    y = y_cam / safe_z
+    # ``distort`` in place, its operations in its order (the same bits):
+    # a resampled photo puts every cell through here.
+    xx = x * x
+    r2 = y * y
+    r2 += xx
     r_fold = intr.fold_radius
     if math.isfinite(r_fold):
-        valid &= x * x + y * y < r_fold * r_fold
-    xd, yd = distort(intr, x, y)
-    col = np.where(valid, intr.cx + intr.fx * xd, np.nan)
-    row = np.where(valid, intr.cy + intr.fy * yd, np.nan)
+        valid &= r2 < r_fold * r_fold
+    radial = r2 * intr.k3
+    radial += intr.k2
+    radial *= r2
+    radial += intr.k1
+    radial *= r2
+    radial += 1.0
+    xd = x * radial
+    term = x * (2.0 * intr.p1)
+    term *= y
+    xd += term
+    term = xx * 2.0
+    term += r2
+    term *= intr.p2
+    xd += term
+    yd = y * radial
+    term = y * y
+    term *= 2.0
+    term += r2
+    term *= intr.p1
+    yd += term
+    term = x * (2.0 * intr.p2)
+    term *= y
+    yd += term
+    xd *= intr.fx
+    xd += intr.cx
+    yd *= intr.fy
+    yd += intr.cy
+    col = np.where(valid, xd, np.nan)
+    row = np.where(valid, yd, np.nan)
     return col, row, valid
 
 

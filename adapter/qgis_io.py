@@ -9,9 +9,12 @@ import os
 import numpy as np
 from osgeo import gdal
 from qgis.core import (
+    Qgis,
     QgsCoordinateReferenceSystem,
     QgsCoordinateTransform,
     QgsCsException,
+    QgsFeatureRequest,
+    QgsLineString,
     QgsProject,
 )
 
@@ -50,6 +53,62 @@ def transform_geometry(geometry, ct) -> bool:
     except QgsCsException:
         return False
     return finite_geometry(geometry)
+
+
+def transform_xy(ct, x, y):
+    """Arrays of coordinates ``x, y`` through ``ct`` at once (a line string
+    transformed in C++, read back from its WKB): (x, y), NaN where a point
+    has no finite coordinates in the target CRS (outside its area of use) or
+    had none to begin with."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    finite = np.isfinite(x) & np.isfinite(y)
+    out_x, out_y = np.where(finite, x, np.nan), np.where(finite, y, np.nan)
+    if ct.isShortCircuited() or not finite.any():
+        return out_x, out_y
+    line = QgsLineString(x[finite].tolist(), y[finite].tolist())
+    try:
+        line.transform(ct)
+    except QgsCsException:  # PROJ refused the batch: point by point, NaN where one fails
+        return _transform_points(ct, out_x, out_y)
+    wkb = bytes(line.asWkb())  # byte order (1 = little-endian), type, count, then x y pairs
+    xy = np.frombuffer(wkb, dtype="<f8" if wkb[0] == 1 else ">f8", offset=9).reshape(-1, 2)
+    out_x[finite], out_y[finite] = xy[:, 0], xy[:, 1]
+    bad = ~(np.isfinite(out_x) & np.isfinite(out_y))
+    out_x[bad] = out_y[bad] = np.nan
+    return out_x, out_y
+
+
+def _transform_points(ct, x, y):
+    out_x, out_y = np.full(len(x), np.nan), np.full(len(x), np.nan)
+    for i in np.nonzero(np.isfinite(x) & np.isfinite(y))[0]:
+        try:
+            p = ct.transform(float(x[i]), float(y[i]))
+        except QgsCsException:  # outside the target CRS's area of use: NaN
+            continue
+        if math.isfinite(p.x()) and math.isfinite(p.y()):
+            out_x[i], out_y[i] = p.x(), p.y()
+    return out_x, out_y
+
+
+def no_geometry_request() -> QgsFeatureRequest:
+    """A feature request that leaves the geometries out (reading attributes
+    only is faster); ``Qgis.FeatureRequestFlag`` from QGIS 3.36 on."""
+    flags = Qgis.FeatureRequestFlag if hasattr(Qgis, "FeatureRequestFlag") \
+        else QgsFeatureRequest.Flag
+    return QgsFeatureRequest().setFlags(flags.NoGeometry)
+
+
+def numbers(values) -> np.ndarray:
+    """Attribute values (numbers, texts, NULLs) as a float array, NaN for
+    what is not a finite number (``fields.number``)."""
+    try:
+        result = np.array(values, dtype=float)
+    except (TypeError, ValueError):  # user text: a value that is no number, or a NULL
+        result = np.array([np.nan if v is None else v for v in map(number, values)],
+                          dtype=float)
+    result[~np.isfinite(result)] = np.nan
+    return result
 
 
 def gdal_call(call, *args, **kwargs):
@@ -125,16 +184,20 @@ def load_calibration(path, metas, feedback):
     return doc
 
 
-def input_points(source, epsg, context, feedback):
-    """Features of a point source as (features, xy (N, 2) in the UTM grid
-    ``epsg``, given heights (N,) — the ``z`` field, else the geometry's Z,
-    else NaN).  None when cancelled."""
+def point_chunks(source, epsg, context, feedback, size: int):
+    """The features of a point source in chunks of up to ``size``, in the
+    source's order: per chunk (features, xy (N, 2) in the UTM grid ``epsg``
+    (NaN where a point has no coordinates there), given heights (N,) — the
+    ``z`` field, else the geometry's Z, else NaN).  A feature without
+    geometry is left out with a warning.  Yields None and stops when
+    cancelled (asked once per feature)."""
     to_utm = transform(source.sourceCrs(), utm_crs(epsg), context)
     z_index = source.fields().lookupField("z")
-    features, xy, z = [], [], []
+    features, x, y, z = [], [], [], []
     for feature in source.getFeatures():
         if feedback.isCanceled():
-            return None
+            yield None
+            return
         geometry = feature.geometry()
         if geometry is None or geometry.isEmpty():
             feedback.pushWarning(translate("messages", "Feature {0} has no geometry; skipped")
@@ -143,14 +206,23 @@ def input_points(source, epsg, context, feedback):
         point = geometry.constGet()
         if geometry.isMultipart():
             point = point.geometryN(0)
-        p = to_utm.transform(point.x(), point.y())
         height = number(feature.attributes()[z_index]) if z_index >= 0 else None
         if height is None and point.is3D() and math.isfinite(point.z()):
             height = point.z()
         features.append(feature)
-        xy.append((p.x(), p.y()))
+        x.append(point.x())
+        y.append(point.y())
         z.append(math.nan if height is None else height)
-    return features, np.array(xy, dtype=float).reshape(-1, 2), np.array(z, dtype=float)
+        if len(features) == size:
+            yield _point_chunk(to_utm, features, x, y, z)
+            features, x, y, z = [], [], [], []
+    if features:
+        yield _point_chunk(to_utm, features, x, y, z)
+
+
+def _point_chunk(to_utm, features, x, y, z):
+    utm_x, utm_y = transform_xy(to_utm, x, y)
+    return features, np.column_stack([utm_x, utm_y]), np.array(z, dtype=float)
 
 
 def plugin_version() -> str:

@@ -5,6 +5,7 @@ and output sinks that a cancelled run removes again."""
 
 import fnmatch
 import os
+from collections import OrderedDict
 from dataclasses import dataclass, replace
 from typing import Optional
 
@@ -581,3 +582,44 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                 skipped += 1
                 feedback.reportError(skip_text(meta, internal_error(meta.photo)), False)
         return skipped
+
+
+class PhotoMappers:
+    """The mappers of a run's photos for algorithms that stream rows in
+    chunks: each photo's mapper is built once and kept (the ``size`` most
+    recently used: a run over rows of thousands of photos keeps its memory
+    flat), and ``run(meta, work)`` calls ``work(mapper)`` under the guard of
+    ``MappingAlgorithm.map_photos``: a ``DirectGeoError`` (building the
+    mapper or in the work) or a bug ("internal error: please report", the
+    traceback in the message log, once) fails the photo for the rest of the
+    run.  ``failed`` keeps each failed photo's (meta, reason) in the order
+    they failed, for the caller's one line per photo."""
+
+    def __init__(self, setup: MappingSetup, size: int = 64):
+        self.setup, self.size = setup, size
+        self._mappers = OrderedDict()  # path → mapper, the least recently used first
+        self.failed = OrderedDict()  # path → (meta, reason)
+
+    def run(self, meta, work) -> bool:
+        """``work(mapper)`` of the photo ``meta``; False when the photo
+        failed, now or before."""
+        if meta.path in self.failed:
+            return False
+        try:
+            mapper = self._mappers.pop(meta.path, None)
+            if mapper is None:
+                mapper = self.setup.mapper(meta)
+            self._mappers[meta.path] = mapper
+            if len(self._mappers) > self.size:
+                self._mappers.popitem(last=False)
+            work(mapper)
+            return True
+        except DirectGeoError as err:
+            reason = user_message(err)
+        except QgsProcessingException:
+            raise
+        except Exception:  # a bug: this photo ends, the run goes on
+            reason = internal_error(meta.photo)
+        self._mappers.pop(meta.path, None)
+        self.failed[meta.path] = (meta, reason)
+        return False

@@ -1,5 +1,7 @@
 """directgeo:coverage — which photos cover each feature."""
 
+from functools import partial
+
 from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
@@ -17,7 +19,7 @@ from ..adapter import compat, qgis_io, styles
 from ..adapter.fields import make_fields
 from ..core import mapping
 from ..core.errors import QT_TRANSLATE_NOOP
-from .base import MappingAlgorithm
+from .base import MappingAlgorithm, PhotoMappers
 
 
 class CoverageAlgorithm(MappingAlgorithm):
@@ -57,6 +59,10 @@ class CoverageAlgorithm(MappingAlgorithm):
             self.OUTPUT, self.tr("Coverage"), QgsProcessing.SourceType.TypeVectorAnyGeometry),
             self.tr("The input with photo_count and photos (comma-separated names)."))
 
+    # Features read, tested and written at a time: memory stays flat
+    # whatever the layer's size; the tests lower it.
+    CHUNK_ROWS = 50_000
+
     def process(self, parameters, context, feedback):
         source = self.parameterAsSource(parameters, self.INPUT, context)
         if source is None:
@@ -67,40 +73,6 @@ class CoverageAlgorithm(MappingAlgorithm):
         polygons = compat.geometry_type(source.wkbType()) == compat.POLYGON_GEOMETRY
         overlaps = self.parameterAsEnum(parameters, self.MODE, context) == 1
 
-        if polygons:
-            to_utm = qgis_io.transform(source.sourceCrs(), qgis_io.utm_crs(setup.epsg), context)
-            features = list(source.getFeatures())
-            shapes = []
-            for f in features:
-                g = QgsGeometry(f.geometry())
-                g.transform(to_utm)
-                shapes.append(g)
-        else:
-            found = qgis_io.input_points(source, setup.epsg, context, feedback)
-            if found is None:
-                raise QgsProcessingException(self.tr("Cancelled."))
-            features, xy, given_z = found
-        seen_by = [[] for _ in features]
-
-        def cover(meta, mapper):
-            if polygons:
-                vertices, _ = mapper.footprint(mapping.DEFAULT_FOOTPRINT_RANGE_M)
-                ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
-                footprint = QgsGeometry.fromPolygonXY([ring + ring[:1]]).makeValid()
-                for i, shape in enumerate(shapes):
-                    if shape.isEmpty():
-                        continue
-                    hit = footprint.intersects(shape) if overlaps else footprint.contains(shape)
-                    if hit:
-                        seen_by[i].append(meta.photo)
-            else:
-                points = mapping.ground_points(xy, given_z, mapper.surface)
-                visible = mapper.sees(points)[4]
-                for i in visible.nonzero()[0]:
-                    seen_by[i].append(meta.photo)
-
-        self.map_photos(setup, feedback, cover, span=85.0)
-
         fields = source.fields()
         out_fields = make_fields((("photo_count", "int"), ("photos", "string")))
         all_fields = QgsFields(fields)
@@ -109,16 +81,88 @@ class CoverageAlgorithm(MappingAlgorithm):
                 all_fields.append(f)
         count_at = all_fields.lookupField("photo_count")
         names_at = all_fields.lookupField("photos")
-        # Made once everything is computed: a cancelled run leaves no output.
+
+        footprints = []  # (photo, footprint geometry in the UTM grid) of each photo
+        if polygons:
+            def outline(meta, mapper):
+                vertices, _ = mapper.footprint(mapping.DEFAULT_FOOTPRINT_RANGE_M)
+                ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
+                footprints.append((meta.photo, QgsGeometry.fromPolygonXY(
+                    [ring + ring[:1]]).makeValid()))
+
+            self.map_photos(setup, feedback, outline, span=10.0)
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, all_fields,
                                          source.wkbType(), source.sourceCrs())
-        for feature, names in zip(features, seen_by):
-            out = QgsFeature(all_fields)
-            out.setGeometry(feature.geometry())
-            attrs = list(feature.attributes()) + [None] * (len(all_fields) - len(fields))
-            attrs[count_at] = len(names)
-            attrs[names_at] = ",".join(sorted(names)) or None
-            out.setAttributes(attrs)
-            sink.addFeature(out, QgsFeatureSink.Flag.FastInsert)
+        if polygons:
+            chunks = self._polygon_chunks(source, setup, context, feedback)
+        else:
+            chunks = qgis_io.point_chunks(source, setup.epsg, context, feedback,
+                                          self.CHUNK_ROWS)
+        mappers = PhotoMappers(setup)
+        read, total = 0, source.featureCount() or 1
+        for chunk in chunks:
+            if chunk is None:
+                raise self.cancelled(sink, dest_id)
+            seen_by = [[] for _ in chunk[0]]
+            if polygons:
+                features, shapes = chunk
+                for photo, footprint in footprints:
+                    if feedback.isCanceled():
+                        raise self.cancelled(sink, dest_id)
+                    for i, shape in enumerate(shapes):
+                        if shape.isEmpty():
+                            continue
+                        if footprint.intersects(shape) if overlaps else footprint.contains(shape):
+                            seen_by[i].append(photo)
+            else:
+                features, xy, given_z = chunk
+                for meta in setup.metas:
+                    if feedback.isCanceled():
+                        raise self.cancelled(sink, dest_id)
+                    failed = len(mappers.failed)
+                    mappers.run(meta, partial(_seen, meta=meta, xy=xy, given_z=given_z,
+                                              seen_by=seen_by))
+                    if len(mappers.failed) > failed:
+                        feedback.reportError(self.tr("Skipped {0}: {1}").format(
+                            meta.photo, mappers.failed[meta.path][1]), False)
+            out_features = []
+            for feature, names in zip(features, seen_by):
+                out = QgsFeature(all_fields)
+                out.setGeometry(feature.geometry())
+                attrs = list(feature.attributes()) + [None] * (len(all_fields) - len(fields))
+                attrs[count_at] = len(names)
+                attrs[names_at] = ",".join(sorted(names)) or None
+                out.setAttributes(attrs)
+                out_features.append(out)
+            sink.addFeatures(out_features, QgsFeatureSink.Flag.FastInsert)
+            read += len(features)
+            feedback.setProgress(20.0 + 80.0 * min(read / total, 1.0))
         styles.style_on_load(self, context, dest_id, "coverage")
         return {self.OUTPUT: dest_id}
+
+    def _polygon_chunks(self, source, setup, context, feedback):
+        """The polygons in chunks of CHUNK_ROWS: (features, their geometries
+        in the UTM grid); None when cancelled."""
+        to_utm = qgis_io.transform(source.sourceCrs(), qgis_io.utm_crs(setup.epsg), context)
+        features, shapes = [], []
+        for feature in source.getFeatures():
+            if feedback.isCanceled():
+                yield None
+                return
+            shape = QgsGeometry(feature.geometry())
+            shape.transform(to_utm)
+            features.append(feature)
+            shapes.append(shape)
+            if len(features) == self.CHUNK_ROWS:
+                yield features, shapes
+                features, shapes = [], []
+        if features:
+            yield features, shapes
+
+
+def _seen(mapper, meta, xy, given_z, seen_by):
+    """Add the photo to ``seen_by[i]`` of each point ``i`` it sees."""
+    points = mapping.ground_points(xy, given_z, mapper.surface)
+    visible = mapper.sees(points)[4]
+    for i in visible.nonzero()[0]:
+        seen_by[i].append(meta.photo)

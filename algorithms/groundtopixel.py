@@ -1,5 +1,7 @@
 """directgeo:groundtopixel — where ground points are in the photos."""
 
+from functools import partial
+
 import numpy as np
 from qgis.core import (
     QgsFeature,
@@ -18,7 +20,7 @@ from ..adapter.fields import PIXEL_ERROR_FIELDS, PIXEL_FIELDS, finite_or_none, m
 from ..core import mapping
 from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.io.photos import photo_key
-from .base import MappingAlgorithm
+from .base import MappingAlgorithm, PhotoMappers
 
 
 class GroundToPixelAlgorithm(MappingAlgorithm):
@@ -68,6 +70,10 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
         self.addOutput(QgsProcessingOutputNumber(self.COUNT, self.tr("Features written")))
         self.addOutput(QgsProcessingOutputNumber(self.SKIPPED, self.tr("Photos skipped")))
 
+    # Points read, located and written at a time: memory stays flat whatever
+    # the layer's size; the tests lower it.
+    CHUNK_ROWS = 50_000
+
     def process(self, parameters, context, feedback):
         source = self.parameterAsSource(parameters, self.INPUT, context)
         if source is None:
@@ -76,11 +82,6 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             raise QgsProcessingException(self.tr("The point layer has no CRS."))
         setup = self.mapping_setup(parameters, context, feedback)
         photo_field = self.parameterAsString(parameters, self.PHOTO_FIELD, context)
-        found = qgis_io.input_points(source, setup.epsg, context, feedback)
-        if found is None:
-            raise QgsProcessingException(self.tr("Cancelled."))
-        features, xy, given_z = found
-
         settings = self.error_settings(parameters, context)
         own = make_fields(PIXEL_FIELDS + PIXEL_ERROR_FIELDS)
         names = {f.name().lower() for f in own}
@@ -90,56 +91,90 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             fields.append(source.fields()[i])
         for f in own:
             fields.append(f)
-        wanted = None
+        photo_index = None
         if photo_field:
-            index = source.fields().lookupField(photo_field)
-            if index < 0:
+            photo_index = source.fields().lookupField(photo_field)
+            if photo_index < 0:
                 raise QgsProcessingException(self.tr("No field '{0}'.").format(photo_field))
-            wanted = [photo_key(str(f.attributes()[index] or "")) for f in features]
-
-        # rows[i] = list of (photo, col, row, range, visible, err_px95) for feature i
-        rows = [[] for _ in features]
-
-        def locate(meta, mapper):
-            idx = np.arange(len(features)) if wanted is None else np.array(
-                [i for i, key in enumerate(wanted) if key == photo_key(meta.photo)], dtype=int)
-            points = mapping.ground_points(xy[idx], given_z[idx], mapper.surface)
-            col, row, _, _, visible, rng = mapper.sees(points)
-            shown = visible if wanted is None else np.isfinite(col)
-            px95 = np.full(len(idx), np.nan)
-            if shown.any():
-                px95[shown] = mapping.pixel_errors_px95(
-                    mapper, setup.doc, setup.ground, points[shown],
-                    ~np.isfinite(given_z[idx][shown]), settings)
-            for j, i in enumerate(idx):
-                if wanted is not None or visible[j]:
-                    rows[i].append((meta.photo, col[j], row[j], rng[j], bool(visible[j]),
-                                    px95[j]))
-
-        # A photo no point asks for is not mapped (nor skipped for its metadata).
-        metas = setup.metas if wanted is None else [
-            m for m in setup.metas if photo_key(m.photo) in set(wanted)]
-        skipped = self.skipped + self.map_photos(setup, feedback, locate, metas=metas,
-                                                 span=85.0)
-
-        # The sink is made once everything is computed: a cancelled run
-        # leaves no output at all.
+        metas_by_key = {}
+        for meta in setup.metas:
+            metas_by_key.setdefault(photo_key(meta.photo), []).append(meta)
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
                                          source.wkbType(), source.sourceCrs())
-        count = 0
+        mappers = PhotoMappers(setup)
+        count, read = 0, 0
+        total = source.featureCount() or 1
+        for chunk in qgis_io.point_chunks(source, setup.epsg, context, feedback,
+                                          self.CHUNK_ROWS):
+            if chunk is None:
+                raise self.cancelled(sink, dest_id)
+            features, xy, given_z = chunk
+            # rows[i] = list of (photo, col, row, range, visible, err_px95) for feature i
+            rows = [[] for _ in features]
+            wanted = None if photo_index is None else [
+                photo_key(str(f.attributes()[photo_index] or "")) for f in features]
+
+            # Without PHOTO_FIELD every photo is tried on every point; with it
+            # a photo no point asks for is not mapped (nor skipped for its
+            # metadata).
+            if wanted is None:
+                asked = [(meta, np.arange(len(features))) for meta in setup.metas]
+            else:
+                keys = np.array(wanted, dtype=object)
+                asked = [(meta, np.flatnonzero(keys == key)) for key in dict.fromkeys(wanted)
+                         for meta in metas_by_key.get(key, ())]
+            for meta, idx in asked:
+                if feedback.isCanceled():
+                    raise self.cancelled(sink, dest_id)
+                failed = len(mappers.failed)
+                mappers.run(meta, partial(_locate, meta=meta, idx=idx, xy=xy, given_z=given_z,
+                                          by_field=wanted is not None, rows=rows, setup=setup,
+                                          settings=settings))
+                if len(mappers.failed) > failed:
+                    feedback.reportError(self.tr("Skipped {0}: {1}").format(
+                        meta.photo, mappers.failed[meta.path][1]), False)
+            count += self._write(sink, fields, kept, features, rows)
+            read += len(features)
+            feedback.setProgress(10.0 + 90.0 * min(read / total, 1.0))
+        styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)
+        return {self.OUTPUT: dest_id, self.COUNT: count,
+                self.SKIPPED: self.skipped + len(mappers.failed)}
+
+    @staticmethod
+    def _write(sink, fields, kept, features, rows) -> int:
+        """A chunk's features, in the input's order, each point's photos in
+        the folder's order; a point no photo sees gets one row without a
+        photo."""
+        out_features = []
         for feature, found in zip(features, rows):
             attrs = feature.attributes()
             base = [attrs[i] for i in kept]
+            geometry = feature.geometry()
             for photo, col, row, rng, visible, px95 in found or [
                     (None, None, None, None, False, None)]:
                 out = QgsFeature(fields)
-                out.setGeometry(feature.geometry())
+                out.setGeometry(geometry)
                 numbers = [None if v is None else finite_or_none(float(v))
                            for v in (col, row, rng)]
                 error = None if px95 is None else finite_or_none(float(px95))
                 out.setAttributes(base + [photo] + numbers + [visible, error])
-                sink.addFeature(out, QgsFeatureSink.Flag.FastInsert)
-                count += 1
-        styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)
-        return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: skipped}
+                out_features.append(out)
+        sink.addFeatures(out_features, QgsFeatureSink.Flag.FastInsert)
+        return len(out_features)
 
+
+def _locate(mapper, meta, idx, xy, given_z, by_field, rows, setup, settings):
+    """Append to ``rows[i]`` (photo, col, row, range, visible, err_px95) of
+    each point ``i`` of ``idx`` the photo sees (``by_field``: each point,
+    the photo named for it)."""
+    points = mapping.ground_points(xy[idx], given_z[idx], mapper.surface)
+    col, row, _, _, visible, rng = mapper.sees(points)
+    shown = np.isfinite(col) if by_field else visible
+    px95 = np.full(len(idx), np.nan)
+    if shown.any():
+        px95[shown] = mapping.pixel_errors_px95(
+            mapper, setup.doc, setup.ground, points[shown],
+            ~np.isfinite(given_z[idx][shown]), settings)
+    for j, i in enumerate(idx.tolist()):
+        if by_field or visible[j]:
+            rows[i].append((meta.photo, col[j], row[j], rng[j], bool(visible[j]), px95[j]))

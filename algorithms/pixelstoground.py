@@ -1,7 +1,5 @@
 """directgeo:pixelstoground — ground coordinates of photo pixels."""
 
-from collections import OrderedDict
-
 import numpy as np
 from qgis.core import (
     QgsFeature,
@@ -24,16 +22,14 @@ from ..adapter.fields import (
     GROUND_POINT_ERROR_FIELDS,
     GROUND_POINT_FIELDS,
     find_field,
-    finite_or_none,
     make_fields,
-    number,
 )
 from ..core import mapping
 from ..core.codes import Ground
 from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.geometry import geodesy, terrain
 from ..core.io.photos import index_by_key, photo_key
-from .base import MappingAlgorithm
+from .base import MappingAlgorithm, PhotoMappers
 
 
 class PixelsToGroundAlgorithm(MappingAlgorithm):
@@ -134,115 +130,197 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             fields.append(in_fields[i])
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
                                          compat.WkbType.PointZ, setup.target_crs)
-        to_target = qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context)
-
-        # Rows grouped by photo, so each photo's pixels are mapped in one call.
-        by_photo = OrderedDict()
-        skipped = 0
-        total = source.featureCount() or 1
-        for n, feature in enumerate(source.getFeatures()):
-            if feedback.isCanceled():
-                raise self.cancelled(sink, dest_id)
-            attrs = feature.attributes()
-            col = number(attrs[idx["col"]])
-            row = number(attrs[idx["row"]])
-            name = attrs[idx["photo"]]
-            by_photo.setdefault(photo_key(str(name)), []).append(
-                (str(name), col, row, [attrs[i] for i in kept]))
-            if n % 1000 == 0:
-                feedback.setProgress(10.0 + 20.0 * n / total)
         index, duplicates = index_by_key(m.path for m in setup.metas)
         for dropped, kept_path in duplicates:
             feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
                                  .format(dropped, kept_path))
         metas = {m.path: m for m in setup.metas}
-        rows_of, mapped = {}, []
-        for key, rows in by_photo.items():
-            meta = metas.get(index.get(key))
-            if meta is None and key in self.unreadable:
+        run = _Run(self, setup, sink, fields, max_range, settings,
+                   qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context))
+
+        # Rows are read, mapped and written a chunk at a time, in the input's
+        # order; a photo's mapper is built once (PhotoMappers).
+        photos = {}  # the text in the photo field → its _Photo
+        names, cols, rows, extras = [], [], [], []
+        total = source.featureCount() or 1
+        i_photo, i_col, i_row = idx["photo"], idx["col"], idx["row"]
+        request = qgis_io.no_geometry_request()
+        for n, feature in enumerate(source.getFeatures(request), 1):
+            if feedback.isCanceled():
+                raise self.cancelled(sink, dest_id)
+            attrs = feature.attributes()
+            names.append(attrs[i_photo])
+            cols.append(attrs[i_col])
+            rows.append(attrs[i_row])
+            if kept:
+                extras.append([attrs[i] for i in kept])
+            if len(names) == self.CHUNK_ROWS:
+                run.chunk(self._photo_codes(names, photos, index, metas), cols, rows, extras,
+                          lambda: self.cancelled(sink, dest_id), feedback)
+                names, cols, rows, extras = [], [], [], []
+                feedback.setProgress(10.0 + 90.0 * min(n / total, 1.0))
+        if names:
+            run.chunk(self._photo_codes(names, photos, index, metas), cols, rows, extras,
+                      lambda: self.cancelled(sink, dest_id), feedback)
+
+        skipped = 0
+        for photo in run.photos:
+            if photo.meta is None and photo.key in self.unreadable:
                 # Its one error line, with the reason, was written when it was read.
-                skipped += len(rows)
                 feedback.pushInfo(self.tr("{0} pixel rows of {1} skipped with the photo")
-                                  .format(len(rows), rows[0][0]))
-            elif meta is None:
-                skipped += len(rows)
+                                  .format(photo.skipped, photo.name))
+            elif photo.meta is None:
                 feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: no such photo in "
                                              "the folder (or it could not be read)")
-                                     .format(len(rows), rows[0][0]), False)
-            else:
-                rows_of[meta.path] = rows
-                mapped.append(meta)
-        written = []
-
-        def write(meta, mapper):
-            written.append(self._write_photo_points(sink, fields, mapper, meta,
-                                                    rows_of[meta.path], setup, max_range,
-                                                    to_target, settings))
-
-        def skip_text(meta, reason):
-            nonlocal skipped
-            skipped += len(rows_of[meta.path])
-            return self.tr("Skipped {0} pixel rows of {1}: {2}").format(
-                len(rows_of[meta.path]), meta.photo, reason)
-
-        self.map_photos(setup, feedback, write, metas=mapped, start=30.0, span=70.0,
-                        on_cancel=lambda: self.cancelled(sink, dest_id), skip_text=skip_text)
-        count = sum(written)
-        feedback.pushInfo(self.tr("{0} points written, {1} rows skipped").format(count, skipped))
+                                     .format(photo.skipped, photo.name), False)
+            skipped += photo.skipped
+        for path, (meta, reason) in run.mappers.failed.items():
+            feedback.reportError(self.tr("Skipped {0} pixel rows of {1}: {2}").format(
+                run.failed_rows[path], meta.photo, reason), False)
+            skipped += run.failed_rows[path]
+        feedback.pushInfo(self.tr("{0} points written, {1} rows skipped").format(
+            run.written, skipped))
         styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)
-        return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: skipped}
+        return {self.OUTPUT: dest_id, self.COUNT: run.written, self.SKIPPED: skipped}
 
-    def _write_photo_points(self, sink, fields, mapper, meta, rows, setup, max_range,
-                            to_target, settings):
-        cols = np.array([r[1] if r[1] is not None else np.nan for r in rows], dtype=float)
-        rws = np.array([r[2] if r[2] is not None else np.nan for r in rows], dtype=float)
+    # Rows read, mapped and written at a time: memory stays flat whatever
+    # the table's size (bench/bench_streaming.py); the tests lower it.
+    CHUNK_ROWS = 100_000
+
+    @staticmethod
+    def _photo_codes(names, photos, index, metas):
+        """The _Photo of each row's photo text (one per distinct text)."""
+        codes = []
+        for name in names:
+            photo = photos.get(name)
+            if photo is None:
+                text = str(name)
+                key = photo_key(text)
+                photo = photos[name] = _Photo(text, key, metas.get(index.get(key)))
+            codes.append(photo)
+        return codes
+
+
+class _Photo:
+    """A photo as the pixel table names it: the first text naming it, its
+    ``photo_key``, its metadata (None: not in the folder or unreadable) and
+    how many of its rows were skipped."""
+
+    def __init__(self, name, key, meta):
+        self.name, self.key, self.meta = name, key, meta
+        self.skipped = 0
+
+
+class _Run:
+    """One pixelstoground run's writing: ``chunk`` maps a chunk of rows
+    photo by photo and writes them in the input's order."""
+
+    def __init__(self, algorithm, setup, sink, fields, max_range, settings, to_target):
+        self.setup, self.sink, self.fields = setup, sink, fields
+        self.max_range, self.settings, self.to_target = max_range, settings, to_target
+        self.mappers = PhotoMappers(setup)
+        self.failed_rows = {}  # path of a photo whose mapping failed → its rows skipped
+        self.photos = []  # every _Photo met, in the order met (for the closing lines)
+        self._seen = set()
+        self.written = 0
+
+    def chunk(self, photos, col_values, row_values, extras, on_cancel, feedback):
+        n = len(photos)
+        cols = qgis_io.numbers(col_values)
+        rws = qgis_io.numbers(row_values)
         numeric = np.isfinite(cols) & np.isfinite(rws)
-        width, height = mapper.image_size
-        on_image = numeric & (cols >= 0) & (cols <= width) & (rws >= 0) & (rws <= height)
-        points = np.full((len(rows), 3), np.nan)
-        ok = np.zeros(len(rows), dtype=bool)
-        rng = np.full(len(rows), np.nan)
-        if on_image.any():
-            p, o, r = mapper.pixel_to_ground(cols[on_image], rws[on_image], max_range)
-            points[on_image], ok[on_image], rng[on_image] = p, o, r
-        bars = np.full((len(rows), len(GROUND_POINT_ERROR_FIELDS)), np.nan)
-        bar_flags = np.full(len(rows), None, dtype=object)
-        if ok.any():
-            e = mapping.ground_errors(mapper, setup.doc, setup.ground, cols[ok], rws[ok],
-                                      settings, max_range)
-            bars[ok] = np.column_stack([e.h95_m, e.major_m, e.minor_m, e.azimuth_deg,
-                                        e.z95_m])
-            bar_flags[ok] = e.flags
-        lon = np.full(len(rows), np.nan)
-        lat = np.full(len(rows), np.nan)
-        if ok.any():
-            lon[ok], lat[ok] = geodesy.utm_to_lonlat(points[ok, 0], points[ok, 1], setup.epsg)
-        written = 0
-        for i, (_, col, row, extra) in enumerate(rows):
-            feature = QgsFeature(fields)
-            xyz = [None, None, None]
-            placed = False
-            if ok[i]:
-                geometry = QgsGeometry(QgsPoint(*points[i]))
-                placed = qgis_io.transform_geometry(geometry, to_target)
-            if placed:
-                feature.setGeometry(geometry)
-                at = geometry.constGet()
-                xyz = [at.x(), at.y(), float(points[i, 2])]
-                flag = bar_flags[i]
-            elif ok[i]:
-                flag = "no finite coordinates in the output CRS"
-            elif not numeric[i]:
-                flag = "col/row not numbers"
-            elif not on_image[i]:
-                flag = "outside the image"
+        on_image = np.zeros(n, dtype=bool)
+        points = np.full((n, 3), np.nan)
+        ok = np.zeros(n, dtype=bool)
+        rng = np.full(n, np.nan)
+        bars = np.full((n, len(GROUND_POINT_ERROR_FIELDS)), np.nan)
+        bar_flags = np.full(n, None, dtype=object)
+        method = np.full(n, None, dtype=object)
+        photo_names = np.full(n, None, dtype=object)
+        write = np.zeros(n, dtype=bool)
+
+        # Group the chunk's rows by photo: a stable sort of a code per photo.
+        groups = {}
+        for photo in photos:
+            if photo not in groups:
+                groups[photo] = len(groups)
+        code = np.fromiter((groups[p] for p in photos), dtype=np.int64, count=n)
+        order = np.argsort(code, kind="stable")
+        bounds = np.flatnonzero(np.diff(code[order])) + 1
+        for photo, rows_at in zip(groups, np.split(order, bounds)):
+            if feedback.isCanceled():
+                raise on_cancel()
+            if id(photo) not in self._seen:
+                self._seen.add(id(photo))
+                self.photos.append(photo)
+            meta = photo.meta
+            if meta is None:
+                photo.skipped += len(rows_at)
+                continue
+
+            def work(mapper, at=rows_at):
+                width, height = mapper.image_size
+                c, r = cols[at], rws[at]
+                inside = numeric[at] & (c >= 0) & (c <= width) & (r >= 0) & (r <= height)
+                on_image[at] = inside
+                on = at[inside]
+                if len(on):
+                    points[on], ok[on], rng[on] = mapper.pixel_to_ground(
+                        cols[on], rws[on], self.max_range)
+                hit = at[ok[at]]
+                if len(hit):
+                    e = mapping.ground_errors(mapper, self.setup.doc, self.setup.ground,
+                                              cols[hit], rws[hit], self.settings,
+                                              self.max_range)
+                    bars[hit] = np.column_stack([e.h95_m, e.major_m, e.minor_m,
+                                                 e.azimuth_deg, e.z95_m])
+                    bar_flags[hit] = e.flags
+                method[at] = mapper.method
+
+            if self.mappers.run(meta, work):
+                write[rows_at] = True
+                photo_names[rows_at] = meta.photo
             else:
-                flag = "no ground (above the horizon, beyond the range or off the DEM)"
-            values = [meta.photo, col, row] + xyz + [
-                float(lat[i]) if placed else None, float(lon[i]) if placed else None,
-                float(rng[i]) if placed else None, mapper.method, flag] + [
-                float(v) if placed else None for v in bars[i]] + extra
-            feature.setAttributes([finite_or_none(v) for v in values])
-            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
-            written += 1
-        return written
+                ok[rows_at] = False
+                self.failed_rows[meta.path] = self.failed_rows.get(meta.path, 0) + len(rows_at)
+
+        # Everything per row, vectorised; then one loop that only builds features.
+        lon = np.full(n, np.nan)
+        lat = np.full(n, np.nan)
+        if ok.any():
+            lon[ok], lat[ok] = geodesy.utm_to_lonlat(points[ok, 0], points[ok, 1],
+                                                     self.setup.epsg)
+        x, y = qgis_io.transform_xy(self.to_target, points[:, 0], points[:, 1])
+        placed = ok & np.isfinite(x) & np.isfinite(y) & np.isfinite(points[:, 2])
+        flags = np.where(placed, bar_flags, None)
+        flags[ok & ~placed] = "no finite coordinates in the output CRS"
+        flags[~ok & on_image] = "no ground (above the horizon, beyond the range or off the DEM)"
+        flags[~on_image] = "outside the image"
+        flags[~numeric] = "col/row not numbers"
+        z = points[:, 2]
+        columns = [photo_names, cols, rws] + [
+            np.where(placed, v, np.nan) for v in (x, y, z, lat, lon, rng)] + [method, flags] + [
+            np.where(placed, bars[:, k], np.nan) for k in range(bars.shape[1])]
+        at = np.flatnonzero(write)
+        columns = [_values(c[at]) for c in columns]
+        if extras:
+            columns += [list(c) for c in zip(*[extras[i] for i in at.tolist()])]
+        xs, ys, zs = (v[at].tolist() for v in (x, y, z))
+        fields, features = self.fields, []
+        for i, (values, put) in enumerate(zip(zip(*columns), placed[at].tolist())):
+            feature = QgsFeature(fields)
+            if put:
+                feature.setGeometry(QgsGeometry(QgsPoint(xs[i], ys[i], zs[i])))
+            feature.setAttributes(list(values))
+            features.append(feature)
+        self.sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
+        self.written += len(features)
+
+
+def _values(array):
+    """An array's values as a list for a layer: NULL (None) where a float is
+    NaN or infinite."""
+    values = array.astype(object)
+    if array.dtype.kind == "f":
+        values[~np.isfinite(array)] = None
+    return values.tolist()

@@ -16,7 +16,8 @@ BENCH_VENV_PYTHON = os.path.join(ROOT, ".venv-bench", "bin", "python")
 SCRIPTS = ["bench_metadata.py", "bench_footprints.py", "bench_projection.py",
            "bench_calibration.py", "bench_paper.py", "bench_georeference.py",
            "bench_photo_dock.py", "accuracy.py", "p4rtk_attitudes.py", "flight_biases.py",
-           "uncertainty.py", "bench_vs_orthority.py", "bench_scaling.py"]
+           "uncertainty.py", "bench_vs_orthority.py", "bench_scaling.py",
+           "bench_streaming.py"]
 OWN_VENV = {"bench_projection.py"}
 
 

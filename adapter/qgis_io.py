@@ -7,7 +7,7 @@ import math
 import os
 
 import numpy as np
-from osgeo import gdal
+from osgeo import gdal, ogr
 from qgis.core import (
     Qgis,
     QgsCoordinateReferenceSystem,
@@ -16,6 +16,7 @@ from qgis.core import (
     QgsFeatureRequest,
     QgsLineString,
     QgsProject,
+    QgsProviderRegistry,
 )
 
 from ..core import mapping
@@ -97,6 +98,68 @@ def no_geometry_request() -> QgsFeatureRequest:
     flags = Qgis.FeatureRequestFlag if hasattr(Qgis, "FeatureRequestFlag") \
         else QgsFeatureRequest.Flag
     return QgsFeatureRequest().setFlags(flags.NoGeometry)
+
+
+# The OGR field types whose values GDAL's Arrow interface gives as QGIS's
+# OGR provider does (texts, integers, reals); other types are read feature
+# by feature.
+_ARROW_TYPES = (ogr.OFTString, ogr.OFTInteger, ogr.OFTInteger64, ogr.OFTReal)
+
+
+def column_batches(layer, names, size: int):
+    """The values of the fields ``names`` of ``layer`` in batches of up to
+    ``size`` rows, read as columns through GDAL's Arrow interface (GDAL ≥ 3.6):
+    per batch {name: list of str / int / float / None}, in the order QGIS
+    reads the features.  About ten times faster than reading features
+    through QGIS for a large table.  None when the layer is not a whole CSV
+    or GeoPackage table (a subset string, another provider or format) or a
+    field has another type: the caller then reads features."""
+    if layer is None or layer.providerType() != "ogr" or layer.subsetString() \
+            or not hasattr(ogr.Layer, "GetArrowStreamAsNumPy"):
+        return None
+    uri = QgsProviderRegistry.instance().decodeUri("ogr", layer.source())
+    dataset = gdal_call(ogr.Open, uri.get("path") or "")
+    if dataset is None or dataset.GetDriver().GetName() not in ("CSV", "GPKG"):
+        return None
+    name, index = uri.get("layerName"), uri.get("layerId")
+    table = dataset.GetLayerByName(name) if isinstance(name, str) and name else \
+        dataset.GetLayer(index if isinstance(index, int) else 0)
+    if table is None:
+        return None
+    definition = table.GetLayerDefn()
+    for field_name in names:
+        if field_name == table.GetFIDColumn():
+            continue
+        i = definition.GetFieldIndex(field_name)
+        if i < 0 or definition.GetFieldDefn(i).GetType() not in _ARROW_TYPES \
+                or definition.GetFieldDefn(i).GetSubType() != ogr.OFSTNone:
+            return None
+    return _column_batches(dataset, table, list(names), size)
+
+
+def _column_batches(dataset, table, names, size):
+    options = ["MAX_FEATURES_IN_BATCH=%d" % size, "INCLUDE_FID=YES"]
+    table.SetIgnoredFields([definition.GetName() for definition in (
+        table.GetLayerDefn().GetFieldDefn(i) for i in range(table.GetLayerDefn().GetFieldCount()))
+        if definition.GetName() not in names] + ["OGR_GEOMETRY"])
+    for batch in table.GetArrowStreamAsNumPy(options=options):
+        yield {name: _column_values(batch[name]) for name in names}
+    del dataset  # kept open until the last batch
+
+
+def _column_values(column):
+    """A numpy column of GDAL's Arrow batch as a list: texts decoded
+    (UTF-8), None where the value is NULL."""
+    values = np.ma.getdata(column)
+    if values.dtype.kind == "S":
+        result = [v.decode("utf-8", "replace") for v in values.tolist()]
+    else:
+        result = values.tolist()
+    mask = np.ma.getmaskarray(column)
+    if mask.any():
+        for i in np.flatnonzero(mask).tolist():
+            result[i] = None
+    return result
 
 
 def numbers(values) -> np.ndarray:

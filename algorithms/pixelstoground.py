@@ -6,9 +6,9 @@ from qgis.core import (
     QgsFeatureSink,
     QgsFields,
     QgsGeometry,
-    QgsPoint,
     QgsProcessing,
     QgsProcessingException,
+    QgsProcessingFeatureSourceDefinition,
     QgsProcessingOutputNumber,
     QgsProcessingParameterEnum,
     QgsProcessingParameterFeatureSink,
@@ -141,28 +141,17 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         # Rows are read, mapped and written a chunk at a time, in the input's
         # order; a photo's mapper is built once (PhotoMappers).
         photos = {}  # the text in the photo field → its _Photo
-        names, cols, rows, extras = [], [], [], []
-        total = source.featureCount() or 1
-        i_photo, i_col, i_row = idx["photo"], idx["col"], idx["row"]
-        request = qgis_io.no_geometry_request()
-        for n, feature in enumerate(source.getFeatures(request), 1):
+        total, read = source.featureCount() or 1, 0
+        for names, cols, rows, extras in self._batches(parameters, context, source, idx, kept,
+                                                       feedback):
             if feedback.isCanceled():
                 raise self.cancelled(sink, dest_id)
-            attrs = feature.attributes()
-            names.append(attrs[i_photo])
-            cols.append(attrs[i_col])
-            rows.append(attrs[i_row])
-            if kept:
-                extras.append([attrs[i] for i in kept])
-            if len(names) == self.CHUNK_ROWS:
-                run.chunk(self._photo_codes(names, photos, index, metas), cols, rows, extras,
-                          lambda: self.cancelled(sink, dest_id), feedback)
-                names, cols, rows, extras = [], [], [], []
-                feedback.setProgress(10.0 + 90.0 * min(n / total, 1.0))
-        if names:
             run.chunk(self._photo_codes(names, photos, index, metas), cols, rows, extras,
                       lambda: self.cancelled(sink, dest_id), feedback)
-
+            read += len(names)
+            feedback.setProgress(10.0 + 90.0 * min(read / total, 1.0))
+        if feedback.isCanceled():  # while reading a chunk
+            raise self.cancelled(sink, dest_id)
         skipped = 0
         for photo in run.photos:
             if photo.meta is None and photo.key in self.unreadable:
@@ -186,6 +175,40 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
     # Rows read, mapped and written at a time: memory stays flat whatever
     # the table's size (bench/bench_streaming.py); the tests lower it.
     CHUNK_ROWS = 100_000
+
+    def _batches(self, parameters, context, source, idx, kept, feedback):
+        """The pixel table in chunks of CHUNK_ROWS rows: (photo values, col
+        values, row values, the kept fields' values per row).  A whole CSV
+        or GeoPackage table is read as columns (``qgis_io.column_batches``),
+        anything else feature by feature (no geometry)."""
+        in_fields = source.fields()
+        own = [in_fields[idx[name]].name() for name in ("photo", "col", "row")]
+        extra = [in_fields[i].name() for i in kept]
+        layer = None if isinstance(parameters.get(self.PIXELS),
+                                   QgsProcessingFeatureSourceDefinition) else \
+            self.parameterAsVectorLayer(parameters, self.PIXELS, context)
+        batches = qgis_io.column_batches(layer, own + extra, self.CHUNK_ROWS)
+        if batches is not None:
+            for batch in batches:
+                yield tuple(batch[name] for name in own) + (
+                    [list(values) for values in zip(*(batch[name] for name in extra))],)
+            return
+        names, cols, rows, extras = [], [], [], []
+        i_photo, i_col, i_row = idx["photo"], idx["col"], idx["row"]
+        for n, feature in enumerate(source.getFeatures(qgis_io.no_geometry_request())):
+            if n % 1000 == 0 and feedback.isCanceled():
+                return  # the caller asks again, and removes the output
+            attrs = feature.attributes()
+            names.append(attrs[i_photo])
+            cols.append(attrs[i_col])
+            rows.append(attrs[i_row])
+            if kept:
+                extras.append([attrs[i] for i in kept])
+            if len(names) == self.CHUNK_ROWS:
+                yield names, cols, rows, extras
+                names, cols, rows, extras = [], [], [], []
+        if names:
+            yield names, cols, rows, extras
 
     @staticmethod
     def _photo_codes(names, photos, index, metas):
@@ -305,16 +328,31 @@ class _Run:
         columns = [_values(c[at]) for c in columns]
         if extras:
             columns += [list(c) for c in zip(*[extras[i] for i in at.tolist()])]
-        xs, ys, zs = (v[at].tolist() for v in (x, y, z))
-        fields, features = self.fields, []
+        # Each placed point's geometry as WKB (little-endian Point Z), made
+        # for the whole chunk at once: QgsGeometry.fromWkb of a slice is
+        # twice as fast as building a QgsPoint per row.
+        wkb = np.zeros(len(at), dtype=_POINT_Z_WKB)
+        wkb["byte_order"], wkb["type"] = 1, 1001
+        wkb["x"], wkb["y"], wkb["z"] = x[at], y[at], z[at]
+        wkb = wkb.tobytes()
+        size = _POINT_Z_WKB.itemsize
+        template, features = QgsFeature(self.fields), []
         for i, (values, put) in enumerate(zip(zip(*columns), placed[at].tolist())):
-            feature = QgsFeature(fields)
+            if feedback.isCanceled():
+                raise on_cancel()
+            feature = QgsFeature(template)
             if put:
-                feature.setGeometry(QgsGeometry(QgsPoint(xs[i], ys[i], zs[i])))
+                geometry = QgsGeometry()
+                geometry.fromWkb(wkb[i * size:(i + 1) * size])
+                feature.setGeometry(geometry)
             feature.setAttributes(list(values))
             features.append(feature)
         self.sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
         self.written += len(features)
+
+
+_POINT_Z_WKB = np.dtype([("byte_order", "u1"), ("type", "<u4"), ("x", "<f8"), ("y", "<f8"),
+                         ("z", "<f8")])
 
 
 def _values(array):

@@ -8,9 +8,11 @@ import json
 
 import pytest
 from conftest import RecordingFeedback
+from osgeo import ogr
 from photofactory import PhotoSpec, write_photo
-from qgis.core import QgsVectorLayer
+from qgis.core import QgsProcessingFeatureSourceDefinition, QgsVectorLayer
 
+from directgeo.adapter import qgis_io
 from directgeo.algorithms.coverage import CoverageAlgorithm
 from directgeo.algorithms.groundtopixel import GroundToPixelAlgorithm
 from directgeo.algorithms.pixelstoground import PixelsToGroundAlgorithm
@@ -96,6 +98,56 @@ def test_pixels_in_chunks_are_the_one_chunk_run_in_input_order(run_alg, flight, 
     assert placed and all(a[0] in [p + ".JPG" for p in PHOTOS] for a, _ in few_rows)
     flags = {a[10] for a, wkt in few_rows if wkt is None}
     assert {"col/row not numbers", "outside the image"} <= flags
+
+
+def pixel_table(path, rows):
+    """A GeoPackage attribute table of pixel rows (photo, col, row, n, note),
+    typed: reals, an integer, texts and NULLs."""
+    dataset = ogr.GetDriverByName("GPKG").CreateDataSource(str(path))
+    table = dataset.CreateLayer("pixels", geom_type=ogr.wkbNone)
+    for name, kind in (("photo", ogr.OFTString), ("col", ogr.OFTReal), ("row", ogr.OFTReal),
+                       ("n", ogr.OFTInteger), ("note", ogr.OFTString)):
+        table.CreateField(ogr.FieldDefn(name, kind))
+    for values in rows:
+        feature = ogr.Feature(table.GetLayerDefn())
+        for name, value in zip(("photo", "col", "row", "n", "note"), values):
+            if value is None:
+                feature.SetFieldNull(name)
+            else:
+                feature.SetField(name, value)
+        table.CreateFeature(feature)
+    dataset = None
+    return str(path)
+
+
+@pytest.mark.parametrize("kind", ["csv", "gpkg"])
+def test_pixels_read_as_columns_are_those_read_as_features(run_alg, flight, tmp_path, kind):
+    # A whole CSV or GeoPackage table is read as columns (GDAL's Arrow
+    # interface); through a source definition it is read feature by feature.
+    rows = [(PHOTOS[i % 3] if i % 5 else "NOT_THERE", 13.0 * i % 400, 7.0 * i % 300, i,
+             None if i % 4 else "é %d" % i) for i in range(30)]
+    if kind == "csv":
+        path = tmp_path / "pixels.csv"
+        path.write_text("photo,col,row,n,note\n" + "".join(
+            "%s,%s,%s,%d,%s\n" % (p, c, r, n, note or "") for p, c, r, n, note in rows),
+            encoding="utf-8")
+        path = str(path)
+    else:
+        path = pixel_table(tmp_path / "pixels.gpkg", rows)
+    layer = QgsVectorLayer(path, "pixels", "ogr")
+    assert qgis_io.column_batches(layer, ["photo", "col", "row", "n", "note"], 7) is not None
+    as_columns = run_alg("pixelstoground", {"PHOTOS": str(flight), "PIXELS": path,
+                                            "OUTPUT": str(tmp_path / "columns.gpkg")})
+    as_features = run_alg("pixelstoground", {
+        "PHOTOS": str(flight), "PIXELS": QgsProcessingFeatureSourceDefinition(path),
+        "OUTPUT": str(tmp_path / "features.gpkg")})
+    assert as_columns["COUNT"] == as_features["COUNT"] == 24
+    written = features(str(tmp_path / "columns.gpkg"))
+    assert_same(written, features(str(tmp_path / "features.gpkg")))
+    # The kept fields as given: texts (UTF-8), integers, NULLs (a CSV's empty text).
+    assert [(a[-2], a[-1]) for a, _ in written] == [
+        (str(n) if kind == "csv" else n, note if note or kind == "gpkg" else "")
+        for p, _, _, n, note in rows if p != "NOT_THERE"]
 
 
 def points_file(tmp_path, count):

@@ -175,6 +175,8 @@ def _locate(mapper, meta, idx, xy, given_z, by_field, rows, setup, settings):
         px95[shown] = mapping.pixel_errors_px95(
             mapper, setup.doc, setup.ground, points[shown],
             ~np.isfinite(given_z[idx][shown]), settings)
-    for j, i in enumerate(idx.tolist()):
-        if by_field or visible[j]:
-            rows[i].append((meta.photo, col[j], row[j], rng[j], bool(visible[j]), px95[j]))
+    taken = np.arange(len(idx)) if by_field else np.flatnonzero(visible)
+    for i, values in zip(idx[taken].tolist(), zip(col[taken].tolist(), row[taken].tolist(),
+                                                 rng[taken].tolist(), visible[taken].tolist(),
+                                                 px95[taken].tolist())):
+        rows[i].append((meta.photo,) + values)

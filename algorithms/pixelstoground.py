@@ -135,7 +135,7 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
             feedback.pushWarning(self.tr("{0} has the same name as {1}; using the latter")
                                  .format(dropped, kept_path))
         metas = {m.path: m for m in setup.metas}
-        run = _Run(self, setup, sink, fields, max_range, settings,
+        run = _Run(setup, sink, fields, max_range, settings,
                    qgis_io.transform(qgis_io.utm_crs(setup.epsg), setup.target_crs, context))
 
         # Rows are read, mapped and written a chunk at a time, in the input's
@@ -215,11 +215,12 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
         """The _Photo of each row's photo text (one per distinct text)."""
         codes = []
         for name in names:
-            photo = photos.get(name)
+            # A number, or NULL: as QGIS shows it (str(NULL) is "NULL" too).
+            text = name if isinstance(name, str) else "NULL" if name is None else str(name)
+            photo = photos.get(text)
             if photo is None:
-                text = str(name)
                 key = photo_key(text)
-                photo = photos[name] = _Photo(text, key, metas.get(index.get(key)))
+                photo = photos[text] = _Photo(text, key, metas.get(index.get(key)))
             codes.append(photo)
         return codes
 
@@ -238,7 +239,7 @@ class _Run:
     """One pixelstoground run's writing: ``chunk`` maps a chunk of rows
     photo by photo and writes them in the input's order."""
 
-    def __init__(self, algorithm, setup, sink, fields, max_range, settings, to_target):
+    def __init__(self, setup, sink, fields, max_range, settings, to_target):
         self.setup, self.sink, self.fields = setup, sink, fields
         self.max_range, self.settings, self.to_target = max_range, settings, to_target
         self.mappers = PhotoMappers(setup)
@@ -273,8 +274,8 @@ class _Run:
         for photo, rows_at in zip(groups, np.split(order, bounds)):
             if feedback.isCanceled():
                 raise on_cancel()
-            if id(photo) not in self._seen:
-                self._seen.add(id(photo))
+            if photo not in self._seen:
+                self._seen.add(photo)
                 self.photos.append(photo)
             meta = photo.meta
             if meta is None:

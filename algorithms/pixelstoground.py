@@ -348,10 +348,19 @@ class _Run:
                 feature.setGeometry(geometry)
             feature.setAttributes(list(values))
             features.append(feature)
+            if len(features) == _SINK_BATCH:
+                self._add(features)
+                features = []
+        self._add(features)
+
+    def _add(self, features):
         self.sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
         self.written += len(features)
 
 
+# Features handed to the sink at a time: few enough that a chunk's
+# QgsFeatures never all live at once.
+_SINK_BATCH = 10_000
 _POINT_Z_WKB = np.dtype([("byte_order", "u1"), ("type", "<u4"), ("x", "<f8"), ("y", "<f8"),
                          ("z", "<f8")])
 

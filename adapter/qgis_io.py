@@ -110,14 +110,17 @@ def column_batches(layer, names, size: int):
     """The values of the fields ``names`` of ``layer`` in batches of up to
     ``size`` rows, read as columns through GDAL's Arrow interface (GDAL ≥ 3.6):
     per batch {name: list of str / int / float / None}, in the order QGIS
-    reads the features.  About ten times faster than reading features
-    through QGIS for a large table.  None when the layer is not a whole CSV
+    reads the features.  About four times faster than reading features
+    through QGIS (0.4 s against 1.7 s for 200 000 CSV rows).  None when the layer is not a whole CSV
     or GeoPackage table (a subset string, another provider or format) or a
-    field has another type: the caller then reads features."""
+    field has another type, or the layer is opened with GDAL options: the
+    caller then reads features."""
     if layer is None or layer.providerType() != "ogr" or layer.subsetString() \
             or not hasattr(ogr.Layer, "GetArrowStreamAsNumPy"):
         return None
     uri = QgsProviderRegistry.instance().decodeUri("ogr", layer.source())
+    if uri.get("openOptions"):  # GDAL would read other types than QGIS's layer has
+        return None
     dataset = gdal_call(ogr.Open, uri.get("path") or "")
     if dataset is None or dataset.GetDriver().GetName() not in ("CSV", "GPKG"):
         return None

@@ -552,6 +552,10 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                             takeoff_z=takeoff_z, yaw_source=yaw, target_crs=crs)
 
 
+    def photo_skipped(self, meta, reason: str) -> str:
+        """The one line of a photo skipped: "Skipped <photo>: <reason>"."""
+        return self.tr("Skipped {0}: {1}").format(meta.photo, reason)
+
     def map_photos(self, setup: MappingSetup, feedback, work, metas=None, start=10.0,
                    span=90.0, on_cancel=None, skip_text=None) -> int:
         """The per-photo loop: ``work(meta, mapper)`` for each photo of

@@ -123,8 +123,8 @@ class CoverageAlgorithm(MappingAlgorithm):
                     mappers.run(meta, partial(_seen, meta=meta, xy=xy, given_z=given_z,
                                               seen_by=seen_by))
                     if len(mappers.failed) > failed:
-                        feedback.reportError(self.tr("Skipped {0}: {1}").format(
-                            meta.photo, mappers.failed[meta.path][1]), False)
+                        feedback.reportError(self.photo_skipped(
+                            meta, mappers.failed[meta.path][1]), False)
             out_features = []
             for feature, names in zip(features, seen_by):
                 out = QgsFeature(all_fields)

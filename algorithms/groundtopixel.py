@@ -131,8 +131,8 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
                                           by_field=wanted is not None, rows=rows, setup=setup,
                                           settings=settings))
                 if len(mappers.failed) > failed:
-                    feedback.reportError(self.tr("Skipped {0}: {1}").format(
-                        meta.photo, mappers.failed[meta.path][1]), False)
+                    feedback.reportError(self.photo_skipped(
+                        meta, mappers.failed[meta.path][1]), False)
             count += self._write(sink, fields, kept, features, rows)
             read += len(features)
             feedback.setProgress(10.0 + 90.0 * min(read / total, 1.0))

@@ -12,6 +12,7 @@ from typing import Optional
 from osgeo import ogr
 from qgis.core import (
     QgsCoordinateReferenceSystem,
+    QgsFeatureSink,
     QgsProcessingAlgorithm,
     QgsProcessingException,
     QgsProcessingParameterBoolean,
@@ -299,10 +300,18 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         feedback.setProgress(progress_start + progress_span)
 
     # -- outputs -------------------------------------------------------------
-    def output_sink(self, parameters, name, context, fields, wkb_type, crs):
+    def output_sink(self, parameters, name, context, fields, wkb_type, crs, new_ids=False):
         """``parameterAsSink``, refused clearly when the sink cannot be
-        created; (sink, destination id)."""
-        sink, dest_id = self.parameterAsSink(parameters, name, context, fields, wkb_type, crs)
+        created; (sink, destination id).  ``new_ids``: the sink numbers the
+        features itself (a GeoPackage's ``fid``), for outputs with several
+        features per input feature, whose input ``fid`` would repeat."""
+        if new_ids:
+            sink, dest_id = self.parameterAsSink(
+                parameters, name, context, fields, wkb_type, crs,
+                QgsFeatureSink.SinkFlags(QgsFeatureSink.SinkFlag.RegeneratePrimaryKey))
+        else:
+            sink, dest_id = self.parameterAsSink(parameters, name, context, fields, wkb_type,
+                                                 crs)
         if sink is None:
             raise QgsProcessingException(self.invalidSinkError(parameters, name))
         self._sinks.append((sink, dest_id))

@@ -99,8 +99,10 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
         metas_by_key = {}
         for meta in setup.metas:
             metas_by_key.setdefault(photo_key(meta.photo), []).append(meta)
+        # A point seen by several photos is several features: the sink
+        # numbers them (an input GeoPackage's fid would repeat).
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
-                                         source.wkbType(), source.sourceCrs())
+                                         source.wkbType(), source.sourceCrs(), new_ids=True)
         mappers = PhotoMappers(setup)
         count, read = 0, 0
         total = source.featureCount() or 1

@@ -197,3 +197,21 @@ def test_coverage_in_chunks_is_the_one_chunk_run(run_alg, flight, tmp_path, monk
     assert [a[0] for a, _ in few_rows] == list(range(23))
     assert any(a[2] for a, _ in few_rows), "some point is covered"
     assert len([e for e in few_feedback.errors if "DJI_0099" in e]) == 1
+
+
+def test_ground_to_pixel_of_a_geopackage_writes_every_photo_of_a_point(run_alg, flight,
+                                                                        tmp_path):
+    # A point seen by several photos is several features: the input
+    # GeoPackage's fid must not repeat in the output (the sink numbers them).
+    import processing  # QGIS's, importable once the run_alg fixture set Processing up
+    points = str(tmp_path / "points.gpkg")
+    processing.run("native:savefeatures", {"INPUT": points_file(tmp_path, 12),
+                                           "OUTPUT": points})
+    assert QgsVectorLayer(points, "points", "ogr").fields().lookupField("fid") == 0
+    out = str(tmp_path / "pixels.gpkg")
+    feedback = RecordingFeedback()
+    result = run_alg("groundtopixel", {"PHOTOS": str(flight), "INPUT": points, "OUTPUT": out},
+                     feedback)
+    written = features(out)
+    assert len(written) == result["COUNT"] > 12
+    assert feedback.errors == [e for e in feedback.errors if "DJI_0099" in e]

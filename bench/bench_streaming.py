@@ -21,11 +21,12 @@ copy, peak RSS ≤ 1 GB; memory does not grow with the rows (peak RSS at the
 largest size ≤ 1.25 × at the smallest, + 50 MB).
 The machine's load (1-minute average) is printed before and after: it is
 shared.  Run: ``.venv/bin/python bench/bench_streaming.py [--repeats N]
-[--groundtopixel] [SIZES...]``.
+[--groundtopixel | --groundtopixel-only] [SIZES...]``.
 """
 
 import argparse
 import os
+import sqlite3
 import statistics
 import subprocess
 import sys
@@ -103,6 +104,8 @@ def main():
                         help="runs of each per size (default 2 up to 2 M rows, else 1)")
     parser.add_argument("--groundtopixel", action="store_true",
                         help="also groundtopixel on %d points" % GROUND_POINTS)
+    parser.add_argument("--groundtopixel-only", action="store_true",
+                        help="groundtopixel only")
     args = parser.parse_args()
     exe = qgis_process_binary()
     if exe is None:
@@ -116,7 +119,7 @@ def main():
     ok = True
     peaks = {}
     with tempfile.TemporaryDirectory(prefix="directgeo-bench-stream-") as tmp:
-        for count in args.sizes:
+        for count in [] if args.groundtopixel_only else args.sizes:
             csv = os.path.join(tmp, "pixels%d.csv" % count)
             write_pixels(csv, count)
             bare = os.path.join(tmp, "bare.gpkg")
@@ -152,7 +155,7 @@ def main():
                      1048576.0 * (peaks[high] - peaks[low]) / (high - low), MAX_RSS_GROWTH,
                      "GROWS" if grows else "ok"))
             ok &= not grows
-        if args.groundtopixel:
+        if args.groundtopixel or args.groundtopixel_only:
             ok &= bench_groundtopixel(exe, env, tmp, args.repeats or 2)
     print("machine load after: %.2f" % os.getloadavg()[0])
     sys.exit(0 if ok else 1)
@@ -194,10 +197,13 @@ def bench_groundtopixel(exe, env, tmp, repeats):
     results = interleaved(exe, env, jobs, repeats)
     (t_bare, m_bare), (t_ours, m_ours) = (medians(results[n]) for n in jobs)
     ratio = t_ours / t_bare
+    con = sqlite3.connect(pixels)
+    rows = con.execute("select count(*) from pixels").fetchone()[0]  # the layer of pixels.gpkg
+    con.close()
     met = ratio <= MAX_RATIO and m_ours <= MAX_RSS_MB
-    print("%9d points: groundtopixel %.2f s (peak RSS %.0f MB), bare copy %.2f s (%.0f MB): "
-          "%.2f× the bare copy; targets ≤ %.1f×, ≤ %.0f MB: %s"
-          % (GROUND_POINTS, t_ours, m_ours, t_bare, m_bare, ratio, MAX_RATIO, MAX_RSS_MB,
+    print("%9d points: groundtopixel %.2f s (%d rows written, peak RSS %.0f MB), bare copy "
+          "%.2f s (%.0f MB): %.2f× the bare copy; targets ≤ %.1f×, ≤ %.0f MB: %s"
+          % (GROUND_POINTS, t_ours, rows, m_ours, t_bare, m_bare, ratio, MAX_RATIO, MAX_RSS_MB,
              "ok" if met else "MISSED"), flush=True)
     return met
 

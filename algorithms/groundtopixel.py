@@ -16,7 +16,7 @@ from qgis.core import (
 )
 
 from ..adapter import qgis_io, styles
-from ..adapter.fields import PIXEL_ERROR_FIELDS, PIXEL_FIELDS, finite_or_none, make_fields
+from ..adapter.fields import PIXEL_ERROR_FIELDS, PIXEL_FIELDS, make_fields
 from ..core import mapping
 from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.io.photos import photo_key
@@ -147,19 +147,16 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
         """A chunk's features, in the input's order, each point's photos in
         the folder's order; a point no photo sees gets one row without a
         photo."""
-        out_features = []
+        template, out_features = QgsFeature(fields), []
+        unseen = [(None, None, None, None, False, None)]
         for feature, found in zip(features, rows):
             attrs = feature.attributes()
             base = [attrs[i] for i in kept]
             geometry = feature.geometry()
-            for photo, col, row, rng, visible, px95 in found or [
-                    (None, None, None, None, False, None)]:
-                out = QgsFeature(fields)
+            for values in found or unseen:
+                out = QgsFeature(template)
                 out.setGeometry(geometry)
-                numbers = [None if v is None else finite_or_none(float(v))
-                           for v in (col, row, rng)]
-                error = None if px95 is None else finite_or_none(float(px95))
-                out.setAttributes(base + [photo] + numbers + [visible, error])
+                out.setAttributes(base + list(values))
                 out_features.append(out)
         sink.addFeatures(out_features, QgsFeatureSink.Flag.FastInsert)
         return len(out_features)
@@ -178,7 +175,14 @@ def _locate(mapper, meta, idx, xy, given_z, by_field, rows, setup, settings):
             mapper, setup.doc, setup.ground, points[shown],
             ~np.isfinite(given_z[idx][shown]), settings)
     taken = np.arange(len(idx)) if by_field else np.flatnonzero(visible)
-    for i, values in zip(idx[taken].tolist(), zip(col[taken].tolist(), row[taken].tolist(),
-                                                 rng[taken].tolist(), visible[taken].tolist(),
-                                                 px95[taken].tolist())):
+    for i, values in zip(idx[taken].tolist(), zip(
+            _nullable(col[taken]), _nullable(row[taken]), _nullable(rng[taken]),
+            visible[taken].tolist(), _nullable(px95[taken]))):
         rows[i].append((meta.photo,) + values)
+
+
+def _nullable(values) -> list:
+    """Floats as a list for a layer: None (NULL) where NaN or infinite."""
+    out = values.astype(object)
+    out[~np.isfinite(values)] = None
+    return out.tolist()

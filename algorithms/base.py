@@ -5,12 +5,14 @@ and output sinks that a cancelled run removes again."""
 
 import fnmatch
 import os
+from collections import OrderedDict
 from dataclasses import dataclass, replace
 from typing import Optional
 
 from osgeo import ogr
 from qgis.core import (
     QgsCoordinateReferenceSystem,
+    QgsFeatureSink,
     QgsProcessingAlgorithm,
     QgsProcessingException,
     QgsProcessingParameterBoolean,
@@ -298,10 +300,18 @@ class DirectGeoAlgorithm(QgsProcessingAlgorithm):
         feedback.setProgress(progress_start + progress_span)
 
     # -- outputs -------------------------------------------------------------
-    def output_sink(self, parameters, name, context, fields, wkb_type, crs):
+    def output_sink(self, parameters, name, context, fields, wkb_type, crs, new_ids=False):
         """``parameterAsSink``, refused clearly when the sink cannot be
-        created; (sink, destination id)."""
-        sink, dest_id = self.parameterAsSink(parameters, name, context, fields, wkb_type, crs)
+        created; (sink, destination id).  ``new_ids``: the sink numbers the
+        features itself (a GeoPackage's ``fid``), for outputs with several
+        features per input feature, whose input ``fid`` would repeat."""
+        if new_ids:
+            sink, dest_id = self.parameterAsSink(
+                parameters, name, context, fields, wkb_type, crs,
+                QgsFeatureSink.SinkFlags(QgsFeatureSink.SinkFlag.RegeneratePrimaryKey))
+        else:
+            sink, dest_id = self.parameterAsSink(parameters, name, context, fields, wkb_type,
+                                                 crs)
         if sink is None:
             raise QgsProcessingException(self.invalidSinkError(parameters, name))
         self._sinks.append((sink, dest_id))
@@ -551,6 +561,10 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                             takeoff_z=takeoff_z, yaw_source=yaw, target_crs=crs)
 
 
+    def photo_skipped(self, meta, reason: str) -> str:
+        """The one line of a photo skipped: "Skipped <photo>: <reason>"."""
+        return self.tr("Skipped {0}: {1}").format(meta.photo, reason)
+
     def map_photos(self, setup: MappingSetup, feedback, work, metas=None, start=10.0,
                    span=90.0, on_cancel=None, skip_text=None) -> int:
         """The per-photo loop: ``work(meta, mapper)`` for each photo of
@@ -628,6 +642,46 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                         reason = internal_error(meta.photo)
                 if reason is not None:
                     skipped += 1
-                    feedback.reportError(self.tr("Skipped {0}: {1}").format(meta.photo, reason),
-                                         False)
+                    feedback.reportError(self.photo_skipped(meta, reason), False)
         return skipped
+
+
+class PhotoMappers:
+    """The mappers of a run's photos for algorithms that stream rows in
+    chunks: each photo's mapper is built once and kept (the ``size`` most
+    recently used: a run over rows of thousands of photos keeps its memory
+    flat), and ``run(meta, work)`` calls ``work(mapper)`` under the guard of
+    ``MappingAlgorithm.map_photos``: a ``DirectGeoError`` (building the
+    mapper or in the work) or a bug ("internal error: please report", the
+    traceback in the message log, once) fails the photo for the rest of the
+    run.  ``failed`` keeps each failed photo's (meta, reason) in the order
+    they failed, for the caller's one line per photo."""
+
+    def __init__(self, setup: MappingSetup, size: int = 64):
+        self.setup, self.size = setup, size
+        self._mappers = OrderedDict()  # path → mapper, the least recently used first
+        self.failed = OrderedDict()  # path → (meta, reason)
+
+    def run(self, meta, work) -> bool:
+        """``work(mapper)`` of the photo ``meta``; False when the photo
+        failed, now or before."""
+        if meta.path in self.failed:
+            return False
+        try:
+            mapper = self._mappers.pop(meta.path, None)
+            if mapper is None:
+                mapper = self.setup.mapper(meta)
+            self._mappers[meta.path] = mapper
+            if len(self._mappers) > self.size:
+                self._mappers.popitem(last=False)
+            work(mapper)
+            return True
+        except DirectGeoError as err:
+            reason = user_message(err)
+        except QgsProcessingException:
+            raise
+        except Exception:  # a bug: this photo ends, the run goes on
+            reason = internal_error(meta.photo)
+        self._mappers.pop(meta.path, None)
+        self.failed[meta.path] = (meta, reason)
+        return False

@@ -149,6 +149,75 @@ def test_dem_misses_are_flagged_not_wrong():
     assert not ok.any()
 
 
+def rough_surface_model(seed=3, needles=True):
+    """A surface model as a DSM is: gentle ground, box buildings, needle
+    trees one cell wide (``needles``), and no-data holes."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:160, 0:200]
+    heights = 60.0 + 0.05 * x + 3.0 * np.sin(y / 9.0)
+    for _ in range(25):
+        r, c = rng.integers(0, 150), rng.integers(0, 190)
+        heights[r:r + rng.integers(3, 10), c:c + rng.integers(3, 10)] += rng.uniform(5, 25)
+    if needles:
+        heights[rng.integers(0, 160, 300), rng.integers(0, 200, 300)] += rng.uniform(3, 30, 300)
+    heights[rng.integers(0, 155, 20)[:, None] + np.arange(3), rng.integers(0, 195, 20)[:, None]
+            + np.arange(3)] = np.nan
+    return terrain.Dem(heights=heights, x0=0.0, y0=128.0, dx=0.8, dy=0.8)
+
+
+def test_the_clearance_bound_holds_everywhere_near_its_block():
+    dem = rough_surface_model()
+    rows, cols = dem.heights.shape
+    rng = np.random.default_rng(5)
+    for b in terrain.CLEARANCE_BLOCKS:
+        top = dem.clearance_bound(b)
+        fc, fr = rng.uniform(0, cols - 1, 20000), rng.uniform(0, rows - 1, 20000)
+        # A second point less than b cells away each way.
+        gc = np.clip(fc + rng.uniform(-b, b, fc.size) * 0.999, 0, cols - 1)
+        gr = np.clip(fr + rng.uniform(-b, b, fr.size) * 0.999, 0, rows - 1)
+        x, y = dem.x0 + (gc + 0.5) * dem.dx, dem.y0 - (gr + 0.5) * dem.dy
+        h = dem.height(x, y)
+        bound = top[np.minimum((fr / b).astype(int), top.shape[0] - 1),
+                    np.minimum((fc / b).astype(int), top.shape[1] - 1)]
+        seen = np.isfinite(h)
+        assert seen.sum() > 15000
+        assert np.all(h[seen] <= bound[seen])
+
+
+def test_skipping_over_clear_ground_meets_the_first_crossing(monkeypatch):
+    # Rays from an oblique camera over a surface model with buildings and
+    # no-data holes.  Where a ray's path stays over data up to a metre past
+    # its first crossing (a march of 2 cm finds it: the truth), the skips
+    # (terrain.CLEARANCE_BLOCKS) find that crossing, as plain sphere tracing
+    # does.  (Over no-data, or a step's length past it, the march stops
+    # where a step lands in it, with or without skips; ground thinner than
+    # the half-cell step is not promised: see _intersect_dem.)
+    dem = rough_surface_model(needles=False)
+    origin = np.array([20.0, 20.0, 160.0])
+    rng = np.random.default_rng(6)
+    n = 1500
+    azimuth, down = rng.uniform(0.2, 1.4, n), rng.uniform(0.25, 1.2, n)
+    d = np.column_stack([np.cos(azimuth), np.sin(azimuth), -np.tan(down)])
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    _, ok, t = terrain.intersect(dem, origin, d)
+    march = np.arange(0.0, 320.0, 0.02)
+    truth = np.full(n, np.nan)
+    clear = np.zeros(n, dtype=bool)
+    for i in range(n):
+        q = origin + march[:, None] * d[i]
+        f = q[:, 2] - dem.height(q[:, 0], q[:, 1])
+        stop = int(np.argmax((f <= 0) | ~np.isfinite(f)))
+        if f[stop] <= 0 and np.isfinite(f[stop:stop + 50]).all():
+            clear[i], truth[i] = True, march[stop]
+    assert clear.sum() > 700
+    assert ok[clear].all()
+    assert np.abs(t[clear] - truth[clear]).max() < 0.021
+    monkeypatch.setattr(terrain, "CLEARANCE_BLOCKS", ())
+    _, plain_ok, plain_t = terrain.intersect(dem, origin, d)
+    assert plain_ok[clear].all()
+    assert np.abs(t[clear] - plain_t[clear]).max() < 1e-4
+
+
 def model_for(tmp_path, **kw):
     spec = dict(width=5472, height=3648, dewarp=DEWARP, yaw=30.0, pitch=-70.0, roll=0.0)
     spec.update(kw)

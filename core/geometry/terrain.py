@@ -16,6 +16,10 @@ import numpy as np
 
 DEFAULT_MAX_RANGE_M = 5000.0
 HEIGHT_MARGIN_M = 1e-3  # rays are marched from this above the DEM's top to this below its bottom
+# Block sizes (cells) of the terrain's local height bounds a ray far above
+# the ground skips ahead by (Dem.clearance_bound): a coarse one for long
+# skips over open ground, a fine one to come close to it.
+CLEARANCE_BLOCKS = (2, 16)
 
 
 @dataclass(frozen=True)
@@ -77,6 +81,38 @@ class Dem:
         table = np.zeros((bad.shape[0] + 1, bad.shape[1] + 1), dtype=np.int64)
         table[1:, 1:] = bad.cumsum(axis=0).cumsum(axis=1)
         return table
+
+    def clearance_bound(self, block_cells: int) -> np.ndarray:
+        """The highest the terrain gets near each block of ``block_cells`` ×
+        ``block_cells`` cells: per block (rows, cols of blocks), the highest
+        height of the nodes its own and its eight neighbours' points are
+        interpolated from (+inf where one is no-data).  Any point less than
+        ``block_cells`` cells (each axis) from a point of the block is no
+        higher — what lets a ray far above it skip ahead
+        (``_intersect_dem``)."""
+        return self._clearance_bounds[block_cells]
+
+    @cached_property
+    def _clearance_bounds(self) -> dict:
+        rows, cols = self.heights.shape
+        bounds = {}
+        for b in CLEARANCE_BLOCKS:
+            nbr, nbc = -(-max(rows - 1, 1) // b), -(-max(cols - 1, 1) // b)
+            # Block (i, j) interpolates from nodes [i·b, i·b + b] × [j·b, j·b + b].
+            padded = np.full((nbr * b + 1, nbc * b + 1), -np.inf)
+            padded[:rows, :cols] = np.where(np.isfinite(self.heights), self.heights, np.inf)
+            top = np.full((nbr, nbc), -np.inf)
+            for di in range(b + 1):
+                for dj in range(b + 1):
+                    np.maximum(top, padded[di:di + nbr * b:b, dj:dj + nbc * b:b], out=top)
+            # The eight neighbours (beyond the grid: nothing, the ray stops there).
+            near = np.pad(top, 1, constant_values=-np.inf)
+            out = top.copy()
+            for di in (0, 1, 2):
+                for dj in (0, 1, 2):
+                    np.maximum(out, near[di:di + nbr, dj:dj + nbc], out=out)
+            bounds[b] = out
+        return bounds
 
     def defined_in(self, x_lo, y_lo, x_hi, y_hi):
         """For boxes x_lo ≤ x ≤ x_hi, y_lo ≤ y ≤ y_hi (arrays broadcast
@@ -211,9 +247,13 @@ def _intersect_dem(dem, origin, direction, max_range_m):
     surface's slope bound S (``Dem.max_slope``) means nothing can be hit
     within f / (|d_z| + S·|d_xy|) along the ray, so that step is safe; steps
     are at least half a cell (what plain marching would take, so the worst
-    case — cliffs, buildings — is no slower).  Marching starts where the ray
-    enters the DEM's height range; the crossing found is refined by false
-    position (Illinois) on its bracket."""
+    case — cliffs, buildings — is no slower).  A ray above the terrain's
+    local bound (``Dem.clearance_bound``: the highest ground within b cells
+    each way) steps on as far as it stays above it and within those cells —
+    on a surface model, whose buildings make S useless, that is what moves
+    a ray across open ground.  Marching starts where the ray enters the
+    DEM's height range; the crossing found is refined by false position
+    (Illinois) on its bracket."""
     n = direction.shape[0]
     min_step = 0.5 * min(dem.dx, dem.dy)
     oz, dz = origin[:, 2], direction[:, 2]
@@ -240,8 +280,26 @@ def _intersect_dem(dem, origin, direction, max_range_m):
     end_a = t_end[active]
     o_a = [origin[active, k] for k in range(3)]
     d_a = [direction[active, k] for k in range(3)]
+    rows, cols = dem.heights.shape
+    bounds = [(b, dem.clearance_bound(b)) for b in CLEARANCE_BLOCKS]
+    cell = min(dem.dx, dem.dy)
+    # How fast a ray crosses cells (the larger axis) and sinks, per metre.
+    across_a = np.maximum(np.maximum(np.abs(d_a[0]), np.abs(d_a[1])), 1e-12)
+    sink_a = np.maximum(-d_a[2], 1e-12)
     while active.size:
         step = np.maximum(f_a / speed_a, min_step)
+        x = o_a[0] + t_a * d_a[0]
+        y = o_a[1] + t_a * d_a[1]
+        z = o_a[2] + t_a * d_a[2]
+        fc = np.clip((x - dem.x0) / dem.dx - 0.5, 0.0, cols - 1)
+        fr = np.clip((dem.y0 - y) / dem.dy - 0.5, 0.0, rows - 1)
+        for b, top in bounds:
+            i = np.minimum((fr * (1.0 / b)).astype(np.intp), top.shape[0] - 1)
+            j = np.minimum((fc * (1.0 / b)).astype(np.intp), top.shape[1] - 1)
+            clear = z - top.ravel().take(i * top.shape[1] + j)
+            # Within 0.999 b cells and above the bound: no ground to meet.
+            skip = np.minimum(0.999 * b * cell / across_a, clear / sink_a)
+            np.maximum(step, np.where(clear > 0.0, skip, 0.0), out=step)
         t_next = np.minimum(t_a + step, end_a)
         f_next = (o_a[2] + t_next * d_a[2]) - dem.height(o_a[0] + t_next * d_a[0],
                                                           o_a[1] + t_next * d_a[1])
@@ -257,6 +315,7 @@ def _intersect_dem(dem, origin, direction, max_range_m):
             keep = np.nonzero(going)[0]
             active, t_next, f_next = active[keep], t_next[keep], f_next[keep]
             speed_a, end_a = speed_a[keep], end_a[keep]
+            across_a, sink_a = across_a[keep], sink_a[keep]
             o_a = [a[keep] for a in o_a]
             d_a = [a[keep] for a in d_a]
         t_a, f_a = t_next, f_next

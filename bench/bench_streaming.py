@@ -111,7 +111,7 @@ def main():
     if exe is None:
         print("qgis_process is not installed: skipped")
         return
-    env = qgis_env()
+    env = qgis_env(os.path.join(ROOT, ".build", "plugins"))
     subprocess.run([exe, "plugins", "enable", "directgeo"], env=env, capture_output=True,
                    check=True)
     print("machine load before: %.2f (1-minute average, %d cores); CSV rows over the %s "

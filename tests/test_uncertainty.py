@@ -396,3 +396,17 @@ def test_an_rtk_flights_held_offset_takes_what_the_references_said_of_it(tmp_pat
     on_plane = uncertainty.calibration_error_model(meta, result.to_doc(), "dewarp", True)
     up = adjustment.NAMES.index("offset_up_m")
     assert on_plane.parameter_cov[up, up] == 0.0
+
+
+def test_a_gnss_flights_position_sigma_keeps_the_sources_height_to_width_ratio(tmp_path):
+    # The calibration fits one σ for the three axes of the photos' GNSS
+    # errors; the error bars share its variance out as the sources do
+    # (height 3.6 m against 2.1 m across).
+    import scenarios
+
+    result = scenarios.oblique_hills_gcps(tmp_path)[-1]
+    photo = result.to_doc()["uncertainty"]["photo_sigma"]
+    east, north, up = photo["position_m"]
+    assert east == pytest.approx(north)
+    assert up / east == pytest.approx(uncertainty.GNSS_VERTICAL_SIGMA_M
+                                      / uncertainty.GNSS_HORIZONTAL_SIGMA_M)

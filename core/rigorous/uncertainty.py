@@ -134,6 +134,9 @@ BORESIGHT_SIGMA_RAD = 0.3 * DEG
 # 2008: 9 m horizontal, 15 m vertical at 95 %) → 3.6 m.
 GNSS_HORIZONTAL_SIGMA_M = 2.1
 GNSS_VERTICAL_SIGMA_M = 3.6
+# A GNSS position error's variances east, north, up.
+GNSS_VARIANCES_M2 = np.square([GNSS_HORIZONTAL_SIGMA_M, GNSS_HORIZONTAL_SIGMA_M,
+                               GNSS_VERTICAL_SIGMA_M])
 # An RTK fix is centimetres from its base, but the flight is only as far
 # from the ground's frame as its base is: a mobile base set up on an
 # unsurveyed point takes its own single-point fix (DJI D-RTK 2
@@ -776,11 +779,14 @@ def uncertainty_doc(solution_cov_phys: np.ndarray, free_names, held_sigma: dict,
         / (adjustment.PRIOR_DOF + n_used)
     position = None
     if estimated.any():
-        own = np.mean(np.square([GNSS_HORIZONTAL_SIGMA_M, GNSS_HORIZONTAL_SIGMA_M,
-                                 GNSS_VERTICAL_SIGMA_M])) / 2.0
+        own = GNSS_VARIANCES_M2.mean() / 2.0
         prior = 3 * adjustment.PRIOR_DOF
         position = photo_sigma[estimated][0, 3:] ** 2 + prior * (
             own - adjustment.GPS_PRIOR_M ** 2) / (prior + 3 * int(estimated.sum()))
+        # The fit has one σ for the three axes; GNSS errs more in height
+        # than across (the sources' ratio, GNSS_VERTICAL / GNSS_HORIZONTAL):
+        # the same mean variance, shared out in that ratio.
+        position = position * (GNSS_VARIANCES_M2 / GNSS_VARIANCES_M2.mean())
         position = np.sqrt(np.maximum(position, adjustment.GPS_BOUNDS_M[0] ** 2))
     attitude = np.sqrt(np.maximum(attitude, adjustment.ATTITUDE_BOUNDS_RAD[0] ** 2))
     held_names = list(held_names)

@@ -858,9 +858,10 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     determined without it.  ``motion``
     is (body lean, velocity) per photo; the tests' outcomes go to ``notes``.
     Returns the final Solution, its free mask and the σ (physical units) the
-    fit with them gave the flight biases then held at zero (their error
-    bars, ``core.rigorous.uncertainty``: the data bound them tighter than
-    their priors)."""
+    fit with them gave the flight biases then held at zero, and the fit
+    before holding them an RTK flight's offsets held for want of clear
+    evidence (their error bars, ``core.rigorous.uncertainty``: the data
+    bound them tighter than their priors)."""
     problem = Problem(models, observations, mounting, *motion)
     photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
                              position_prior(metas)])

@@ -31,7 +31,8 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
+
+from processes import qgis_process_binary, timed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -39,15 +40,6 @@ SAMPLE = os.path.join(ROOT, "sample_data", "paper")
 SIZES = (1000, 10000, 20000)
 TARGETS_S = {"photometadata": 12.0, "footprints": 15.0}  # at the largest size
 MAX_GROWTH = 1.25  # time of one more photo at the top of the range / at the bottom
-
-
-def qgis_process_binary():
-    for name in ("qgis_process.bin", "qgis_process"):
-        path = shutil.which(name) or ("/usr/bin/" + name if os.path.exists("/usr/bin/" + name)
-                                      else None)
-        if path:
-            return path
-    return None
 
 
 def qgis_env(plugins):
@@ -73,15 +65,7 @@ def run(exe, env, algorithm, folder, out):
     photos = "INPUT" if algorithm == "photometadata" else "PHOTOS"  # the parameters' names
     command = [exe, "run", "directgeo:" + algorithm, "--", "%s=%s" % (photos, folder),
                "OUTPUT=" + out]
-    start = time.perf_counter()
-    proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    text = proc.stdout.read()
-    _, status, usage = os.wait4(proc.pid, 0)
-    elapsed = time.perf_counter() - start
-    proc.stdout.close()
-    if os.waitstatus_to_exitcode(status):
-        sys.exit("%s failed:\n%s" % (algorithm, text.decode(errors="replace")[-3000:]))
-    return elapsed, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
+    return timed(command, env)
 
 
 def growth(t, sizes):

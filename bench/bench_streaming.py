@@ -31,7 +31,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 
@@ -46,7 +45,8 @@ IMAGE_SIZE = (5280, 3956)  # the sample photos' pixels
 GROUND_POINTS = 1_000_000
 
 sys.path.insert(0, HERE)
-from bench_scaling import qgis_env, qgis_process_binary  # noqa: E402
+from bench_scaling import qgis_env  # noqa: E402
+from processes import qgis_process_binary, timed  # noqa: E402
 
 
 def write_pixels(path, count, seed=20):
@@ -68,15 +68,7 @@ def write_pixels(path, count, seed=20):
 def run(exe, env, algorithm, params):
     """(seconds, peak RSS MB) of one qgis_process run."""
     command = [exe, "run", algorithm, "--"] + ["%s=%s" % kv for kv in params.items()]
-    start = time.perf_counter()
-    proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    text = proc.stdout.read()
-    _, status, usage = os.wait4(proc.pid, 0)
-    elapsed = time.perf_counter() - start
-    proc.stdout.close()
-    if os.waitstatus_to_exitcode(status):
-        sys.exit("%s failed:\n%s" % (algorithm, text.decode(errors="replace")[-3000:]))
-    return elapsed, usage.ru_maxrss / 1024.0
+    return timed(command, env)[:2]
 
 
 def interleaved(exe, env, jobs, repeats):

@@ -29,12 +29,13 @@ Run: ``.venv/bin/python bench/bench_vs_orthority.py [PAIRS]``.
 
 import json
 import os
-import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+
+from processes import qgis_process_binary, timed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -55,22 +56,6 @@ def load():
     return os.getloadavg()[0]
 
 
-def timed(command, env=None, cwd=None):
-    """Run a command: (wall seconds, peak RSS MB, CPU seconds: user + system,
-    all its threads)."""
-    start = time.perf_counter()
-    proc = subprocess.Popen(command, env=env, cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT)
-    out = proc.stdout.read()
-    _, status, usage = os.wait4(proc.pid, 0)
-    elapsed = time.perf_counter() - start
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    proc.stdout.close()
-    if proc.returncode:
-        sys.exit("%s failed:\n%s" % (command[0], out.decode(errors="replace")[-3000:]))
-    return elapsed, usage.ru_maxrss / 1024.0, usage.ru_utime + usage.ru_stime
-
-
 def qgis_env():
     env = dict(os.environ)
     env.update(QGIS_PLUGINPATH=os.path.join(ROOT, ".build", "plugins"),
@@ -85,15 +70,6 @@ def orthority_env():
     env = {k: v for k, v in os.environ.items() if k not in ("PROJ_DATA", "PROJ_LIB")}
     env["PATH"] = ORTHORITY_VENV + os.pathsep + env.get("PATH", "")
     return env
-
-
-def qgis_process_binary():
-    for name in ("qgis_process.bin", "qgis_process"):
-        path = shutil.which(name) or ("/usr/bin/" + name if os.path.exists("/usr/bin/" + name)
-                                      else None)
-        if path:
-            return path
-    return None
 
 
 # -- 1. orthorectification -------------------------------------------------

@@ -405,6 +405,39 @@ class Propagation:
     flags: np.ndarray
 
 
+def _interior_derivatives(intr, correction, x, y, xd, yd) -> np.ndarray:
+    """∂(x, y)/∂(focal scale, principal col, principal row, col, row, k1)
+    (N, 2, 6) of pixels whose distorted normalised coordinates are (xd, yd)
+    and undistorted (x, y) (camera frame: x right, y down, z forward; the
+    principal point's columns in pixels of ``correction.reference_size``):
+    d(xd, yd) by each, with −(x, y)·r² by k1 (at fixed xd, yd), through the
+    undistortion's Jacobian, the inverse of the distortion's at (x, y)."""
+    r2 = x * x + y * y
+    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
+    radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
+    dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
+    j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
+    j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
+    j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
+    det = j11 * j22 - j12 * j12
+    n = len(r2)
+    inv = np.empty((n, 2, 2))
+    inv[:, 0, 0], inv[:, 0, 1], inv[:, 1, 0], inv[:, 1, 1] = j22, -j12, -j12, j11
+    inv /= det[:, None, None]
+    s1 = correction.focal_scale
+    ref = correction.reference_size
+    scale_col = intr.width / ref[0] if ref else 1.0
+    scale_row = intr.height / ref[1] if ref else 1.0
+    dd = np.zeros((n, 2, 6))
+    dd[:, 0, 0], dd[:, 1, 0] = -xd / s1, -yd / s1
+    dd[:, 0, 1] = -scale_col / intr.fx
+    dd[:, 1, 2] = -scale_row / intr.fy
+    dd[:, 0, 3] = 1.0 / intr.fx
+    dd[:, 1, 4] = 1.0 / intr.fy
+    dd[:, 0, 5], dd[:, 1, 5] = -x * r2, -y * r2
+    return inv @ dd
+
+
 def ground_jacobian(model: projection.PhotoModel, correction: projection.Correction, meta,
                     col, row, surface, max_range_m=terrain.DEFAULT_MAX_RANGE_M,
                     known_points=None):
@@ -443,35 +476,11 @@ def _ground_jacobian(model, correction, meta, col, row, surface, max_range_m, kn
     nw = np.einsum("ni,ni->n", normal, w)
     t = np.einsum("ni,ni->n", points - model.position, w) / np.einsum("ni,ni->n", w, w)
     sin_incidence = np.abs(nw) / (np.linalg.norm(normal, axis=1) * np.linalg.norm(w, axis=1))
-    # The undistortion's Jacobian: the inverse of the distortion's at (x, y).
-    r2 = x * x + y * y
-    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
-    radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
-    dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
-    j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
-    j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
-    j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
-    det = j11 * j22 - j12 * j12
-    inv = np.empty((n_pts, 2, 2))
-    inv[:, 0, 0], inv[:, 0, 1], inv[:, 1, 0], inv[:, 1, 1] = j22, -j12, -j12, j11
-    inv /= det[:, None, None]
     # dw/d(column) before the projector: (N, 3, K) as a camera shift (dC,
     # the same for every pixel) and a ray change (dw).
-    s1 = correction.focal_scale
-    ref = correction.reference_size
-    scale_col = intr.width / ref[0] if ref else 1.0
-    scale_row = intr.height / ref[1] if ref else 1.0
-    # d(xd, yd) by focal scale, principal col, principal row, col, row,
-    # and −(x, y)·r² by k1 (at fixed xd, yd); then d(x, y) = J⁻¹·d(xd, yd).
-    dd = np.zeros((n_pts, 2, 6))
-    dd[:, 0, 0], dd[:, 1, 0] = -xd / s1, -yd / s1
-    dd[:, 0, 1] = -scale_col / intr.fx
-    dd[:, 1, 2] = -scale_row / intr.fy
-    dd[:, 0, 3] = 1.0 / intr.fx
-    dd[:, 1, 4] = 1.0 / intr.fy
-    dd[:, 0, 5], dd[:, 1, 5] = -x * r2, -y * r2
     dw = np.zeros((n_pts, 3, len(COLUMNS)))
-    dw[:, :, _INTERIOR] = np.einsum("ij,njk->nik", R[:, :2], inv @ dd)
+    dw[:, :, _INTERIOR] = np.einsum("ij,njk->nik", R[:, :2],
+                                    _interior_derivatives(intr, correction, x, y, xd, yd))
     # The boresight (camera frame, right of R): R·[e_i]×·u; the grid-frame
     # rotations (left of R): [a]×·w with a an axis or the body lean β.
     beta, velocity = _motion(meta.flight_yaw, meta.flight_pitch, meta.flight_roll,
@@ -579,31 +588,10 @@ def _propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m
     offset = points - position[:, None, :]
     t = np.einsum("npi,npi->np", offset, w) / np.einsum("npi,npi->np", w, w)
     sin_incidence = np.abs(nw) / np.linalg.norm(w, axis=-1)
-    r2 = x * x + y * y
-    k1, k2, k3, p1, p2 = intr.k1, intr.k2, intr.k3, intr.p1, intr.p2
-    radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
-    dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2)
-    j11 = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x
-    j12 = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y
-    j22 = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x
-    det = j11 * j22 - j12 * j12
-    inv = np.empty((n_pts, 2, 2))
-    inv[:, 0, 0], inv[:, 0, 1], inv[:, 1, 0], inv[:, 1, 1] = j22, -j12, -j12, j11
-    inv /= det[:, None, None]
-    s1 = correction.focal_scale
-    ref = correction.reference_size
-    scale_col = intr.width / ref[0] if ref else 1.0
-    scale_row = intr.height / ref[1] if ref else 1.0
-    dd = np.zeros((n_pts, 2, 6))
-    dd[:, 0, 0], dd[:, 1, 0] = -xd / s1, -yd / s1
-    dd[:, 0, 1] = -scale_col / intr.fx
-    dd[:, 1, 2] = -scale_row / intr.fy
-    dd[:, 0, 3] = 1.0 / intr.fx
-    dd[:, 1, 4] = 1.0 / intr.fy
-    dd[:, 0, 5], dd[:, 1, 5] = -x * r2, -y * r2
     k = len(COLUMNS)
     dw = np.zeros((n_photos, n_pts, 3, k))
-    dw[..., _INTERIOR] = R[:, None, :, :2] @ (inv @ dd)[None]
+    dw[..., _INTERIOR] = R[:, None, :, :2] @ _interior_derivatives(
+        intr, correction, x, y, xd, yd)[None]
     dw[..., _BORESIGHT] = R[:, None] @ np.einsum("kij,pj->pik", _SKEW_AXES, u)[None]
     motion = [_motion(m.flight_yaw, m.flight_pitch, m.flight_roll, m.speed_ned,
                       model.convergence_deg) for m, model in zip(metas, models)]

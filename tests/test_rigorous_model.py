@@ -218,6 +218,26 @@ def test_skipping_over_clear_ground_meets_the_first_crossing(monkeypatch):
     assert np.abs(t[clear] - plain_t[clear]).max() < 1e-4
 
 
+def test_a_ray_meets_the_dem_where_it_does_alone():
+    # The crossings are refined together after the march, each ray until
+    # its own bracket is small: a ray's point does not depend on the rays
+    # cast with it (a photo's pixels, cast in chunks on threads, give the
+    # same points as one by one).
+    dem = rough_surface_model()
+    origin = np.array([20.0, 20.0, 160.0])
+    rng = np.random.default_rng(9)
+    azimuth, down = rng.uniform(0.2, 1.4, 300), rng.uniform(0.25, 1.2, 300)
+    d = np.column_stack([np.cos(azimuth), np.sin(azimuth), -np.tan(down)])
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    points, ok, t = terrain.intersect(dem, origin, d)
+    assert ok.sum() > 150
+    for i in range(0, 300, 7):
+        p1, ok1, t1 = terrain.intersect(dem, origin, d[i:i + 1])
+        assert ok1[0] == ok[i]
+        if ok[i]:
+            assert t1[0] == t[i] and np.array_equal(p1[0], points[i])
+
+
 def model_for(tmp_path, **kw):
     spec = dict(width=5472, height=3648, dewarp=DEWARP, yaw=30.0, pitch=-70.0, roll=0.0)
     spec.update(kw)

@@ -286,6 +286,7 @@ def _intersect_dem(dem, origin, direction, max_range_m):
     # How fast a ray crosses cells (the larger axis) and sinks, per metre.
     across_a = np.maximum(np.maximum(np.abs(d_a[0]), np.abs(d_a[1])), 1e-12)
     sink_a = np.maximum(-d_a[2], 1e-12)
+    brackets = []  # (rays, t above, t below, f above, f below) where rays crossed
     while active.size:
         step = np.maximum(f_a / speed_a, min_step)
         x = o_a[0] + t_a * d_a[0]
@@ -305,10 +306,8 @@ def _intersect_dem(dem, origin, direction, max_range_m):
                                                           o_a[1] + t_next * d_a[1])
         crossed = f_next <= 0.0
         if crossed.any():
-            rays = active[crossed]
-            t_hit[rays] = _false_position(dem, origin[rays], direction[rays], t_a[crossed],
-                                          t_next[crossed], f_a[crossed], f_next[crossed])
-            ok[rays] = True
+            brackets.append((active[crossed], t_a[crossed], t_next[crossed], f_a[crossed],
+                             f_next[crossed]))
         # No-data or off the DEM before any crossing, or the end reached: stop.
         going = ~crossed & np.isfinite(f_next) & (t_next < end_a)
         if not going.all():
@@ -319,6 +318,12 @@ def _intersect_dem(dem, origin, direction, max_range_m):
             o_a = [a[keep] for a in o_a]
             d_a = [a[keep] for a in d_a]
         t_a, f_a = t_next, f_next
+    if brackets:
+        # All brackets refined at once: one pass of a few dozen array
+        # operations over every crossing, not one per step of the march.
+        rays, t_lo, t_hi, f_lo, f_hi = (np.concatenate(b) for b in zip(*brackets))
+        t_hit[rays] = _false_position(dem, origin[rays], direction[rays], t_lo, t_hi, f_lo, f_hi)
+        ok[rays] = True
     return t_hit, ok
 
 
@@ -326,25 +331,30 @@ def _false_position(dem, origin, direction, t_lo, t_hi, f_lo, f_hi, tol_m=1e-5,
                     max_iter=40):
     """Root of f = ``ray z − terrain z`` on brackets with f(t_lo) > 0 ≥
     f(t_hi), by the Illinois variant of false position (superlinear, never
-    leaves the bracket).  Returns, per ray, the iterate with the smallest |f|."""
-    t_lo, t_hi = t_lo.copy(), t_hi.copy()
-    g_lo, g_hi = f_lo.copy(), f_hi.copy()  # end values, Illinois-weighted
+    leaves the bracket).  Returns, per ray, the iterate with the smallest |f|.
+    A ray stops once its bracket is within ``tol_m`` (or f vanishes) and
+    leaves the arrays: its root does not depend on the other rays, and
+    the last iterations run on the few slow ones only."""
     best_t = np.where(np.abs(f_lo) < np.abs(f_hi), t_lo, t_hi)
     best_f = np.minimum(np.abs(f_lo), np.abs(f_hi))
-    last = np.zeros(t_lo.shape, dtype=np.int8)  # which end moved last: 1 low, -1 high
+    rays = np.flatnonzero((t_hi - t_lo > tol_m) & (best_f > 1e-9))
+    t_lo, t_hi = t_lo[rays], t_hi[rays]
+    g_lo, g_hi = f_lo[rays], f_hi[rays]  # end values, Illinois-weighted
+    o, d = origin[rays], direction[rays]
+    b_t, b_f = best_t[rays], best_f[rays]
+    last = np.zeros(rays.size, dtype=np.int8)  # which end moved last: 1 low, -1 high
     for _ in range(max_iter):
-        todo = (t_hi - t_lo > tol_m) & (best_f > 1e-9)
-        if not todo.any():
+        if not rays.size:
             break
         denom = g_lo - g_hi  # > 0 on a bracket
         t_new = np.where(denom > 0, t_hi + g_hi * (t_hi - t_lo) / np.where(denom > 0, denom, 1.0),
                          0.5 * (t_lo + t_hi))
         t_new = np.clip(t_new, t_lo, t_hi)
-        f_new = _height_above(dem, origin, direction, t_new)
+        f_new = _height_above(dem, o, d, t_new)
         f_new = np.where(np.isfinite(f_new), f_new, 0.0)
-        better = np.abs(f_new) < best_f
-        best_t = np.where(better, t_new, best_t)
-        best_f = np.where(better, np.abs(f_new), best_f)
+        better = np.abs(f_new) < b_f
+        b_t = np.where(better, t_new, b_t)
+        b_f = np.where(better, np.abs(f_new), b_f)
         above = f_new > 0.0
         # Illinois: an end kept twice in a row has its weight halved.
         g_hi = np.where(above & (last == 1), 0.5 * g_hi, g_hi)
@@ -354,6 +364,13 @@ def _false_position(dem, origin, direction, t_lo, t_hi, f_lo, f_hi, tol_m=1e-5,
         t_hi = np.where(above, t_hi, t_new)
         g_hi = np.where(above, g_hi, f_new)
         last = np.where(above, 1, -1).astype(np.int8)
+        going = (t_hi - t_lo > tol_m) & (b_f > 1e-9)
+        if not going.all():
+            done = ~going
+            best_t[rays[done]] = b_t[done]
+            rays, t_lo, t_hi, g_lo, g_hi = (a[going] for a in (rays, t_lo, t_hi, g_lo, g_hi))
+            o, d, b_t, b_f, last = (a[going] for a in (o, d, b_t, b_f, last))
+    best_t[rays] = b_t  # those still going after max_iter
     return best_t
 
 

@@ -139,12 +139,13 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             within = georeference.seen_extent(outline[:, :2], surface)
         grid = georeference.grid_for(vertices[:, :2], cell, within)
         with ThreadPoolExecutor(THREADS) as pool:
-            # GDAL decodes the JPEG while the depth map's rays are cast.
+            # The photo is decoded while the depth map's rays are cast, and
+            # the first blocks are mapped while it still is: only their
+            # sampling waits for its pixels.
             decoding = pool.submit(self._decode, meta.path)
             depth = (georeference.depth_map_for(mapper, surface, max_range) if mask_hidden
                      else None)
-            bands, pixels = decoding.result()
-            return self._write(meta, mapper, setup, grid, bands, pixels, vertices, depth, target,
+            return self._write(meta, mapper, setup, grid, decoding, vertices, depth, target,
                                feedback, start, span, pool)
 
     @staticmethod
@@ -153,27 +154,34 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
         image = qgis_io.read_image(path)
         return image.shape[0], georeference.packed(image)
 
-    def _write(self, meta, mapper, setup, grid, bands, pixels, vertices, depth, target,
+    def _write(self, meta, mapper, setup, grid, decoding, vertices, depth, target,
                feedback, start, span, pool):
         """Blocks of rows computed on the pool's threads, written here in
         order, straight into the GeoTIFF (GDAL compresses on its own
         threads meanwhile), with overviews averaged from each block as it
-        comes: memory holds a few blocks, whatever the grid's size."""
+        comes: memory holds a few blocks, whatever the grid's size.
+        ``decoding``: the future of the photo's ``_decode``."""
         levels = [f for f in OVERVIEW_FACTORS
                   if min(grid.cols, grid.rows) // f >= OVERVIEW_MIN_CELLS]
         partial = target + ".part"
-        options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
-                                    "ALPHA=YES"]
 
         def block(r0):
             r1 = min(r0 + BLOCK_ROWS, grid.rows)
-            reduced = [georeference.georeferenced_rows(mapper, mapper.surface, pixels, bands,
-                                                       grid, r0, r1, vertices[:, :2], depth)]
+            sources = georeference.valid_sources(mapper, mapper.surface, grid, r0, r1,
+                                                 vertices[:, :2], depth)
+            bands, pixels = decoding.result()
+            reduced = [georeference.georeferenced_cells(sources, pixels, bands,
+                                                        mapper.image_size, r1 - r0, grid.cols)]
             for _ in levels:
                 reduced.append(georeference.halved(reduced[-1]))
             return r0, reduced
 
+        starts = list(range(0, grid.rows, BLOCK_ROWS))
+        ahead = [pool.submit(block, r0) for r0 in starts[:THREADS + 1]]
         try:
+            bands = decoding.result()[0]
+            options = CREATE_OPTIONS + ["PHOTOMETRIC=%s" % ("RGB" if bands == 3 else "MINISBLACK"),
+                                        "ALPHA=YES"]
             dataset = qgis_io.gdal_call(gdal.GetDriverByName("GTiff").Create, partial, grid.cols,
                                         grid.rows, bands + 1, gdal.GDT_Byte, options)
             if dataset is None:
@@ -183,8 +191,6 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             if levels:
                 dataset.BuildOverviews("NONE", levels)  # filled below, block by block
             band_list = list(range(1, bands + 2))
-            starts = list(range(0, grid.rows, BLOCK_ROWS))
-            ahead = [pool.submit(block, r0) for r0 in starts[:THREADS + 1]]
             for n in range(len(starts)):
                 if feedback.isCanceled():
                     for future in ahead:

@@ -327,7 +327,13 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
     """``source_pixels`` of the valid cells only: (flat index in the block of
     rows, col, row)."""
     empty = np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
-    c0, c1 = _reach(grid, row_start, row_end, footprint_xy)
+    model = _pinhole(mapper)
+    projective = model is not None and step >= 2
+    # Through a pinhole the nodes bound which cells can reach the image
+    # (``_projective``); else the footprint does, a polygon of the photo's
+    # outline (on a surface model, ground seen between its vertices may lie
+    # outside it, but the paper's model has no pinhole to bound it by).
+    c0, c1 = (0, grid.cols) if projective else _reach(grid, row_start, row_end, footprint_xy)
     if c1 <= c0:
         return empty
     width, height = mapper.image_size
@@ -340,8 +346,7 @@ def _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth, ste
         quad_r = np.floor((surface.y0 - grid.y0 + (rows + 0.5) * grid.gsd_m) / surface.dy - 0.5)
     node_r = _nodes(rows, step, quad_r)
     node_c = _nodes(cols, step, quad_c)
-    model = _pinhole(mapper)
-    if model is not None and step >= 2 and len(node_r) >= 2 and len(node_c) >= 2:
+    if projective and len(node_r) >= 2 and len(node_c) >= 2:
         return _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
     need_range = depth is not None
     if step < 2 or len(node_r) < 2 or len(node_c) < 2:
@@ -401,7 +406,8 @@ def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
     The validity is the exact one: ground under the cell (a finite height),
     in front of the camera within the lens model, on the image (cells
     within ``EDGE_PX`` of its edge mapped exactly) and (``depth``) not
-    hidden."""
+    hidden.  Each chunk of rows maps only the columns between the first
+    and the last cell of nodes that may reach the image (``_node_reach``)."""
     intr = model.intrinsics
     r_cam = model.R_enu_from_cam
     centre = model.position
@@ -413,24 +419,33 @@ def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
     j_lo, j_hi, t_c = _between(node_c, cols)
     i_lo, i_hi, t_r = _between(node_r, rows)
     along = []  # per component, the node rows interpolated to every column
+    at_nodes = []
     for k in range(3):
         v = x_nodes[None, :] * r_cam[0, k] + y_nodes[:, None] * r_cam[1, k]
         v = v + z_nodes * r_cam[2, k]
+        at_nodes.append(v)
         lo = v[:, j_lo]
         along.append((lo + (v[:, j_hi] - lo) * t_c).astype(np.float32))
+    first, last = _node_reach(intr, *at_nodes)
+    interval = np.minimum(i_lo, len(node_r) - 2)  # each row's interval between node rows
     width, height = intr.width, intr.height
-    n_cols = len(cols)
-    c0 = int(cols[0])
-    per_chunk = max(PROJECTIVE_CHUNK // n_cols, 1)
+    per_chunk = max(PROJECTIVE_CHUNK // len(cols), 1)
     indices, col_parts, row_parts = [], [], []
     wide = np.zeros((min(per_chunk, len(rows)), grid.cols), dtype=bool)
     for a in range(0, len(rows), per_chunk):
         b = min(a + per_chunk, len(rows))
+        j0 = first[interval[a]:interval[b - 1] + 1].min()
+        j1 = last[interval[a]:interval[b - 1] + 1].max()
+        if j1 < j0:
+            continue
+        c0, c1 = int(node_c[j0]), int(node_c[j1 + 1]) + 1
+        n_cols = c1 - c0
+        span = slice(c0 - int(cols[0]), c1 - int(cols[0]))
         t = t_r[a:b, None].astype(np.float32)
         cam = []
         for k in range(3):
-            lo = along[k][i_lo[a:b]]
-            v = along[k][i_hi[a:b]]
+            lo = along[k][i_lo[a:b], span]
+            v = along[k][i_hi[a:b], span]
             v -= lo
             v *= t
             v += lo
@@ -449,10 +464,11 @@ def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
         col, row = col.ravel().take(k), row.ravel().take(k)
         # Flat indices in the block of rows: ``ok`` placed in its full width.
         part = wide[:b - a]
+        part[:] = False  # the last chunk's reach may have been wider
         part[:, c0:c0 + n_cols] = ok
         index = np.flatnonzero(part)
         index += (rows[a] - rows[0]) * grid.cols
-        keep = _exact_at_the_edge(mapper, surface, grid, rows[a], cols[0], n_cols, k, col, row)
+        keep = _exact_at_the_edge(mapper, surface, grid, rows[a], c0, n_cols, k, col, row)
         if depth is not None:
             range_m = np.sqrt(sum(v.ravel().take(k) ** 2 for v in cam))
             seen = ~depth.hides(col, row, range_m)
@@ -465,6 +481,36 @@ def _projective(mapper, model, surface, grid, rows, cols, node_r, node_c, depth)
     if not indices:
         return np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
     return np.concatenate(indices), np.concatenate(col_parts), np.concatenate(row_parts)
+
+
+def _node_reach(intr, x_cam, y_cam, z_cam):
+    """Per interval between two node rows, the first and the last interval
+    between node columns (``first`` > ``last``: none) whose cells may reach
+    the image, from the nodes' camera-frame points (node rows × node
+    columns).  A cell's point is a convex combination of its four nodes'
+    (the interpolation of ``_projective``; a cell on the edge between two
+    nodes, of those two), so its ray lies within theirs: when the four are
+    in front of the camera and beyond one side of the box that holds every
+    ray meeting the image (``camera.undistorted_bounds``), no cell between
+    them reaches the image.  A node without ground (NaN) gives NaN to every
+    cell it weighs on: it may stand in for any side."""
+    x_lo, x_hi, y_lo, y_hi = intr.undistorted_bounds
+    with np.errstate(invalid="ignore", divide="ignore"):
+        front = z_cam > 0.0
+        no_ground = ~np.isfinite(z_cam)
+        x = x_cam / np.where(front, z_cam, 1.0)
+        y = y_cam / np.where(front, z_cam, 1.0)
+        off = np.zeros((z_cam.shape[0] - 1, z_cam.shape[1] - 1), dtype=bool)
+        for beyond in (x < x_lo, x > x_hi, y < y_lo, y > y_hi):
+            beyond &= front
+            beyond |= no_ground
+            off |= beyond[:-1, :-1] & beyond[:-1, 1:] & beyond[1:, :-1] & beyond[1:, 1:]
+    maybe = ~off
+    n = maybe.shape[1]
+    some = maybe.any(axis=1)
+    first = np.where(some, np.argmax(maybe, axis=1), n)
+    last = np.where(some, n - 1 - np.argmax(maybe[:, ::-1], axis=1), -1)
+    return first, last
 
 
 def _exact_at_the_edge(mapper, surface, grid, row0, col0, n_cols, k, col, row):
@@ -769,19 +815,26 @@ def packed(image: np.ndarray):
     for first in range(0, image.shape[0], 3):
         group = image[first:first + 3]
         tiles = np.empty((down, across, side, side), dtype=np.uint64)
-        for b in range(group.shape[0]):
-            # The band with a margin of zeros, seen as overlapping tiles.
-            padded = np.zeros((down * TILE + 1, across * TILE + 1), dtype=np.uint8)
-            padded[:height, :width] = group[b]
-            rs, cs = padded.strides
-            view = np.lib.stride_tricks.as_strided(
-                padded, (down, across, side, side), (TILE * rs, TILE * cs, rs, cs),
-                writeable=False)
-            for r in range(down):  # a row of tiles at a time, in the cache
-                if b == 0:
-                    tiles[r] = view[r]
-                else:
-                    tiles[r] |= view[r].astype(np.uint64) << np.uint64(LANE_BITS * b)
+        # A row of tiles at a time, in the cache: its pixels' lanes packed
+        # into a strip with a margin of zeros, then copied out as
+        # overlapping tiles.
+        strip = np.zeros((side, across * TILE + 1), dtype=np.uint64)
+        lane = np.empty((side, width), dtype=np.uint64)
+        rs, cs = strip.strides
+        view = np.lib.stride_tricks.as_strided(strip, (across, side, side), (TILE * cs, rs, cs),
+                                               writeable=False)
+        for r in range(down):
+            r0 = r * TILE
+            n = min(side, height - r0)
+            if n < side:
+                strip[n:] = 0
+            target = strip[:n, :width]
+            target[...] = group[0, r0:r0 + n]
+            for b in range(1, group.shape[0]):
+                np.left_shift(group[b, r0:r0 + n], np.uint64(LANE_BITS * b), out=lane[:n],
+                              dtype=np.uint64, casting="unsafe")
+                target |= lane[:n]
+            tiles[r] = view
         groups.append(PackedBands(tiles.ravel(), group.shape[0], height, width))
     return groups
 
@@ -857,19 +910,27 @@ def _fixed(position, n):
     return low, q.view(np.uint64)
 
 
-def georeferenced_rows(mapper, surface, pixels: np.ndarray, bands: int, grid: Grid,
-                       row_start: int, row_end: int, footprint_xy=None, depth=None):
-    """One block of grid rows of the georeferenced photo: (bands + 1, rows,
-    cols) uint8, the photo's bands sampled bilinearly and an alpha band, 255
-    where valid (``source_pixels``), 0 elsewhere (bands 0 too).  ``pixels``:
-    the decoded image ``packed`` (with ``bands`` bands), which may be a
-    reduced copy of the photo (``mapper.image_size``): it is sampled at the
-    scaled position."""
-    index, col, row = _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth,
-                               NODE_STEP_CELLS)
-    cells = np.zeros((bands + 1, row_end - row_start, grid.cols), dtype=np.uint8)
+def valid_sources(mapper, surface, grid: Grid, row_start: int, row_end: int,
+                  footprint_xy=None, depth=None):
+    """Where the valid cells of grid rows [row_start, row_end) come from in
+    the photo (``source_pixels``, the valid cells only): (flat index in the
+    block of rows, col, row)."""
+    return _sources(mapper, surface, grid, row_start, row_end, footprint_xy, depth,
+                    NODE_STEP_CELLS)
+
+
+def georeferenced_cells(sources, pixels, bands: int, image_size, rows: int, cols: int):
+    """One block of grid rows of the georeferenced photo from its
+    ``valid_sources``: (bands + 1, rows, cols) uint8, the photo's bands
+    sampled bilinearly and an alpha band, 255 where valid, 0 elsewhere
+    (bands 0 too).  ``pixels``: the decoded image ``packed`` (with
+    ``bands`` bands), which may be a reduced copy of the photo (its
+    mapper's ``image_size``, (width, height)): it is sampled at the scaled
+    position."""
+    index, col, row = sources
+    cells = np.zeros((bands + 1, rows, cols), dtype=np.uint8)
     if index.size:
-        width, height = mapper.image_size
+        width, height = image_size
         shape = (pixels[0].height, pixels[0].width)
         if shape != (height, width):
             col = col * (shape[1] / width)

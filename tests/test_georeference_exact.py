@@ -250,3 +250,26 @@ def test_defined_in_tells_boxes_with_and_without_heights():
         if not somewhere[k]:
             assert not defined.any()
     assert everywhere.any() and (~somewhere).any() and (somewhere & ~everywhere).any()
+
+
+def test_ground_seen_outside_the_footprint_s_outline_is_kept(scene):
+    # The footprint is a polygon through points of the photo's outline on
+    # the DEM: where the outline's rays meet a wall or a terrace edge, the
+    # ground seen between two of its points can lie outside the polygon.
+    # Through the pinhole the cells are bounded by the nodes' rays instead,
+    # and none of them is lost.
+    mapper, dem, grid = scene
+    vertices, _ = mapper.footprint(1000.0)
+    outside = kept = 0
+    for r0 in range(0, grid.rows, 512):
+        r1 = min(r0 + 512, grid.rows)
+        _, _, valid = georeference.source_pixels(mapper, dem, grid, r0, r1, vertices[:, :2])
+        _, _, e_valid, _ = exact(mapper, dem, grid, r0, r1)
+        np.testing.assert_array_equal(valid, e_valid)
+        rows, cols = np.nonzero(e_valid)
+        x = grid.x0 + (cols + 0.5) * grid.gsd_m
+        y = grid.y0 - (rows + r0 + 0.5) * grid.gsd_m
+        outside += int((~georeference._in_polygon(x, y, vertices[:, :2])).sum())
+        kept += int(e_valid.sum())
+    assert kept > 300_000
+    assert outside > 1000  # the polygon alone would have lost these

@@ -113,6 +113,11 @@ class Intrinsics:
         return fold_radius(self)
 
     @cached_property
+    def undistorted_bounds(self) -> tuple:
+        """See ``undistorted_bounds``; computed once per lens."""
+        return undistorted_bounds(self)
+
+    @cached_property
     def undistortion_table(self) -> "UndistortionTable":
         """See ``UndistortionTable``; computed once per lens."""
         return UndistortionTable(self)
@@ -448,6 +453,36 @@ def ray_to_pixel(intr: Intrinsics, ray):
     """
     ray = np.asarray(ray, dtype=float)
     return components_to_pixel(intr, ray[..., 0], ray[..., 1], ray[..., 2])
+
+
+def undistorted_bounds(intr: Intrinsics, per_edge: int = 256) -> tuple:
+    """(x_lo, x_hi, y_lo, y_hi): a box in undistorted normalised coordinates
+    (x/z, y/z of a camera-frame ray) holding every ray that meets the image,
+    0 ≤ col ≤ width and 0 ≤ row ≤ height.  The lens maps the rays within
+    its fold radius one to one onto its pixels, so the rays that meet the
+    image fill a region bounded by the image's border undistorted — and by
+    the fold circle where the border lies beyond it (no inverse there).
+    The border is sampled ``per_edge`` times an edge; the margin, a
+    thousandth of the box, is far more than a smooth border's sag between
+    samples."""
+    t = np.linspace(0.0, 1.0, per_edge + 1)
+    w, h = float(intr.width), float(intr.height)
+    col = np.concatenate([t * w, np.full_like(t, w), t * w, np.zeros_like(t)])
+    row = np.concatenate([np.zeros_like(t), t * h, np.full_like(t, h), t * h])
+    x, y = undistort(intr, (col - intr.cx) / intr.fx, (row - intr.cy) / intr.fy,
+                     use_table=False)
+    inverse = np.isfinite(x) & np.isfinite(y)
+    if inverse.any():
+        x_lo, x_hi = x[inverse].min(), x[inverse].max()
+        y_lo, y_hi = y[inverse].min(), y[inverse].max()
+    else:
+        x_lo = y_lo = math.inf
+        x_hi = y_hi = -math.inf
+    if not inverse.all():
+        r = intr.fold_radius
+        x_lo, x_hi, y_lo, y_hi = min(x_lo, -r), max(x_hi, r), min(y_lo, -r), max(y_hi, r)
+    margin = 1e-3 * max(x_hi - x_lo, y_hi - y_lo)
+    return x_lo - margin, x_hi + margin, y_lo - margin, y_hi + margin
 
 
 def components_to_pixel(intr: Intrinsics, x_cam, y_cam, z_cam):

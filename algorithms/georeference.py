@@ -4,6 +4,7 @@ import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
+import numpy as np
 from osgeo import gdal
 from qgis.core import (
     QgsProcessingContext,
@@ -27,6 +28,7 @@ from .base import MappingAlgorithm
 # while the next blocks are computed, not all at the end, and its cache
 # stays small.
 BLOCK_ROWS = 512
+TILE_ROWS = 512  # BLOCKYSIZE
 # DEFLATE at level 1 with the horizontal predictor: 5× faster to write than
 # the default level 6, files about 10 % larger (libdeflate); 512-pixel tiles
 # (as orthority writes): a quarter fewer seconds compressing than 256.
@@ -191,6 +193,7 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
             if levels:
                 dataset.BuildOverviews("NONE", levels)  # filled below, block by block
             band_list = list(range(1, bands + 2))
+            waiting = [[] for _ in levels]  # each level's rows since its last whole tile row
             for n in range(len(starts)):
                 if feedback.isCanceled():
                     for future in ahead:
@@ -202,11 +205,22 @@ class GeoreferenceAlgorithm(MappingAlgorithm):
                 cells = reduced[0]
                 dataset.WriteRaster(0, r0, grid.cols, cells.shape[1], cells,
                                     band_list=band_list)
-                for k, level in enumerate(reduced[1:]):
-                    for b in band_list:
-                        dataset.GetRasterBand(b).GetOverview(k).WriteArray(level[b - 1], 0,
-                                                                           r0 >> (k + 1))
                 dataset.FlushCache()
+                last = n + 1 == len(starts)
+                for k, level in enumerate(reduced[1:]):
+                    waiting[k].append(level)
+                    if last or sum(w.shape[1] for w in waiting[k]) >= TILE_ROWS:
+                        # A whole row of the level's tiles, written and
+                        # flushed at once: GDAL's dataset flush leaves the
+                        # overviews' tiles to the close, which compresses
+                        # them all on one thread after the last block.
+                        rows = np.concatenate(waiting[k], axis=1)
+                        first_row = (r0 >> (k + 1)) + level.shape[1] - rows.shape[1]
+                        overview = dataset.GetRasterBand(1).GetOverview(k).GetDataset()
+                        overview.WriteRaster(0, first_row, rows.shape[2], rows.shape[1],
+                                             np.ascontiguousarray(rows), band_list=band_list)
+                        overview.FlushCache()
+                        waiting[k] = []
                 feedback.setProgress(start + span * (r0 + cells.shape[1]) / grid.rows)
             dataset.FlushCache()
             dataset = None

@@ -299,8 +299,10 @@ FRACTION_BITS = 6
 LANE_BITS = 21
 # Cells sampled at once: the dozen arrays of a chunk stay in the CPU's
 # cache (a pass over the cells of a whole block streams megabytes through
-# memory and takes two to three times as long).
-SAMPLE_CHUNK = 32768
+# memory and takes two to three times as long), and each array operation
+# is long enough that the threads' turns at the GIL cost little (half as
+# many cells took a fifth longer on the P4RTK frame, twice as many no less).
+SAMPLE_CHUNK = 65536
 GOOD, OUT, EXACT = 0, 1, 2  # how the cells of a block are mapped
 
 
@@ -385,8 +387,8 @@ def _pinhole(mapper):
 
 
 # Cells mapped at once by ``_projective``: its two dozen arrays stay in the
-# CPU's cache.
-PROJECTIVE_CHUNK = 32768
+# CPU's cache (see ``SAMPLE_CHUNK``).
+PROJECTIVE_CHUNK = 65536
 # ``_projective`` works in single precision (pixels to 1/1000 px, half the
 # memory traffic of double); a cell this close to the image's edge is
 # mapped again exactly to tell whether it is on the image.

@@ -32,7 +32,7 @@ import subprocess
 import sys
 import tempfile
 
-from processes import qgis_process_binary, timed
+from processes import qgis_env, qgis_process_binary, timed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -40,15 +40,6 @@ SAMPLE = os.path.join(ROOT, "sample_data", "paper")
 SIZES = (1000, 10000, 20000)
 TARGETS_S = {"photometadata": 12.0, "footprints": 15.0}  # at the largest size
 MAX_GROWTH = 1.25  # time of one more photo at the top of the range / at the bottom
-
-
-def qgis_env(plugins):
-    env = dict(os.environ)
-    env.update(QGIS_PLUGINPATH=plugins,
-               QT_QPA_PLATFORM="offscreen", PROJ_DATA="/usr/share/proj",
-               QGIS_CUSTOM_CONFIG_PATH=tempfile.mkdtemp(prefix="directgeo-bench-qgis-"))
-    env.setdefault("XDG_RUNTIME_DIR", tempfile.mkdtemp(prefix="directgeo-bench-xdg-"))
-    return env
 
 
 def linked_folder(folder, count):

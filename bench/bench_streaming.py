@@ -45,8 +45,7 @@ IMAGE_SIZE = (5280, 3956)  # the sample photos' pixels
 GROUND_POINTS = 1_000_000
 
 sys.path.insert(0, HERE)
-from bench_scaling import qgis_env  # noqa: E402
-from processes import qgis_process_binary, timed  # noqa: E402
+from processes import qgis_env, qgis_process_binary, timed  # noqa: E402
 
 
 def write_pixels(path, count, seed=20):

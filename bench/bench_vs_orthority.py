@@ -10,7 +10,9 @@ P4RTK frame 100_0005_0018 of ../shared/data/p4rtk-oblique (issue 20).
    machine shares out), peak RSS, time per output cell, the ratio,
    and how the two orthophotos agree (their offset on the ground in metres
    by phase correlation, their valid cells and the cells both cover).
-   Targets: DirectGeo ≥ 1.25× faster (1.5× the stretch).
+   Both sides run with their Python bytecode compiled, as installed
+   (``processes.as_installed``).  Targets: DirectGeo ≥ 1.25× faster (1.5×
+   the stretch).
 2. One million pixels of the frame → the horizontal plane 100 m below the
    camera, warm, in-process: ``projection.pixel_to_ground`` in the
    plugin's Python against orthority's ``FrameCamera.pixel_to_world_z`` in
@@ -35,7 +37,7 @@ import sys
 import tempfile
 import time
 
-from processes import qgis_process_binary, timed
+from processes import qgis_env, qgis_process_binary, timed
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -56,18 +58,12 @@ def load():
     return os.getloadavg()[0]
 
 
-def qgis_env():
-    env = dict(os.environ)
-    env.update(QGIS_PLUGINPATH=os.path.join(ROOT, ".build", "plugins"),
-               QT_QPA_PLATFORM="offscreen", PROJ_DATA="/usr/share/proj",
-               QGIS_CUSTOM_CONFIG_PATH=tempfile.mkdtemp(prefix="directgeo-bench-qgis-"))
-    env.setdefault("XDG_RUNTIME_DIR", tempfile.mkdtemp(prefix="directgeo-bench-xdg-"))
-    return env
-
-
 def orthority_env():
-    """orthority's rasterio carries its own PROJ: Debian's PROJ_DATA breaks it."""
-    env = {k: v for k, v in os.environ.items() if k not in ("PROJ_DATA", "PROJ_LIB")}
+    """orthority's rasterio carries its own PROJ: Debian's PROJ_DATA breaks it.
+    Its bytecode is the venv's own, compiled by pip (``processes.as_installed``
+    says why PYTHONDONTWRITEBYTECODE goes)."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PROJ_DATA", "PROJ_LIB", "PYTHONDONTWRITEBYTECODE")}
     env["PATH"] = ORTHORITY_VENV + os.pathsep + env.get("PATH", "")
     return env
 
@@ -76,7 +72,7 @@ def orthority_env():
 
 def georeference_race(tmp, pairs):
     exe = qgis_process_binary()
-    env = qgis_env()
+    env = qgis_env(os.path.join(ROOT, ".build", "plugins"))
     subprocess.run([exe, "plugins", "enable", "directgeo"], env=env, capture_output=True,
                    check=True)
     ours_dir, theirs_dir = os.path.join(tmp, "directgeo"), os.path.join(tmp, "orthority")

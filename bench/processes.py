@@ -6,6 +6,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 
@@ -33,3 +34,27 @@ def qgis_process_binary():
         if path:
             return path
     return None
+
+
+def as_installed(env):
+    """``env`` with Python's bytecode cached, as on a user's machine: pip
+    compiles a venv's modules (orthority's) when it installs them and
+    QGIS compiles a plugin's into its profile on first import, but a
+    sandbox may set PYTHONDONTWRITEBYTECODE, and then every qgis_process
+    compiles the plugin and QGIS's Processing from source (0.2–0.25 s of
+    each start here).  The cache goes to a folder of its own
+    (PYTHONPYCACHEPREFIX), filled by each benchmark's untimed first run."""
+    env = {k: v for k, v in env.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = tempfile.mkdtemp(prefix="directgeo-bench-pycache-")
+    return env
+
+
+def qgis_env(plugins):
+    """The environment of a headless qgis_process with ``plugins`` on its
+    plugin path, a fresh profile and the bytecode cached (``as_installed``)."""
+    env = dict(os.environ)
+    env.update(QGIS_PLUGINPATH=plugins,
+               QT_QPA_PLATFORM="offscreen", PROJ_DATA="/usr/share/proj",
+               QGIS_CUSTOM_CONFIG_PATH=tempfile.mkdtemp(prefix="directgeo-bench-qgis-"))
+    env.setdefault("XDG_RUNTIME_DIR", tempfile.mkdtemp(prefix="directgeo-bench-xdg-"))
+    return as_installed(env)

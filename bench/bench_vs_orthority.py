@@ -10,8 +10,9 @@ P4RTK frame 100_0005_0018 of ../shared/data/p4rtk-oblique (issue 20).
    machine shares out), peak RSS, time per output cell, the ratio,
    and how the two orthophotos agree (their offset on the ground in metres
    by phase correlation, their valid cells and the cells both cover).
-   Both sides run with their Python bytecode compiled, as installed
-   (``processes.as_installed``).  Targets: DirectGeo ≥ 1.25× faster (1.5×
+   Both sides run with their own Python compiled, as installed (pip
+   compiles orthority's venv; ``processes.compile_plugins`` the plugin,
+   as QGIS does into a user's profile).  Targets: DirectGeo ≥ 1.25× faster (1.5×
    the stretch).
 2. One million pixels of the frame → the horizontal plane 100 m below the
    camera, warm, in-process: ``projection.pixel_to_ground`` in the
@@ -59,11 +60,8 @@ def load():
 
 
 def orthority_env():
-    """orthority's rasterio carries its own PROJ: Debian's PROJ_DATA breaks it.
-    Its bytecode is the venv's own, compiled by pip (``processes.as_installed``
-    says why PYTHONDONTWRITEBYTECODE goes)."""
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PROJ_DATA", "PROJ_LIB", "PYTHONDONTWRITEBYTECODE")}
+    """orthority's rasterio carries its own PROJ: Debian's PROJ_DATA breaks it."""
+    env = {k: v for k, v in os.environ.items() if k not in ("PROJ_DATA", "PROJ_LIB")}
     env["PATH"] = ORTHORITY_VENV + os.pathsep + env.get("PATH", "")
     return env
 

@@ -2,6 +2,7 @@
 against another program (bench_vs_orthority, bench_scaling,
 bench_streaming)."""
 
+import compileall
 import os
 import shutil
 import subprocess
@@ -36,25 +37,30 @@ def qgis_process_binary():
     return None
 
 
-def as_installed(env):
-    """``env`` with Python's bytecode cached, as on a user's machine: pip
-    compiles a venv's modules (orthority's) when it installs them and
-    QGIS compiles a plugin's into its profile on first import, but a
-    sandbox may set PYTHONDONTWRITEBYTECODE, and then every qgis_process
-    compiles the plugin and QGIS's Processing from source (0.2–0.25 s of
-    each start here).  The cache goes to a folder of its own
-    (PYTHONPYCACHEPREFIX), filled by each benchmark's untimed first run."""
-    env = {k: v for k, v in env.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    env["PYTHONPYCACHEPREFIX"] = tempfile.mkdtemp(prefix="directgeo-bench-pycache-")
-    return env
+def compile_plugins(plugins):
+    """Compile the Python of the plugins in the folder ``plugins`` into
+    their ``__pycache__``, as QGIS does into a user's profile the first
+    time it imports them: a sandbox may set PYTHONDONTWRITEBYTECODE, and
+    then every qgis_process would compile the plugin from source (0.07–0.1 s
+    of each start here) while orthority's venv was compiled by pip.  QGIS's
+    own Processing stays as Debian ships it, uncompiled in a folder its
+    users cannot write (0.15 s of each start, theirs too).  Hidden folders
+    (a venv, the build) are left out."""
+    for name in sorted(os.listdir(plugins)):
+        for folder, dirs, files in os.walk(os.path.join(plugins, name)):
+            dirs[:] = [d for d in dirs if not d.startswith(".") and d != "__pycache__"]
+            for f in files:
+                if f.endswith(".py"):
+                    compileall.compile_file(os.path.join(folder, f), quiet=1)
 
 
 def qgis_env(plugins):
     """The environment of a headless qgis_process with ``plugins`` on its
-    plugin path, a fresh profile and the bytecode cached (``as_installed``)."""
+    plugin path (compiled: ``compile_plugins``) and a fresh profile."""
     env = dict(os.environ)
     env.update(QGIS_PLUGINPATH=plugins,
                QT_QPA_PLATFORM="offscreen", PROJ_DATA="/usr/share/proj",
                QGIS_CUSTOM_CONFIG_PATH=tempfile.mkdtemp(prefix="directgeo-bench-qgis-"))
     env.setdefault("XDG_RUNTIME_DIR", tempfile.mkdtemp(prefix="directgeo-bench-xdg-"))
-    return as_installed(env)
+    compile_plugins(plugins)
+    return env

@@ -15,7 +15,10 @@ three ways of widening for the estimated σ:
   degrees of freedom;
 - Welch–Satterthwaite: the whole covariance × ``widening_factor`` of the
   effective degrees of freedom (Σ v)² / Σ v²/ν over the components'
-  horizontal variances v (GUM G.4).
+  horizontal variances v (GUM G.4);
+
+and, per component, with that one's σ taken as known (the others widened
+as DirectGeo does): which widening a case's coverage rests on.
 
 Not a gate: a tool for choosing how the degrees of freedom are counted.
 Run: ``.venv/bin/python bench/uncertainty_components.py [--flights N]
@@ -112,7 +115,9 @@ def r95(cov):
 
 def report(case, rows):
     shares = {name: [] for name in COMPONENTS}
+    estimated = ("tilt", "heading", "position")
     inside = {"none": [], "per component": [], "Welch–Satterthwaite": []}
+    inside.update({"per component, %s known" % name: [] for name in estimated})
     for err, parts, dof in rows:
         total = sum(parts.values())
         trace = {name: float(np.trace(parts[name])) for name in COMPONENTS}
@@ -122,6 +127,10 @@ def report(case, rows):
         inside["none"].append(e <= r95(total))
         widened = sum(parts[n] * uncertainty.widening_factor(dof[n]) for n in COMPONENTS)
         inside["per component"].append(e <= r95(widened))
+        for known in estimated:
+            cov = sum(parts[n] * (1.0 if n == known else uncertainty.widening_factor(dof[n]))
+                      for n in COMPONENTS)
+            inside["per component, %s known" % known].append(e <= r95(cov))
         spread = sum(trace[n] ** 2 / dof[n] for n in COMPONENTS if math.isfinite(dof[n]))
         nu = sum(trace.values()) ** 2 / spread if spread > 0 else math.inf
         inside["Welch–Satterthwaite"].append(
@@ -133,7 +142,7 @@ def report(case, rows):
         "%s %.2f" % (name, np.median(shares[name])) for name in COMPONENTS))
     for rule, hits in inside.items():
         lo, hi = bench.wilson(int(np.sum(hits)), len(hits))
-        lines.append("  coverage, widening %-20s %.1f %% (95 %% CI %.1f–%.1f %%)"
+        lines.append("  coverage, widening %-35s %.1f %% (95 %% CI %.1f–%.1f %%)"
                      % (rule + ":", 100 * np.mean(hits), 100 * lo, 100 * hi))
     return lines
 

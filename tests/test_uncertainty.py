@@ -410,3 +410,42 @@ def test_a_gnss_flights_position_sigma_keeps_the_sources_height_to_width_ratio(t
     assert east == pytest.approx(north)
     assert up / east == pytest.approx(uncertainty.GNSS_VERTICAL_SIGMA_M
                                       / uncertainty.GNSS_HORIZONTAL_SIGMA_M)
+
+
+def test_a_gnss_flights_held_offset_leaves_the_photos_their_own_position_sigma(
+        tmp_path, monkeypatch):
+    # The offset of a GNSS flight the references do not determine is held
+    # at zero; refitted so, each photo's position error takes the flight's
+    # common part (here a 3 m barometric bias), and its σ beside the held
+    # offset's would count that part twice.  The error bars take the
+    # photos' σ of the fit that still had the offset, and the offset the σ
+    # that fit gave it with the GNSS's common part as its prior.  (The
+    # offset is made undetermined by its threshold: these references do
+    # determine it.)
+    import scenarios
+
+    free_fit = scenarios.oblique_hills_gcps(tmp_path / "free")[-1]
+    assert set(adjustment.OFFSETS) <= set(free_fit.free)
+    threshold = adjustment.DETERMINED_SIGMA.copy()
+    threshold[[adjustment.NAMES.index(n) for n in adjustment.OFFSETS]] = 1e-6
+    monkeypatch.setattr(adjustment, "DETERMINED_SIGMA", threshold)
+    result = scenarios.oblique_hills_gcps(tmp_path / "held")[-1]
+    assert not set(adjustment.OFFSETS) & set(result.free)
+    unc = result.to_doc()["uncertainty"]
+    held = unc["held_sigma"]
+    assert all(0.0 < held[n] < 2.0 for n in adjustment.OFFSETS)
+    position = np.array(unc["photo_sigma"]["position_m"])
+    free_position = np.array(free_fit.to_doc()["uncertainty"]["photo_sigma"]["position_m"])
+    np.testing.assert_allclose(position, free_position, rtol=0.05)
+    assert position[2] < 2.0  # not the 3 m bias's
+    # Estimated with the offsets free: the three of them took three of the
+    # photos' position components.
+    assert unc["photo_sigma"]["position_dof"] == pytest.approx(
+        3 * (len(result.photos) + adjustment.PRIOR_DOF) - 3)
+
+    meta = photo(tmp_path, rtk_flag=0)
+    calibrated = uncertainty.calibration_error_model(meta, result.to_doc(), "dewarp", False)
+    east = adjustment.NAMES.index("offset_east_m")
+    common = uncertainty.GNSS_HORIZONTAL_SIGMA_M / math.sqrt(2.0)
+    combined = 1.0 / math.sqrt(1.0 / held["offset_east_m"] ** 2 + 1.0 / common ** 2)
+    assert calibrated.parameter_cov[east, east] == pytest.approx(combined ** 2, rel=1e-9)

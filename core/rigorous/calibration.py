@@ -408,8 +408,8 @@ def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sour
     kept = list(observations)
     left_out: List[int] = []
     while True:
-        solution, free, fit_notes, held_sigma = _fit(metas, models, kept, mounting, motion,
-                                                     feedback)
+        solution, free, fit_notes, held_sigma, position_basis = _fit(
+            metas, models, kept, mounting, motion, feedback)
         outlier = _outlier(metas, Problem(models, kept, mounting, *motion), solution,
                            prior_sigma, len(used), len(left_out))
         if outlier is None:
@@ -420,7 +420,7 @@ def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sour
     p, cov = solution.p, solution.cov
     fixed = [n for n, f in zip(NAMES, free) if not f]
     error_bars = _uncertainty(metas, Problem(models, kept, mounting, *motion), solution, free,
-                              held_sigma)
+                              held_sigma, position_basis)
     _progress(feedback, 0.6, "parameters fitted")
 
     sig_all = np.full(len(NAMES), np.nan)
@@ -508,12 +508,15 @@ def _calibrate(metas, observations, epsg, ground, takeoff_z, mountings, yaw_sour
         search_rms_px=search_rms_px if chosen else None, uncertainty=error_bars)
 
 
-def _uncertainty(metas, problem, solution, free, held_sigma) -> Optional[dict]:
+def _uncertainty(metas, problem, solution, free, held_sigma,
+                 position_basis=None) -> Optional[dict]:
     """What propagation needs of the fit (``uncertainty.uncertainty_doc``):
     the fitted parameters' covariance in physical units, the held flight
     biases' σ, the photos' own σ and the degrees of freedom they were
-    estimated with (``adjustment.scale_dof``: the F bound's).  None when
-    the covariance is not finite (a parameter left undetermined)."""
+    estimated with (``adjustment.scale_dof``: the F bound's) — the position
+    σ from ``position_basis`` when ``_select_parameters`` gave one (a GNSS
+    flight's offset held).  None when the covariance is not finite (a
+    parameter left undetermined)."""
     cov = solution.cov * np.outer(SCALE[free], SCALE[free])
     if not np.all(np.isfinite(cov)):
         return None
@@ -523,11 +526,16 @@ def _uncertainty(metas, problem, solution, free, held_sigma) -> Optional[dict]:
     sensitivity = held_sensitivity(problem, solution, free)
     if not np.all(np.isfinite(sensitivity)):
         return None
+    photo_sigma, position_free = solution.photo_sigma, free
+    if position_basis is not None:
+        photo_sigma = photo_sigma.copy()
+        photo_sigma[:, 3:] = position_basis["photo_sigma"][:, 3:]
+        position_free = position_basis["free"]
     return uncertainty.uncertainty_doc(
-        cov, [n for n, f in zip(NAMES, free) if f], held_sigma, solution.photo_sigma,
+        cov, [n for n, f in zip(NAMES, free) if f], held_sigma, photo_sigma,
         estimate_position, problem.observed,
         scale_dof(problem, free, attitude, estimate_position),
-        scale_dof(problem, free, position, estimate_position),
+        scale_dof(problem, position_free, position, estimate_position),
         [n for n, f in zip(NAMES, free) if not f], sensitivity,
         attitude_dof_split(problem, free))
 
@@ -832,9 +840,9 @@ def _fit(metas, models, observations, mounting, motion, feedback):
         drop = np.nonzero(allowed)[0][-1]
         allowed[drop] = False
         notes.append("too few observations (%d points) to fit %s" % (n_obs, NAMES[drop]))
-    solution, free, held_sigma = _select_parameters(models, observations, mounting, allowed,
-                                                    metas, motion, notes, feedback)
-    return solution, free, notes, held_sigma
+    solution, free, held_sigma, position_basis = _select_parameters(
+        models, observations, mounting, allowed, metas, motion, notes, feedback)
+    return solution, free, notes, held_sigma, position_basis
 
 
 def _model_error(meta, epsg, takeoff_z) -> bool:
@@ -857,11 +865,14 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     bias could have taken its part (a boresight against a level tilt) is
     determined without it.  ``motion``
     is (body lean, velocity) per photo; the tests' outcomes go to ``notes``.
-    Returns the final Solution, its free mask and the σ (physical units) the
+    Returns the final Solution, its free mask, the σ (physical units) the
     fit with them gave the flight biases then held at zero, and the fit
-    before holding them an RTK flight's offsets held for want of clear
-    evidence (their error bars, ``core.rigorous.uncertainty``: the data
-    bound them tighter than their priors)."""
+    before holding them the offsets held for want of clear evidence (an RTK
+    flight's) or of determination (their error bars,
+    ``core.rigorous.uncertainty``: the data bound them tighter than their
+    priors), and — a GNSS flight's offset held — the photos' σ and the free
+    mask of the fit that held it (else None), whose position σ the error
+    bars take."""
     problem = Problem(models, observations, mounting, *motion)
     photo_sigma = np.hstack([np.tile(ATTITUDE_PRIOR_RAD, (len(metas), 1)),
                              position_prior(metas)])
@@ -869,8 +880,10 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
     significance = trusted_significance(metas)
     free = allowed.copy()
     dropped_sigma = np.full(len(NAMES), np.nan)
+    before_offsets = {}
     sol = _fit_determined(problem, free, np.zeros(len(NAMES)), photo_sigma, None, 3,
-                          estimate_position, significance, feedback, dropped_sigma)
+                          estimate_position, significance, feedback, dropped_sigma,
+                          before_offsets)
     drop = np.zeros(len(NAMES), dtype=bool)
     tested_sigma = np.full(len(NAMES), np.nan)
     tested_sigma[free] = np.sqrt(np.clip(np.diag(sol.cov), 0.0, None)) * SCALE[free]
@@ -892,24 +905,35 @@ def _select_parameters(models, observations, mounting, allowed, metas, motion, n
         free = allowed & ~drop
         sol = _fit_determined(problem, free, np.where(drop, 0.0, sol.p), sol.photo_sigma,
                               sol.e, 1, estimate_position, significance, feedback,
-                              dropped_sigma)
+                              dropped_sigma, before_offsets)
     held = {NAMES[k]: float(tested_sigma[k]) for k in np.nonzero(drop)[0]
             if np.isfinite(tested_sigma[k])}
-    # An RTK flight's offset held because the references did not show it
-    # clearly (adjustment.trusted_significance): the σ they gave it.
+    # An offset held because the references did not show it clearly
+    # (adjustment.trusted_significance: an RTK flight's) or did not
+    # determine it: the σ they gave it.  With GNSS positions, the photos'
+    # own position σ is the fit's that still had the offset: held at zero,
+    # the offset's part of their errors (the flight's common GNSS error)
+    # goes into each photo's, which would count it twice beside its σ.
+    gnss = bool(np.any(estimate_position & problem.observed))
+    offsets_held = False
     for k in (NAMES.index(n) for n in OFFSETS):
-        if not free[k] and allowed[k] and significance[k] > 0 and np.isfinite(dropped_sigma[k]):
+        if not free[k] and allowed[k] and (significance[k] > 0 or gnss) \
+                and np.isfinite(dropped_sigma[k]):
             held[NAMES[k]] = float(dropped_sigma[k])
-    return sol, free, held
+            offsets_held = True
+    return sol, free, held, (before_offsets if gnss and offsets_held and before_offsets
+                             else None)
 
 
 def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
-                    significance, feedback, dropped_sigma):
+                    significance, feedback, dropped_sigma, before_offsets=None):
     """Solve, then hold fixed the worst determined parameter (``free`` is
     changed in place) and solve again, until all left are determined.  The
     first solve estimates the variance components in ``rounds``, the
     others refine them in one.  ``dropped_sigma`` (len(NAMES), physical
-    units) gets the σ each parameter had in the fit that held it."""
+    units) gets the σ each parameter had in the fit that held it;
+    ``before_offsets`` (a dict) the photos' σ and free mask of the fit that
+    held the first position offset (key "photo_sigma", "free")."""
     while True:
         if _canceled(feedback):
             raise CalibrationError(QT_TRANSLATE_NOOP("core", "cancelled"))
@@ -922,6 +946,8 @@ def _fit_determined(problem, free, p, photo_sigma, e, rounds, estimate_position,
             return sol
         column = int(np.sum(free[:drop]))
         dropped_sigma[drop] = math.sqrt(max(float(sol.cov[column, column]), 0.0)) * SCALE[drop]
+        if before_offsets is not None and NAMES[drop] in OFFSETS and not before_offsets:
+            before_offsets.update(photo_sigma=sol.photo_sigma.copy(), free=free.copy())
         free[drop] = False
         p = sol.p.copy()
         p[drop] = 0.0

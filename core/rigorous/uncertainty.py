@@ -300,15 +300,20 @@ def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_p
         return metadata_error_model(meta, interior_source, on_metadata_plane, pixel_sigma_px,
                                     ground_sigma_m)
     sigma = prior_parameter_sigma(meta, interior_source, on_metadata_plane, level_tilt=True)
+    if meta.rtk_flag != adjustment.RTK_FIXED:
+        # A held offset is the flight's common GNSS error alone: the photo's
+        # own part is its position σ (metadata_error_model's split).
+        sigma[[NAMES.index(n) for n in adjustment.OFFSETS]] /= math.sqrt(2.0)
     flat = ~np.isfinite(adjustment.PRIOR_SIGMA)
     for name, value in unc.get("held_sigma", {}).items():
         if name in NAMES:
             k = NAMES.index(name)
             # A flight bias's σ was fitted against its prior already; a
-            # parameter without one in the fit (an RTK flight's offset, held
-            # because the references showed none clearly) combines what the
-            # data said with the a-priori σ (zero stays zero: an error that
-            # cancels, the vertical on the metadata plane).
+            # parameter without one in the fit (an offset, held because the
+            # references showed none clearly or did not determine it)
+            # combines what the data said with the a-priori σ (zero stays
+            # zero: an error that cancels, the vertical on the metadata
+            # plane).
             if not flat[k]:
                 sigma[k] = float(value)
             elif sigma[k] > 0.0:

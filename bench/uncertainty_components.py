@@ -18,7 +18,9 @@ three ways of widening for the estimated σ:
   horizontal variances v (GUM G.4);
 
 and, per component, with that one's σ taken as known (the others widened
-as DirectGeo does): which widening a case's coverage rests on.
+as DirectGeo does): which widening a case's coverage rests on; and
+DirectGeo's coverage apart for the flights whose calibration held the
+position offset (the data did not determine it) and those that fitted it.
 
 Not a gate: a tool for choosing how the degrees of freedom are counted.
 Run: ``.venv/bin/python bench/uncertainty_components.py [--flights N]
@@ -47,7 +49,8 @@ COMPONENTS = ("parameters", "tilt", "heading", "position", "pixel and ground")
 
 def one_flight(args):
     """(horizontal error (2,), {component: horizontal covariance (2, 2)},
-    {component: degrees of freedom}) of each held-out pixel of a flight."""
+    {component: degrees of freedom}, whether the calibration held the
+    position offset) of each held-out pixel of a flight."""
     case, seed, folder = args
     drone, rng = bench.draw_flight(case, seed)
     metas = scenarios.read_photos(drone, Path(folder) / ("%s-%d" % (case, seed)))
@@ -72,6 +75,7 @@ def one_flight(args):
         ground = mapping.GroundSpec(Ground.DEM, dem=terrain.Dem(dem.heights + offset, dem.x0,
                                                                 dem.y0, dem.dx, dem.dy))
     doc = dict(result.to_doc(), camera=camera_of(metas[0]), format=FORMAT)
+    offset_held = not any(name in result.free for name in ("offset_east_m", "offset_north_m"))
     col, row = bench.pixels_of(case, len(metas), drone.flight.width, drone.flight.height)
     out = []
     for i, meta in enumerate(metas):
@@ -105,7 +109,7 @@ def one_flight(args):
         tilt, heading, position = errors.photo_dof
         dof = {"parameters": math.inf, "tilt": tilt, "heading": heading,
                "position": position, "pixel and ground": math.inf}
-        out.append((point[0, :2] - truth[0, :2], parts, dof))
+        out.append((point[0, :2] - truth[0, :2], parts, dof, offset_held))
     return out
 
 
@@ -118,7 +122,8 @@ def report(case, rows):
     estimated = ("tilt", "heading", "position")
     inside = {"none": [], "per component": [], "Welch–Satterthwaite": []}
     inside.update({"per component, %s known" % name: [] for name in estimated})
-    for err, parts, dof in rows:
+    inside.update({"per component, offset fitted": [], "per component, offset held": []})
+    for err, parts, dof, offset_held in rows:
         total = sum(parts.values())
         trace = {name: float(np.trace(parts[name])) for name in COMPONENTS}
         for name in COMPONENTS:
@@ -127,6 +132,8 @@ def report(case, rows):
         inside["none"].append(e <= r95(total))
         widened = sum(parts[n] * uncertainty.widening_factor(dof[n]) for n in COMPONENTS)
         inside["per component"].append(e <= r95(widened))
+        inside["per component, offset %s" % ("held" if offset_held else "fitted")].append(
+            e <= r95(widened))
         for known in estimated:
             cov = sum(parts[n] * (1.0 if n == known else uncertainty.widening_factor(dof[n]))
                       for n in COMPONENTS)
@@ -141,9 +148,11 @@ def report(case, rows):
     lines.append("  share of the horizontal variance (median): " + ", ".join(
         "%s %.2f" % (name, np.median(shares[name])) for name in COMPONENTS))
     for rule, hits in inside.items():
+        if not hits:
+            continue
         lo, hi = bench.wilson(int(np.sum(hits)), len(hits))
-        lines.append("  coverage, widening %-35s %.1f %% (95 %% CI %.1f–%.1f %%)"
-                     % (rule + ":", 100 * np.mean(hits), 100 * lo, 100 * hi))
+        lines.append("  coverage, widening %-35s %.1f %% (95 %% CI %.1f–%.1f %%, %d pixels)"
+                     % (rule + ":", 100 * np.mean(hits), 100 * lo, 100 * hi, len(hits)))
     return lines
 
 

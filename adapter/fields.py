@@ -4,6 +4,7 @@ the values that go in (NULL, never NaN)."""
 
 import math
 
+import numpy as np
 from qgis.core import QgsField, QgsFields
 from qgis.PyQt.QtCore import QDateTime, Qt
 
@@ -85,6 +86,17 @@ def finite_or_none(value):
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
+
+
+def finite_or_none_list(values) -> list:
+    """``finite_or_none`` of an array's values at once, as a list for a
+    layer's attributes: None (NULL) where a float is NaN or infinite (other
+    dtypes, e.g. object arrays of texts, as they are)."""
+    values = np.asarray(values)
+    out = values.astype(object)
+    if values.dtype.kind == "f":
+        out[~np.isfinite(values)] = None
+    return out.tolist()
 
 
 def finite_geometry(geometry) -> bool:

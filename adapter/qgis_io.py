@@ -14,6 +14,7 @@ from qgis.core import (
     QgsCoordinateTransform,
     QgsCsException,
     QgsFeatureRequest,
+    QgsGeometry,
     QgsLineString,
     QgsProject,
     QgsProviderRegistry,
@@ -90,6 +91,24 @@ def _transform_points(ct, x, y):
         if math.isfinite(p.x()) and math.isfinite(p.y()):
             out_x[i], out_y[i] = p.x(), p.y()
     return out_x, out_y
+
+
+# Well-known binary of a 2-D polygon with one ring: byte order (little
+# endian), type 3, one ring, its point count, then x, y per point.
+_WKB_POLYGON = np.array([1], dtype="u1").tobytes() + np.array([3, 1], dtype="<u4").tobytes()
+
+
+def polygon(vertices) -> QgsGeometry:
+    """The closed ring through ``vertices`` (K, 2+; x, y in the columns
+    0 and 1) as a polygon, built from its WKB (one call instead of a
+    QgsPointXY per vertex)."""
+    ring = np.empty((len(vertices) + 1, 2), dtype="<f8")
+    ring[:-1] = np.asarray(vertices)[:, :2]
+    ring[-1] = ring[0]
+    geometry = QgsGeometry()
+    geometry.fromWkb(_WKB_POLYGON + np.array([len(ring)], dtype="<u4").tobytes()
+                     + ring.tobytes())
+    return geometry
 
 
 def no_geometry_request() -> QgsFeatureRequest:

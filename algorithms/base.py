@@ -576,24 +576,21 @@ class MappingAlgorithm(DirectGeoAlgorithm):
         that photo with "internal error: please report" (traceback in the
         message log).  Returns how many photos were skipped."""
         metas = setup.metas if metas is None else metas
-        skip_text = skip_text or (lambda meta, reason: self.tr("Skipped {0}: {1}").format(
-            meta.photo, reason))
+        skip_text = skip_text or self.photo_skipped
         skipped = 0
         n = max(len(metas), 1)
+
+        def one(meta):
+            work(meta, setup.mapper(meta))
+
         for k, meta in enumerate(metas):
             if feedback.isCanceled():
                 raise on_cancel() if on_cancel else QgsProcessingException(self.tr("Cancelled."))
             feedback.setProgress(start + span * k / n)
-            try:
-                work(meta, setup.mapper(meta))
-            except DirectGeoError as err:
+            _, reason = guarded(meta, one, meta)
+            if reason is not None:
                 skipped += 1
-                feedback.reportError(skip_text(meta, user_message(err)), False)
-            except QgsProcessingException:
-                raise
-            except Exception:  # a bug: this photo ends, the run goes on
-                skipped += 1
-                feedback.reportError(skip_text(meta, internal_error(meta.photo)), False)
+                feedback.reportError(skip_text(meta, reason), False)
         return skipped
 
     def map_photos_batched(self, setup: MappingSetup, feedback, prepare, work,
@@ -612,17 +609,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
         skipped = 0
         for first in range(0, len(metas), chunk_size):
             chunk = metas[first:first + chunk_size]
-            mappers, reasons = [], []
-            for meta in chunk:
-                mapper = reason = None
-                try:
-                    mapper = setup.mapper(meta)
-                except DirectGeoError as err:
-                    reason = user_message(err)
-                except Exception:  # a bug: this photo ends, the run goes on
-                    reason = internal_error(meta.photo)
-                mappers.append(mapper)
-                reasons.append(reason)
+            mappers, reasons = zip(*[guarded(meta, setup.mapper, meta) for meta in chunk])
             items = iter(prepare([m for m in mappers if m is not None]))
             for k, (meta, mapper, reason) in enumerate(zip(chunk, mappers, reasons), first):
                 if feedback.isCanceled():
@@ -632,14 +619,7 @@ class MappingAlgorithm(DirectGeoAlgorithm):
                     feedback.setProgress(start + span * k / n)
                 if mapper is not None:
                     item = next(items)
-                    try:
-                        work(meta, mapper, item)
-                    except DirectGeoError as err:
-                        reason = user_message(err)
-                    except QgsProcessingException:
-                        raise
-                    except Exception:  # a bug: this photo ends, the run goes on
-                        reason = internal_error(meta.photo)
+                    _, reason = guarded(meta, work, meta, mapper, item)
                 if reason is not None:
                     skipped += 1
                     feedback.reportError(self.photo_skipped(meta, reason), False)
@@ -655,10 +635,11 @@ class PhotoMappers:
     mapper or in the work) or a bug ("internal error: please report", the
     traceback in the message log, once) fails the photo for the rest of the
     run.  ``failed`` keeps each failed photo's (meta, reason) in the order
-    they failed, for the caller's one line per photo."""
+    they failed, for the caller's lines; ``on_failure(meta, reason)``, when
+    given, is called once as a photo fails (its one line, at once)."""
 
-    def __init__(self, setup: MappingSetup, size: int = 64):
-        self.setup, self.size = setup, size
+    def __init__(self, setup: MappingSetup, size: int = 64, on_failure=None):
+        self.setup, self.size, self.on_failure = setup, size, on_failure
         self._mappers = OrderedDict()  # path → mapper, the least recently used first
         self.failed = OrderedDict()  # path → (meta, reason)
 
@@ -667,21 +648,59 @@ class PhotoMappers:
         failed, now or before."""
         if meta.path in self.failed:
             return False
-        try:
-            mapper = self._mappers.pop(meta.path, None)
-            if mapper is None:
-                mapper = self.setup.mapper(meta)
-            self._mappers[meta.path] = mapper
-            if len(self._mappers) > self.size:
-                self._mappers.popitem(last=False)
-            work(mapper)
+        _, reason = guarded(meta, lambda: work(self._mapper(meta)))
+        if reason is None:
             return True
-        except DirectGeoError as err:
-            reason = user_message(err)
-        except QgsProcessingException:
-            raise
-        except Exception:  # a bug: this photo ends, the run goes on
-            reason = internal_error(meta.photo)
         self._mappers.pop(meta.path, None)
         self.failed[meta.path] = (meta, reason)
+        if self.on_failure is not None:
+            self.on_failure(meta, reason)
         return False
+
+    def _mapper(self, meta):
+        """The photo's mapper, built once, now the most recently used."""
+        mapper = self._mappers.pop(meta.path, None)
+        if mapper is None:
+            mapper = self.setup.mapper(meta)
+        self._mappers[meta.path] = mapper
+        if len(self._mappers) > self.size:
+            self._mappers.popitem(last=False)
+        return mapper
+
+
+class FeatureBatches:
+    """Features handed to a sink ``size`` at a time: one call into QGIS per
+    batch, and no more than a batch of them alive at once; ``flush`` hands
+    over the rest, ``written`` counts those handed over."""
+
+    def __init__(self, sink, size: int):
+        self.sink, self.size = sink, size
+        self.written = 0
+        self._features = []
+
+    def add(self, feature):
+        self._features.append(feature)
+        if len(self._features) >= self.size:
+            self.flush()
+
+    def flush(self):
+        if self._features:
+            self.sink.addFeatures(self._features, QgsFeatureSink.Flag.FastInsert)
+            self.written += len(self._features)
+            self._features = []
+
+
+def guarded(meta, call, *args):
+    """``call(*args)`` for the photo ``meta``, under the one guard of every
+    per-photo loop: (its result, None), or (None, the reason) the photo
+    fails for — a ``DirectGeoError``'s message, or for a bug "internal
+    error: please report" (the traceback in the message log).  A
+    ``QgsProcessingException`` (cancel) passes through."""
+    try:
+        return call(*args), None
+    except DirectGeoError as err:
+        return None, user_message(err)
+    except QgsProcessingException:
+        raise
+    except Exception:  # a bug: this photo ends, the run goes on
+        return None, internal_error(meta.photo)

@@ -7,7 +7,6 @@ from qgis.core import (
     QgsFeatureSink,
     QgsFields,
     QgsGeometry,
-    QgsPointXY,
     QgsProcessing,
     QgsProcessingException,
     QgsProcessingParameterEnum,
@@ -86,9 +85,7 @@ class CoverageAlgorithm(MappingAlgorithm):
         if polygons:
             def outline(meta, mapper):
                 vertices, _ = mapper.footprint(mapping.DEFAULT_FOOTPRINT_RANGE_M)
-                ring = [QgsPointXY(x, y) for x, y in vertices[:, :2]]
-                footprints.append((meta.photo, QgsGeometry.fromPolygonXY(
-                    [ring + ring[:1]]).makeValid()))
+                footprints.append((meta.photo, qgis_io.polygon(vertices).makeValid()))
 
             self.map_photos(setup, feedback, outline, span=10.0)
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, all_fields,
@@ -98,7 +95,8 @@ class CoverageAlgorithm(MappingAlgorithm):
         else:
             chunks = qgis_io.point_chunks(source, setup.epsg, context, feedback,
                                           self.CHUNK_ROWS)
-        mappers = PhotoMappers(setup)
+        mappers = PhotoMappers(setup, on_failure=lambda meta, reason: feedback.reportError(
+            self.photo_skipped(meta, reason), False))
         read, total = 0, source.featureCount() or 1
         for chunk in chunks:
             if chunk is None:
@@ -119,12 +117,8 @@ class CoverageAlgorithm(MappingAlgorithm):
                 for meta in setup.metas:
                     if feedback.isCanceled():
                         raise self.cancelled(sink, dest_id)
-                    failed = len(mappers.failed)
                     mappers.run(meta, partial(_seen, meta=meta, xy=xy, given_z=given_z,
                                               seen_by=seen_by))
-                    if len(mappers.failed) > failed:
-                        feedback.reportError(self.photo_skipped(
-                            meta, mappers.failed[meta.path][1]), False)
             out_features = []
             for feature, names in zip(features, seen_by):
                 out = QgsFeature(all_fields)

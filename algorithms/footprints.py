@@ -5,8 +5,6 @@ import math
 import numpy as np
 from qgis.core import (
     QgsFeature,
-    QgsFeatureSink,
-    QgsGeometry,
     QgsProcessing,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
@@ -24,26 +22,10 @@ from ..adapter.fields import (
 from ..core import footprints, mapping
 from ..core.codes import Method
 from ..core.errors import QT_TRANSLATE_NOOP, ModelError
-from .base import MappingAlgorithm
+from .base import FeatureBatches, MappingAlgorithm
 
 # Photos mapped at once (core.footprints), and features written at once.
 CHUNK_PHOTOS = footprints.CHUNK_PHOTOS
-# Well-known binary of a 2-D polygon with one ring: byte order (little
-# endian), type 3, one ring, its point count, then x, y per point.
-_WKB_POLYGON = np.array([1], dtype="u1").tobytes() + np.array([3, 1], dtype="<u4").tobytes()
-
-
-def polygon(vertices) -> QgsGeometry:
-    """The closed ring through ``vertices`` (K, 2+) as a polygon, built
-    from its WKB (one call instead of a QgsPointXY per vertex)."""
-    ring = np.empty((len(vertices) + 1, 2), dtype="<f8")
-    ring[:-1] = vertices[:, :2]
-    ring[-1] = ring[0]
-    geometry = QgsGeometry()
-    geometry.fromWkb(_WKB_POLYGON + np.array([len(ring)], dtype="<u4").tobytes()
-                     + ring.tobytes())
-    return geometry
-
 
 class FootprintsAlgorithm(MappingAlgorithm):
     OUTPUT = "OUTPUT"
@@ -102,7 +84,7 @@ class FootprintsAlgorithm(MappingAlgorithm):
                 vertices, clipped = batched.vertices, batched.clipped
             if not np.isfinite(vertices).all():
                 raise ModelError(QT_TRANSLATE_NOOP("core", "its footprint misses the ground"))
-            geometry = polygon(vertices)
+            geometry = qgis_io.polygon(vertices)
             area = geometry.area()
             # Without a transform every vertex is the finite one just checked.
             if not (math.isfinite(area) and (to_target.isShortCircuited() or
@@ -128,23 +110,15 @@ class FootprintsAlgorithm(MappingAlgorithm):
             written.append(meta.photo)
             return feature
 
-        features = []
-
-        def add(meta, mapper, batched):
-            features.append(feature(meta, mapper, batched))
-            if len(features) == CHUNK_PHOTOS:
-                flush()
-
-        def flush():
-            sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
-            features.clear()
+        batches = FeatureBatches(sink, CHUNK_PHOTOS)
 
         skipped = self.skipped + self.map_photos_batched(
             setup, feedback,
             lambda mappers: footprints.footprints(mappers, setup.doc, setup.ground, settings,
                                                   max_range),
-            add, CHUNK_PHOTOS, on_cancel=lambda: self.cancelled(sink, dest_id))
-        flush()
+            lambda meta, mapper, batched: batches.add(feature(meta, mapper, batched)),
+            CHUNK_PHOTOS, on_cancel=lambda: self.cancelled(sink, dest_id))
+        batches.flush()
         count = len(written)
         feedback.pushInfo(self.tr("{0} footprints, {1} photos skipped").format(count, skipped))
         styles.style_on_load(self, context, dest_id, "fill", styles.FOOTPRINT)

@@ -16,7 +16,12 @@ from qgis.core import (
 )
 
 from ..adapter import qgis_io, styles
-from ..adapter.fields import PIXEL_ERROR_FIELDS, PIXEL_FIELDS, make_fields
+from ..adapter.fields import (
+    PIXEL_ERROR_FIELDS,
+    PIXEL_FIELDS,
+    finite_or_none_list,
+    make_fields,
+)
 from ..core import mapping
 from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.io.photos import photo_key
@@ -103,7 +108,8 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
         # numbers them (an input GeoPackage's fid would repeat).
         sink, dest_id = self.output_sink(parameters, self.OUTPUT, context, fields,
                                          source.wkbType(), source.sourceCrs(), new_ids=True)
-        mappers = PhotoMappers(setup)
+        mappers = PhotoMappers(setup, on_failure=lambda meta, reason: feedback.reportError(
+            self.photo_skipped(meta, reason), False))
         count, read = 0, 0
         total = source.featureCount() or 1
         for chunk in qgis_io.point_chunks(source, setup.epsg, context, feedback,
@@ -128,13 +134,9 @@ class GroundToPixelAlgorithm(MappingAlgorithm):
             for meta, idx in asked:
                 if feedback.isCanceled():
                     raise self.cancelled(sink, dest_id)
-                failed = len(mappers.failed)
                 mappers.run(meta, partial(_locate, meta=meta, idx=idx, xy=xy, given_z=given_z,
                                           by_field=wanted is not None, rows=rows, setup=setup,
                                           settings=settings))
-                if len(mappers.failed) > failed:
-                    feedback.reportError(self.photo_skipped(
-                        meta, mappers.failed[meta.path][1]), False)
             count += self._write(sink, fields, kept, features, rows)
             read += len(features)
             feedback.setProgress(10.0 + 90.0 * min(read / total, 1.0))
@@ -175,14 +177,8 @@ def _locate(mapper, meta, idx, xy, given_z, by_field, rows, setup, settings):
             mapper, setup.doc, setup.ground, points[shown],
             ~np.isfinite(given_z[idx][shown]), settings)
     taken = np.arange(len(idx)) if by_field else np.flatnonzero(visible)
-    for i, values in zip(idx[taken].tolist(), zip(
-            _nullable(col[taken]), _nullable(row[taken]), _nullable(rng[taken]),
-            visible[taken].tolist(), _nullable(px95[taken]))):
+    columns = [finite_or_none_list(a[taken]) for a in (col, row, rng)]
+    columns += [visible[taken].tolist(), finite_or_none_list(px95[taken])]
+    for i, values in zip(idx[taken].tolist(), zip(*columns)):
         rows[i].append((meta.photo,) + values)
 
-
-def _nullable(values) -> list:
-    """Floats as a list for a layer: None (NULL) where NaN or infinite."""
-    out = values.astype(object)
-    out[~np.isfinite(values)] = None
-    return out.tolist()

@@ -3,7 +3,6 @@
 from qgis.core import (
     QgsCoordinateReferenceSystem,
     QgsFeature,
-    QgsFeatureSink,
     QgsGeometry,
     QgsPointXY,
     QgsProcessing,
@@ -17,7 +16,7 @@ from ..adapter import compat, styles
 from ..adapter.fields import PHOTO_FIELDS, finite_or_none, make_fields, qdatetime
 from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.geometry.camera import intrinsics_from_metadata
-from .base import DirectGeoAlgorithm
+from .base import DirectGeoAlgorithm, FeatureBatches
 
 BATCH = 256  # features added to the sink at once
 
@@ -90,21 +89,18 @@ class PhotoMetadataAlgorithm(DirectGeoAlgorithm):
             QgsCoordinateReferenceSystem("EPSG:4326"))
         feedback.pushInfo(self.tr("Reading {0} photos").format(len(paths)))
         count = 0
-        features = []  # added to the sink a batch at a time: fewer calls into QGIS
+        batches = FeatureBatches(sink, BATCH)
         # Cancelled (or failed): the boundary discards the half-written layer.
         for meta in self.read_photos(paths, feedback):
             feature = QgsFeature(fields)
             if meta.lat is not None and meta.lon is not None:
                 feature.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(meta.lon, meta.lat)))
             feature.setAttributes(metadata_attributes(meta))
-            features.append(feature)
-            if len(features) == BATCH:
-                sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
-                features = []
+            batches.add(feature)
             count += 1
             if meta.warnings:
                 feedback.pushWarning("{0}: {1}".format(meta.photo, "; ".join(meta.warnings)))
-        sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
+        batches.flush()
         feedback.pushInfo(self.tr("{0} photos read, {1} skipped").format(count, self.skipped))
         styles.style_on_load(self, context, dest_id, "camera", styles.CAMERA)
         return {self.OUTPUT: dest_id, self.COUNT: count, self.SKIPPED: self.skipped}

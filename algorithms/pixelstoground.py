@@ -3,7 +3,6 @@
 import numpy as np
 from qgis.core import (
     QgsFeature,
-    QgsFeatureSink,
     QgsFields,
     QgsGeometry,
     QgsProcessing,
@@ -22,6 +21,7 @@ from ..adapter.fields import (
     GROUND_POINT_ERROR_FIELDS,
     GROUND_POINT_FIELDS,
     find_field,
+    finite_or_none_list,
     make_fields,
 )
 from ..core import mapping
@@ -29,7 +29,7 @@ from ..core.codes import Ground
 from ..core.errors import QT_TRANSLATE_NOOP
 from ..core.geometry import geodesy, terrain
 from ..core.io.photos import index_by_key, photo_key
-from .base import MappingAlgorithm, PhotoMappers
+from .base import FeatureBatches, MappingAlgorithm, PhotoMappers
 
 
 class PixelsToGroundAlgorithm(MappingAlgorithm):
@@ -168,9 +168,9 @@ class PixelsToGroundAlgorithm(MappingAlgorithm):
                 run.failed_rows[path], meta.photo, reason), False)
             skipped += run.failed_rows[path]
         feedback.pushInfo(self.tr("{0} points written, {1} rows skipped").format(
-            run.written, skipped))
+            run.batches.written, skipped))
         styles.style_on_load(self, context, dest_id, "marker", styles.GROUND_POINT)
-        return {self.OUTPUT: dest_id, self.COUNT: run.written, self.SKIPPED: skipped}
+        return {self.OUTPUT: dest_id, self.COUNT: run.batches.written, self.SKIPPED: skipped}
 
     # Rows read, mapped and written at a time: memory stays flat whatever
     # the table's size (bench/bench_streaming.py); the tests lower it.
@@ -240,13 +240,13 @@ class _Run:
     photo by photo and writes them in the input's order."""
 
     def __init__(self, setup, sink, fields, max_range, settings, to_target):
-        self.setup, self.sink, self.fields = setup, sink, fields
+        self.setup, self.fields = setup, fields
         self.max_range, self.settings, self.to_target = max_range, settings, to_target
         self.mappers = PhotoMappers(setup)
         self.failed_rows = {}  # path of a photo whose mapping failed → its rows skipped
         self.photos = []  # every _Photo met, in the order met (for the closing lines)
         self._seen = set()
-        self.written = 0
+        self.batches = FeatureBatches(sink, _SINK_BATCH)
 
     def chunk(self, photos, col_values, row_values, extras, on_cancel, feedback):
         n = len(photos)
@@ -326,7 +326,7 @@ class _Run:
             np.where(placed, v, np.nan) for v in (x, y, z, lat, lon, rng)] + [method, flags] + [
             np.where(placed, bars[:, k], np.nan) for k in range(bars.shape[1])]
         at = np.flatnonzero(write)
-        columns = [_values(c[at]) for c in columns]
+        columns = [finite_or_none_list(c[at]) for c in columns]
         if extras:
             columns += [list(c) for c in zip(*[extras[i] for i in at.tolist()])]
         # Each placed point's geometry as WKB (little-endian Point Z), made
@@ -337,7 +337,7 @@ class _Run:
         wkb["x"], wkb["y"], wkb["z"] = x[at], y[at], z[at]
         wkb = wkb.tobytes()
         size = _POINT_Z_WKB.itemsize
-        template, features = QgsFeature(self.fields), []
+        template = QgsFeature(self.fields)
         for i, (values, put) in enumerate(zip(zip(*columns), placed[at].tolist())):
             if feedback.isCanceled():
                 raise on_cancel()
@@ -347,15 +347,8 @@ class _Run:
                 geometry.fromWkb(wkb[i * size:(i + 1) * size])
                 feature.setGeometry(geometry)
             feature.setAttributes(list(values))
-            features.append(feature)
-            if len(features) == _SINK_BATCH:
-                self._add(features)
-                features = []
-        self._add(features)
-
-    def _add(self, features):
-        self.sink.addFeatures(features, QgsFeatureSink.Flag.FastInsert)
-        self.written += len(features)
+            self.batches.add(feature)
+        self.batches.flush()
 
 
 # Features handed to the sink at a time: few enough that a chunk's
@@ -364,11 +357,3 @@ _SINK_BATCH = 10_000
 _POINT_Z_WKB = np.dtype([("byte_order", "u1"), ("type", "<u4"), ("x", "<f8"), ("y", "<f8"),
                          ("z", "<f8")])
 
-
-def _values(array):
-    """An array's values as a list for a layer: NULL (None) where a float is
-    NaN or infinite."""
-    values = array.astype(object)
-    if array.dtype.kind == "f":
-        values[~np.isfinite(array)] = None
-    return values.tolist()

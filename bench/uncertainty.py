@@ -129,10 +129,11 @@ def pixels_of(case, n_photos, width, height):
 REFERENCES = {"nadir": [1, 8, 15, 22], "hills": [0, 5, 9, 14, 20]}
 
 
-def one_flight(args):
-    """(flight, photo index, predicted metadata r95, its error, predicted
-    calibrated r95, its error) rows of one flight."""
-    case, seed, folder = args
+def calibrated_flight(case, seed, folder):
+    """A flight of ``case`` drawn afresh (``draw_flight``) and calibrated on
+    its references: (drone, rng — drawn on from here —, metas, reference
+    indices, calibration result, the ground its pixels are mapped on, the
+    calibration document)."""
     drone, rng = draw_flight(case, seed)
     metas = scenarios.read_photos(drone, Path(folder) / ("%s-%d" % (case, seed)))
     ref = REFERENCES[case]
@@ -156,6 +157,14 @@ def one_flight(args):
                                                                 dem.y0, dem.dx, dem.dy))
     doc = dict(result.to_doc(), camera=camera_of(metas[0]), format=FORMAT)
     validate(doc)  # what a calibration file would hold
+    return drone, rng, metas, ref, result, ground, doc
+
+
+def one_flight(args):
+    """(flight, photo index, predicted metadata r95, its error, predicted
+    calibrated r95, its error) rows of one flight."""
+    case, seed, folder = args
+    drone, rng, metas, ref, _, ground, doc = calibrated_flight(case, seed, folder)
     col, row = pixels_of(case, len(metas), drone.flight.width, drone.flight.height)
     rows = []
     for i, meta in enumerate(metas):

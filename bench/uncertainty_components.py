@@ -30,19 +30,15 @@ Run: ``.venv/bin/python bench/uncertainty_components.py [--flights N]
 import math
 import sys
 import tempfile
+from dataclasses import replace
 from multiprocessing import Pool
-from pathlib import Path
 
 import benchpath  # noqa: F401  (the plugin and tests/ on the path)
 import numpy as np
-import scenarios  # noqa: E402  (after benchpath)
 import uncertainty as bench  # bench/uncertainty.py: its flights and draws
 
 from directgeo.core import mapping
-from directgeo.core.codes import Ground
-from directgeo.core.geometry import terrain
-from directgeo.core.io.calibration_file import FORMAT, camera_of
-from directgeo.core.rigorous import calibration, uncertainty
+from directgeo.core.rigorous import uncertainty
 
 COMPONENTS = ("parameters", "tilt", "heading", "position", "pixel and ground")
 
@@ -52,29 +48,7 @@ def one_flight(args):
     {component: degrees of freedom}, whether the calibration held the
     position offset) of each held-out pixel of a flight."""
     case, seed, folder = args
-    drone, rng = bench.draw_flight(case, seed)
-    metas = scenarios.read_photos(drone, Path(folder) / ("%s-%d" % (case, seed)))
-    ref = bench.REFERENCES[case]
-    # The same draws, in the same order, as bench.one_flight.
-    if case == "nadir":
-        obs = []
-        for k, i in enumerate(ref):
-            corners = drone.footprint_polygon(drone.shots[i])
-            corners[:, :2] += rng.normal(0.0, 0.3, (4, 2))
-            obs.append(calibration.corner_observation(k, corners, drone.flight.width,
-                                                      drone.flight.height))
-        result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg,
-                                       leave_one_out=False)
-        ground = mapping.GroundSpec(Ground.PLANE)
-    else:
-        obs = scenarios.gcp_observations(drone, ref, rng, pixel_noise=1.0)
-        result = calibration.calibrate([metas[i] for i in ref], obs, drone.epsg,
-                                       ground=drone.ground, leave_one_out=False)
-        dem = drone.ground
-        offset = float(rng.normal(0.0, uncertainty.DEFAULT_DEM_SIGMA_M))
-        ground = mapping.GroundSpec(Ground.DEM, dem=terrain.Dem(dem.heights + offset, dem.x0,
-                                                                dem.y0, dem.dx, dem.dy))
-    doc = dict(result.to_doc(), camera=camera_of(metas[0]), format=FORMAT)
+    drone, rng, metas, ref, result, ground, doc = bench.calibrated_flight(case, seed, folder)
     offset_held = not any(name in result.free for name in ("offset_east_m", "offset_north_m"))
     col, row = bench.pixels_of(case, len(metas), drone.flight.width, drone.flight.height)
     out = []
@@ -97,11 +71,8 @@ def one_flight(args):
         p, e = uncertainty._P, uncertainty._E
         columns = {"parameters": range(0, p), "tilt": [p, p + 1], "heading": [p + 2],
                    "position": [p + 3, p + 4, p + 5], "pixel and ground": range(e, e + 3)}
-        base = np.zeros((jac.shape[1],) * 2)
-        base[:p, :p] = errors.parameter_cov
-        base[p:e, p:e] = np.diag(np.square(errors.photo_sigma))
-        base[e, e] = base[e + 1, e + 1] = errors.pixel_sigma_px ** 2
-        base[e + 2, e + 2] = errors.ground_sigma_m ** 2
+        # The input covariance with the photo's σ as estimated, not widened.
+        base = replace(errors, photo_dof=(math.inf,) * 3).input_cov()
         parts = {}
         for name, cols in columns.items():
             cols = list(cols)

@@ -60,6 +60,18 @@ def run_chunked(run_alg, algorithm, name, params, chunk, out, monkeypatch):
     return result, feedback, features(out)
 
 
+def whole_and_in_chunks(run_alg, algorithm, name, params, chunk, tmp_path, monkeypatch):
+    """``name`` run in one chunk and in chunks of ``chunk`` rows, whose
+    features must be the same: ((results, feedback) of each run, the
+    chunked run's features)."""
+    one, one_feedback, one_rows = run_chunked(run_alg, algorithm, name, params, 1000,
+                                              str(tmp_path / "one.gpkg"), monkeypatch)
+    few, few_feedback, few_rows = run_chunked(run_alg, algorithm, name, params, chunk,
+                                              str(tmp_path / "few.gpkg"), monkeypatch)
+    assert_same(few_rows, one_rows)
+    return ((one, one_feedback), (few, few_feedback)), few_rows
+
+
 def test_pixels_in_chunks_are_the_one_chunk_run_in_input_order(run_alg, flight, tmp_path,
                                                               monkeypatch):
     # Rows interleaved over the photos, with rows of a photo not in the
@@ -74,20 +86,15 @@ def test_pixels_in_chunks_are_the_one_chunk_run_in_input_order(run_alg, flight, 
     csv = tmp_path / "pixels.csv"
     csv.write_text("photo,col,row,n\n" + "\n".join(rows) + "\n")
     params = {"PHOTOS": str(flight), "PIXELS": str(csv)}
-    one, one_feedback, one_rows = run_chunked(run_alg, PixelsToGroundAlgorithm,
-                                              "pixelstoground", params, 1000,
-                                              str(tmp_path / "one.gpkg"), monkeypatch)
-    few, few_feedback, few_rows = run_chunked(run_alg, PixelsToGroundAlgorithm,
-                                              "pixelstoground", params, 3,
-                                              str(tmp_path / "few.gpkg"), monkeypatch)
-    assert_same(few_rows, one_rows)
+    runs, few_rows = whole_and_in_chunks(run_alg, PixelsToGroundAlgorithm, "pixelstoground",
+                                         params, 3, tmp_path, monkeypatch)
     # The input's order: the n field (kept from the input) rises.
     n_at = QgsVectorLayer(str(tmp_path / "few.gpkg"), "few", "ogr").fields().lookupField("n")
     order = [int(a[n_at - 1]) for a, _ in few_rows]
     assert order == sorted(order)
     assert {int(r.split(",")[3]) for r in rows if r.startswith("DJI_000")} == set(order)
     # 8 rows of NOT_THERE and 8 of DJI_0099, over several chunks: one line each.
-    for result, feedback in ((one, one_feedback), (few, few_feedback)):
+    for result, feedback in runs:
         assert result["SKIPPED"] == 16 and result["COUNT"] == 24
         assert [e for e in feedback.errors if "NOT_THERE" in e] == [
             "Skipped 8 pixel rows of NOT_THERE: no such photo in the folder (or it could not "
@@ -167,19 +174,14 @@ def test_ground_to_pixel_in_chunks_is_the_one_chunk_run(run_alg, flight, tmp_pat
                                                         monkeypatch, photo_field):
     params = {"PHOTOS": str(flight), "INPUT": points_file(tmp_path, 23),
               "PHOTO_FIELD": photo_field}
-    one, one_feedback, one_rows = run_chunked(run_alg, GroundToPixelAlgorithm,
-                                              "groundtopixel", params, 1000,
-                                              str(tmp_path / "one.gpkg"), monkeypatch)
-    few, few_feedback, few_rows = run_chunked(run_alg, GroundToPixelAlgorithm,
-                                              "groundtopixel", params, 4,
-                                              str(tmp_path / "few.gpkg"), monkeypatch)
-    assert_same(few_rows, one_rows)
+    runs, few_rows = whole_and_in_chunks(run_alg, GroundToPixelAlgorithm, "groundtopixel",
+                                         params, 4, tmp_path, monkeypatch)
     ids = [a[0] for a, _ in few_rows]
     assert ids == sorted(ids) and set(ids) == set(range(23))
     seen = [a for a, _ in few_rows if a[2] is not None and a[6]]
     assert seen, "some photo sees some point"
     # The photo that cannot be mapped: one line, and one photo skipped.
-    for result, feedback in ((one, one_feedback), (few, few_feedback)):
+    for result, feedback in runs:
         if photo_field:  # no point asks for it
             assert not [e for e in feedback.errors if "DJI_0099" in e]
         else:
@@ -189,11 +191,8 @@ def test_ground_to_pixel_in_chunks_is_the_one_chunk_run(run_alg, flight, tmp_pat
 
 def test_coverage_in_chunks_is_the_one_chunk_run(run_alg, flight, tmp_path, monkeypatch):
     params = {"PHOTOS": str(flight), "INPUT": points_file(tmp_path, 23)}
-    _, one_feedback, one_rows = run_chunked(run_alg, CoverageAlgorithm, "coverage", params,
-                                            1000, str(tmp_path / "one.gpkg"), monkeypatch)
-    _, few_feedback, few_rows = run_chunked(run_alg, CoverageAlgorithm, "coverage", params, 5,
-                                            str(tmp_path / "few.gpkg"), monkeypatch)
-    assert_same(few_rows, one_rows)
+    (_, (_, few_feedback)), few_rows = whole_and_in_chunks(
+        run_alg, CoverageAlgorithm, "coverage", params, 5, tmp_path, monkeypatch)
     assert [a[0] for a, _ in few_rows] == list(range(23))
     assert any(a[2] for a, _ in few_rows), "some point is covered"
     assert len([e for e in few_feedback.errors if "DJI_0099" in e]) == 1

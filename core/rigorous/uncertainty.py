@@ -228,13 +228,16 @@ def prior_parameter_sigma(meta, interior_source: str, on_metadata_plane: bool,
     """The a-priori σ (len(NAMES),) of the shared parameters for a photo of
     this metadata class: what a parameter no calibration determined may be
     off by.  The position offset is the flight's common GNSS error — for an
-    RTK fix its base's (RTK_FRAME_*_SIGMA_M); on the metadata plane its
-    vertical part cancels (the plane moves with the camera)."""
+    RTK fix its base's (RTK_FRAME_*_SIGMA_M); without RTK half the GNSS's
+    variance (a GNSS error is one error, split between the flight's common
+    part and the photo's own: metadata_error_model); on the metadata plane
+    its vertical part cancels (the plane moves with the camera)."""
     focal, principal, k1 = interior_sigma(interior_source)
     rtk = meta.rtk_flag == adjustment.RTK_FIXED
-    horizontal = RTK_FRAME_HORIZONTAL_SIGMA_M if rtk else GNSS_HORIZONTAL_SIGMA_M
+    common = 1.0 / math.sqrt(2.0)  # the common part's share of a GNSS σ
+    horizontal = RTK_FRAME_HORIZONTAL_SIGMA_M if rtk else GNSS_HORIZONTAL_SIGMA_M * common
     vertical = 0.0 if on_metadata_plane else (
-        RTK_FRAME_VERTICAL_SIGMA_M if rtk else GNSS_VERTICAL_SIGMA_M)
+        RTK_FRAME_VERTICAL_SIGMA_M if rtk else GNSS_VERTICAL_SIGMA_M * common)
     values = {"boresight_x_rad": BORESIGHT_SIGMA_RAD, "boresight_y_rad": BORESIGHT_SIGMA_RAD,
               "boresight_z_rad": BORESIGHT_SIGMA_RAD, "focal_scale": focal,
               "offset_east_m": horizontal, "offset_north_m": horizontal,
@@ -271,10 +274,9 @@ def metadata_error_model(meta, interior_source: str, on_metadata_plane: bool,
     photo = metadata_photo_sigma(meta, on_metadata_plane)
     if meta.rtk_flag != adjustment.RTK_FIXED:
         # GNSS errors are one error, split between the flight's common part
-        # (the offset) and the photo's own: half the variance each.
-        # (On the metadata plane the vertical is the relative altitude's,
-        # the photo's own alone.)
-        sigma[[NAMES.index(n) for n in adjustment.OFFSETS]] /= math.sqrt(2.0)
+        # (the offset: prior_parameter_sigma) and the photo's own: half the
+        # variance each.  (On the metadata plane the vertical is the
+        # relative altitude's, the photo's own alone.)
         split = np.array([True, True, not on_metadata_plane])
         photo[3:] = np.where(split, photo[3:] / math.sqrt(2.0), photo[3:])
     return ErrorModel(np.diag(sigma ** 2), photo, (math.inf,) * 3, pixel_sigma_px,
@@ -300,10 +302,6 @@ def calibration_error_model(meta, doc: dict, interior_source: str, on_metadata_p
         return metadata_error_model(meta, interior_source, on_metadata_plane, pixel_sigma_px,
                                     ground_sigma_m)
     sigma = prior_parameter_sigma(meta, interior_source, on_metadata_plane, level_tilt=True)
-    if meta.rtk_flag != adjustment.RTK_FIXED:
-        # A held offset is the flight's common GNSS error alone: the photo's
-        # own part is its position σ (metadata_error_model's split).
-        sigma[[NAMES.index(n) for n in adjustment.OFFSETS]] /= math.sqrt(2.0)
     flat = ~np.isfinite(adjustment.PRIOR_SIGMA)
     for name, value in unc.get("held_sigma", {}).items():
         if name in NAMES:
@@ -529,22 +527,31 @@ def propagate(model, correction, meta, errors: ErrorModel, col, row, surface,
     points, ok, jac, sin_incidence, rng, cov = parts[0] if len(parts) == 1 else (
         None if p[0] is None else np.concatenate(p) for p in zip(*parts))
     flags = np.full(len(ok), None, dtype=object)
-    unit = np.zeros_like(points)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        unit[ok] = (points[ok] - model.position) / rng[ok, None]
-        range_sigma = np.sqrt(np.einsum("ni,nij,nj->n", unit, np.nan_to_num(cov), unit))
-        slope_unknown = ok & ~np.isfinite(sin_incidence)
-        grazing = ok & ~slope_unknown & (sin_incidence < math.sin(math.radians(GRAZING_MIN_DEG)))
-        nonlinear = ok & ~slope_unknown & ~grazing & ~(
-            range_sigma <= MAX_RELATIVE_RANGE_ERROR * rng)
+        slope_unknown, grazing, nonlinear, overflow = _without_bars(
+            ok, points - model.position, rng, sin_incidence, cov)
     flags[slope_unknown] = FLAG_SLOPE
     flags[grazing] = FLAG_GRAZING
     flags[nonlinear] = FLAG_NONLINEAR
-    overflow = ok & ~np.all(np.isfinite(cov.reshape(len(ok), -1)), axis=1)
     flags[overflow & (flags == None)] = FLAG_NONLINEAR  # noqa: E711  (elementwise)
-    bad = ~ok | slope_unknown | grazing | nonlinear | overflow
-    cov[bad] = np.nan
+    cov[~ok | slope_unknown | grazing | nonlinear | overflow] = np.nan
     return Propagation(points, ok, jac, cov, flags)
+
+
+def _without_bars(ok, offset, rng, sin_incidence, cov):
+    """Where a ray that met the ground (``ok``, (...)) gets no error bar,
+    from its ground point's ``offset`` from the camera (..., 3), range,
+    incidence and propagated covariance (..., 3, 3): (slope unknown,
+    grazing, nonlinear — its range error beyond MAX_RELATIVE_RANGE_ERROR of
+    the range —, overflow — a covariance not finite), masks of ``ok``'s
+    shape."""
+    unit = np.where(ok[..., None], offset / rng[..., None], 0.0)
+    range_sigma = np.sqrt(np.einsum("...i,...ij,...j->...", unit, np.nan_to_num(cov), unit))
+    slope_unknown = ok & ~np.isfinite(sin_incidence)
+    grazing = ok & ~slope_unknown & (sin_incidence < math.sin(math.radians(GRAZING_MIN_DEG)))
+    nonlinear = ok & ~slope_unknown & ~grazing & ~(range_sigma <= MAX_RELATIVE_RANGE_ERROR * rng)
+    overflow = ok & ~np.all(np.isfinite(cov.reshape(ok.shape + (-1,))), axis=-1)
+    return slope_unknown, grazing, nonlinear, overflow
 
 
 def propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m, col, row,
@@ -621,12 +628,8 @@ def _propagate_on_level_planes(models, correction, metas, input_covs, ground_z_m
     # propagate: the covariance, then no bar where the linear one would lie.
     jac = np.where(ok[..., None, None] & np.isfinite(jac), jac, 0.0)
     cov = (jac @ np.asarray(input_covs, dtype=float)[:, None]) @ np.swapaxes(jac, -1, -2)
-    unit = np.where(ok[..., None], offset / rng[..., None], 0.0)
-    range_sigma = np.sqrt(np.einsum("npi,npij,npj->np", unit, np.nan_to_num(cov), unit))
-    slope_unknown = ok & ~np.isfinite(sin_incidence)
-    grazing = ok & ~slope_unknown & (sin_incidence < math.sin(math.radians(GRAZING_MIN_DEG)))
-    nonlinear = ok & ~slope_unknown & ~grazing & ~(range_sigma <= MAX_RELATIVE_RANGE_ERROR * rng)
-    overflow = ok & ~np.all(np.isfinite(cov.reshape(n_photos, n_pts, -1)), axis=-1)
+    slope_unknown, grazing, nonlinear, overflow = _without_bars(ok, offset, rng, sin_incidence,
+                                                                cov)
     cov[~ok | slope_unknown | grazing | nonlinear | overflow] = np.nan
     return cov
 
